@@ -1,0 +1,23 @@
+// The subcommands of the dustagg tool; each registers its options and its callback.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "experiments/pair_collision.hpp"
+#include "physics/material.hpp"
+
+namespace dustagg::app {
+
+void add_info_command(CLI::App& app);
+void add_pair_command(CLI::App& app);
+
+// Engines this build can run, fastest last; and a factory for one of them by name.
+std::vector<std::string> available_backends();
+EngineFactory engine_factory(const std::string& backend);
+
+// The built-in silicate, or a material file given with --material.
+Material material_from_option(const std::string& path_or_empty);
+
+}  // namespace dustagg::app

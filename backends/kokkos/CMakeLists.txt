@@ -1,0 +1,5 @@
+# Kokkos backends: initialisation and device queries here; the per-space engines join them with the
+# kernels issue, each a small file and an entry below.
+add_library(dustagg_kokkos STATIC kokkos_info.cpp)
+target_include_directories(dustagg_kokkos PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(dustagg_kokkos PUBLIC dustagg_kernels)

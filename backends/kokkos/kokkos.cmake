@@ -1,0 +1,22 @@
+# Finds Kokkos and gives the imported target Kokkos::kokkos a usable include path.
+#
+# Debian 12 ships Kokkos 3.4.1 inside Trilinos (libtrilinos-kokkos-dev). Its KokkosConfig.cmake
+# points Kokkos::kokkos at <prefix>/include, but the headers live in ${Kokkos_INCLUDE_DIRS}
+# (<prefix>/include/trilinos). A user's Kokkos 4.x, selected with -DKokkos_ROOT=..., needs no fix.
+find_package(Kokkos REQUIRED)
+
+if(Kokkos_VERSION VERSION_LESS 3.5)
+  set_target_properties(Kokkos::kokkos PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${Kokkos_INCLUDE_DIRS}")
+  # The Trilinos export names its libraries without a path; point the linker at them.
+  set_property(TARGET Kokkos::kokkos APPEND PROPERTY INTERFACE_LINK_DIRECTORIES "${Kokkos_LIBRARY_DIRS}")
+endif()
+
+message(STATUS "dustagg: Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR}")
+
+# Device builds: nvcc only warns about host calls from device code and implicit captures of this;
+# make both errors, and let Eigen's fixed-size types run on the device.
+add_library(dustagg_device_flags INTERFACE)
+if("CUDA" IN_LIST Kokkos_DEVICES)
+  target_compile_options(dustagg_device_flags INTERFACE
+    $<$<COMPILE_LANGUAGE:CXX>:-Werror=cross-execution-space-call,ext-lambda-captures-this --expt-relaxed-constexpr>)
+endif()

@@ -1,0 +1,256 @@
+#include "reference/reference_engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "physics/jkr.hpp"
+#include "physics/tangential.hpp"
+#include "reference/cell_list.hpp"
+
+namespace dustagg::reference {
+
+namespace {
+void add(EnergyLedger& ledger, const SpringEnergies& dissipated) {
+  ledger.dissipated_rolling_J += dissipated.rolling_J;
+  ledger.dissipated_sliding_J += dissipated.sliding_J;
+  ledger.dissipated_twisting_J += dissipated.twisting_J;
+}
+}  // namespace
+
+ReferenceEngine::ReferenceEngine(const EngineConfig& config, Particles initial)
+    : config_(config),
+      law_(sphere_sphere_law(config.material)),
+      monomer_(make_monomer(config.material)),
+      particles_(std::move(initial)) {
+  validate(config_);
+  const std::size_t n = particles_.size();
+  force_N_.assign(n, Vec3::Zero());
+  torque_Nm_.assign(n, Vec3::Zero());
+  for (const auto& [i, j] : pairs_within(particles_.position_m, 2.0 * monomer_.radius_m)) {
+    const double compression = 2.0 * monomer_.radius_m - (particles_.position_m[i] - particles_.position_m[j]).norm();
+    contacts_.push_back(make_contact(i, j, compression));
+  }
+  check_capacity();
+  compute_forces(true);
+}
+
+Contact ReferenceEngine::make_contact(int i, int j, double compression_old_m) const {
+  const Vec3 normal = (particles_.position_m[i] - particles_.position_m[j]).normalized();
+  Contact c;
+  c.i = i;
+  c.j = j;
+  // Initial pointers n1 = -nc, n2 = +nc (physics.md §2.4), stored in the body frames.
+  c.pointer_i_body = particles_.orientation[i].conjugate() * (-normal);
+  c.pointer_j_body = particles_.orientation[j].conjugate() * normal;
+  c.twist_rad = 0.0;
+  c.normal_old = normal;
+  c.compression_old_m = compression_old_m;
+  c.is_new = false;
+  c.damping_force_old_N = 0.0;
+  return c;
+}
+
+void ReferenceEngine::step() {
+  const double dt = config_.dt_s;
+  const double m = monomer_.mass_kg, inertia = monomer_.inertia_kg_m2;
+  force_old_N_ = force_N_;
+  torque_old_Nm_ = torque_Nm_;
+  position_old_m_ = particles_.position_m;
+
+  for (std::size_t p = 0; p < particles_.size(); ++p) {
+    // 1. Predictor: x += v dt + F dt^2 / (2m).
+    particles_.position_m[p] += particles_.velocity_m_s[p] * dt + force_old_N_[p] * (dt * dt / (2.0 * m));
+    // 2. Exact rotation by the mean angular velocity of the step, omega + tau dt / (2I): second-order
+    //    like the position update, and the quaternion stays a rotation (physics.md §10.5).
+    const Vec3 spin = particles_.angular_velocity_rad_s[p] + torque_old_Nm_[p] * (dt / (2.0 * inertia));
+    const double angle = spin.norm() * dt;
+    if (angle > 0.0) {
+      particles_.orientation[p] = Eigen::AngleAxisd(angle, spin.normalized()) * particles_.orientation[p];
+      particles_.orientation[p].normalize();
+    }
+  }
+  // 3. Contact update, 4. forces.
+  update_contacts();
+  compute_forces(false);
+  // 5. Corrector.
+  for (std::size_t p = 0; p < particles_.size(); ++p) {
+    particles_.velocity_m_s[p] += (force_old_N_[p] + force_N_[p]) * (dt / (2.0 * m));
+    particles_.angular_velocity_rad_s[p] += (torque_old_Nm_[p] + torque_Nm_[p]) * (dt / (2.0 * inertia));
+  }
+  ++step_count_;
+  check_finite();
+}
+
+void ReferenceEngine::update_contacts() {
+  const double contact_distance = 2.0 * monomer_.radius_m;
+  std::vector<Contact> kept;
+  kept.reserve(contacts_.size());
+  for (const Contact& c : contacts_) {
+    const double compression = contact_distance - (particles_.position_m[c.i] - particles_.position_m[c.j]).norm();
+    if (jkr_contact_breaks(law_, compression)) book_broken_contact(c);
+    else kept.push_back(c);
+  }
+  // New contacts for touching pairs, merged in (i, j) order so the list stays sorted.
+  const double potential_at_touch = jkr_potential(law_, jkr_contact_radius(law_, 0.0));
+  std::vector<Contact> merged;
+  merged.reserve(kept.size());
+  auto old = kept.begin();
+  for (const auto& [i, j] : pairs_within(particles_.position_m, contact_distance)) {
+    for (; old != kept.end() && std::make_pair(old->i, old->j) < std::make_pair(i, j); ++old) merged.push_back(*old);
+    if (old != kept.end() && old->i == i && old->j == j) continue;
+    // The surfaces touched during this step. The damping rate of the first evaluation counts from
+    // delta_old = 0 (physics.md §4a); the damping work counts from the true compression at the start
+    // of the step (negative: a gap), the displacement the Verlet step applies.
+    Contact created = make_contact(i, j, contact_distance - (position_old_m_[i] - position_old_m_[j]).norm());
+    created.is_new = true;
+    merged.push_back(created);
+    // -U(0) is booked at creation (physics.md §2.4): the surfaces touch, on average, in mid-step,
+    // where the Verlet half-kick of this step supplies the work of the attraction while in contact.
+    ledger_.dissipated_contact_J -= potential_at_touch;
+  }
+  merged.insert(merged.end(), old, kept.end());
+  contacts_ = std::move(merged);
+  check_capacity();
+}
+
+void ReferenceEngine::book_broken_contact(const Contact& c) {
+  // The JKR potential at the pull-off point leaves with the contact (physics.md §2.4); as at creation,
+  // the surfaces part on average in mid-step, where the last half-kick has done the work up to it.
+  ledger_.dissipated_contact_J += jkr_potential(law_, law_.a_break_m);
+  // The tangential springs vanish too. Their forces acted for half of this step (the Verlet half-kick),
+  // so what is lost is the mean of their energy at the last evaluation and at the end of the step
+  // (including what the inelastic limits would have removed by then): the trapezoid rule again.
+  const Vec3 separation = particles_.position_m[c.i] - particles_.position_m[c.j];
+  // The damping force of the last evaluation also acted in that half-kick: trapezoid with zero.
+  const double compression = 2.0 * monomer_.radius_m - separation.norm();
+  ledger_.dissipated_damping_J += 0.5 * c.damping_force_old_N * (compression - c.compression_old_m);
+  Contact at_end = c;
+  const Tangential end = tangential_interaction(at_end, separation.normalized(), separation.norm(), false);
+  add(ledger_, {0.5 * (c.springs_old.rolling_J + end.elastic.rolling_J + end.dissipated.rolling_J),
+                0.5 * (c.springs_old.sliding_J + end.elastic.sliding_J + end.dissipated.sliding_J),
+                0.5 * (c.springs_old.twisting_J + end.elastic.twisting_J + end.dissipated.twisting_J)});
+}
+
+ReferenceEngine::Tangential ReferenceEngine::tangential_interaction(Contact& c, const Vec3& normal, double distance_m,
+                                                                    bool first_evaluation) const {
+  const double r = monomer_.radius_m;
+  const Effects& fx = config_.effects;
+  Tangential out;
+  // Pointers in the lab frame; inelastic corrections, sliding first, then rolling (§3.5).
+  const Quat& qi = particles_.orientation[c.i];
+  const Quat& qj = particles_.orientation[c.j];
+  Vec3 n1 = qi * c.pointer_i_body, n2 = qj * c.pointer_j_body;
+  if (!first_evaluation) {
+    if (fx.sliding) out.dissipated.sliding_J = apply_inelastic_sliding(law_, r, n1, n2, normal);
+    if (fx.rolling) out.dissipated.rolling_J = apply_inelastic_rolling(law_, n1, n2);
+    if (out.dissipated.sliding_J > 0.0 || out.dissipated.rolling_J > 0.0) {
+      c.pointer_i_body = qi.conjugate() * n1;
+      c.pointer_j_body = qj.conjugate() * n2;
+    }
+  }
+  if (fx.sliding) {
+    const PairForceTorque s = sliding_force_torques(law_, r, distance_m, n1, n2, normal);
+    out.force_i = s.force_i;
+    out.torque_i = s.torque_i;
+    out.torque_j = s.torque_j;
+    out.elastic.sliding_J = spring_energy(law_.k_slide_N_m, sliding_displacement(r, n1, n2, normal).squaredNorm());
+  }
+  if (fx.rolling) {
+    const Vec3 t = rolling_torque(law_, n1, n2);
+    out.torque_i += t;
+    out.torque_j -= t;
+    out.elastic.rolling_J = spring_energy(law_.k_roll_N_m, rolling_displacement(law_, n1, n2).squaredNorm());
+  }
+  if (fx.twisting) {
+    if (!first_evaluation) {
+      c.twist_rad += twisting_increment(config_.dt_s, monomer_.inertia_kg_m2, particles_.angular_velocity_rad_s[c.i],
+                                        particles_.angular_velocity_rad_s[c.j], torque_old_Nm_[c.i],
+                                        torque_old_Nm_[c.j], c.normal_old, normal);
+      out.dissipated.twisting_J = apply_inelastic_twisting(law_, c.twist_rad);
+    }
+    const Vec3 t = twisting_torque(law_, c.twist_rad, normal);
+    out.torque_i += t;
+    out.torque_j -= t;
+    out.elastic.twisting_J = spring_energy(law_.k_twist_Nm_rad, c.twist_rad * c.twist_rad);
+  }
+  return out;
+}
+
+void ReferenceEngine::compute_forces(bool first_evaluation) {
+  const double dt = config_.dt_s;
+  const double r = monomer_.radius_m;
+  std::fill(force_N_.begin(), force_N_.end(), Vec3::Zero());
+  std::fill(torque_Nm_.begin(), torque_Nm_.end(), Vec3::Zero());
+  compression_m_.resize(contacts_.size());
+  ledger_.elastic_normal_J = ledger_.elastic_rolling_J = ledger_.elastic_sliding_J = ledger_.elastic_twisting_J = 0.0;
+
+  for (std::size_t k = 0; k < contacts_.size(); ++k) {
+    Contact& c = contacts_[k];
+    const Vec3 separation = particles_.position_m[c.i] - particles_.position_m[c.j];
+    const double distance = separation.norm();
+    const Vec3 normal = separation / distance;
+    const double compression = 2.0 * r - distance;
+    compression_m_[k] = compression;
+
+    // Normal force: JKR plus damping with the backward-difference compression rate (physics.md §4).
+    const double a = jkr_contact_radius(law_, compression);
+    const double v_delta = (compression - (c.is_new ? 0.0 : c.compression_old_m)) / dt;
+    const double damping = normal_damping_force(config_.effects.damping, law_, a, v_delta);
+    // Work of the damping force over the step by the trapezoid rule, as velocity Verlet applies it.
+    ledger_.dissipated_damping_J += 0.5 * (c.damping_force_old_N + damping) * (compression - c.compression_old_m);
+    ledger_.elastic_normal_J += jkr_potential(law_, a);
+
+    const Tangential t = tangential_interaction(c, normal, distance, first_evaluation);
+    add(ledger_, t.dissipated);
+    ledger_.elastic_rolling_J += t.elastic.rolling_J;
+    ledger_.elastic_sliding_J += t.elastic.sliding_J;
+    ledger_.elastic_twisting_J += t.elastic.twisting_J;
+
+    const Vec3 force_i = (jkr_normal_force(law_, a) + damping) * normal + t.force_i;
+    force_N_[c.i] += force_i;
+    force_N_[c.j] -= force_i;
+    torque_Nm_[c.i] += t.torque_i;
+    torque_Nm_[c.j] += t.torque_j;
+
+    c.normal_old = normal;
+    c.compression_old_m = compression;
+    c.is_new = false;
+    c.damping_force_old_N = damping;
+    c.springs_old = t.elastic;
+  }
+}
+
+EnergyLedger ReferenceEngine::energies() const {
+  EnergyLedger out = ledger_;
+  out.kinetic_translational_J = out.kinetic_rotational_J = 0.0;
+  for (std::size_t p = 0; p < particles_.size(); ++p) {
+    out.kinetic_translational_J += 0.5 * monomer_.mass_kg * particles_.velocity_m_s[p].squaredNorm();
+    out.kinetic_rotational_J += 0.5 * monomer_.inertia_kg_m2 * particles_.angular_velocity_rad_s[p].squaredNorm();
+  }
+  return out;
+}
+
+std::vector<ContactSnapshot> ReferenceEngine::contacts() const {
+  std::vector<ContactSnapshot> out;
+  out.reserve(contacts_.size());
+  for (std::size_t k = 0; k < contacts_.size(); ++k) out.push_back({contacts_[k].i, contacts_[k].j, compression_m_[k]});
+  return out;
+}
+
+void ReferenceEngine::check_capacity() const {
+  std::vector<int> count(particles_.size(), 0);
+  for (const Contact& c : contacts_)
+    for (int p : {c.i, c.j})
+      if (++count[p] > config_.max_contacts_per_particle)
+        throw std::runtime_error(fmt::format("contact capacity exceeded: particle {} has more than {} contacts at step {}",
+                                             p, config_.max_contacts_per_particle, step_count_));
+}
+
+void ReferenceEngine::check_finite() const {
+  for (std::size_t p = 0; p < particles_.size(); ++p)
+    if (!particles_.position_m[p].allFinite() || !particles_.velocity_m_s[p].allFinite())
+      throw NonFiniteState(p, step_count_);
+}
+
+}  // namespace dustagg::reference

@@ -1,0 +1,76 @@
+// The serial reference engine: double precision, fixed summation order, written to be obviously
+// right rather than fast. Every other backend is tested against it (physics.md §5.1).
+#pragma once
+
+#include <vector>
+
+#include "engine/engine.hpp"
+#include "physics/contact_law.hpp"
+
+namespace dustagg::reference {
+
+// Energies of the three tangential springs of one contact.
+struct SpringEnergies {
+  double rolling_J = 0.0, sliding_J = 0.0, twisting_J = 0.0;
+};
+
+// The history a contact carries from step to step (physics.md §3.1), with per-particle orientations:
+// the contact pointers are stored in each particle's body frame.
+struct Contact {
+  int i, j;                   // i < j
+  Vec3 pointer_i_body;        // n1 in i's body frame
+  Vec3 pointer_j_body;        // n2 in j's body frame
+  double twist_rad;           // phi
+  Vec3 normal_old;            // contact normal at the previous force evaluation
+  double compression_old_m;   // delta at the previous force evaluation (at creation: at the step's start)
+  bool is_new;                // created in this step, not yet evaluated
+  // For the energy bookkeeping only:
+  double damping_force_old_N; // normal damping force at the previous evaluation
+  SpringEnergies springs_old; // tangential spring energies at the previous evaluation
+};
+
+class ReferenceEngine final : public Engine {
+ public:
+  // Every pair already touching (d < 2r) becomes a contact with zero tangential displacement and
+  // delta_old = delta, so a generated or loaded sample starts without a damping kick (physics.md §10.6).
+  ReferenceEngine(const EngineConfig& config, Particles initial);
+
+  std::string name() const override { return "reference"; }
+  void step() override;
+  const Particles& particles() const override { return particles_; }
+  EnergyLedger energies() const override;
+  std::vector<ContactSnapshot> contacts() const override;
+  double time_s() const override { return static_cast<double>(step_count_) * config_.dt_s; }
+  std::int64_t step_count() const override { return step_count_; }
+
+  const std::vector<Contact>& contact_histories() const { return contacts_; }
+
+ private:
+  struct Tangential {
+    Vec3 force_i = Vec3::Zero(), torque_i = Vec3::Zero(), torque_j = Vec3::Zero();
+    SpringEnergies elastic, dissipated;
+  };
+  // Rolling, sliding and twisting of one contact at the current configuration: inelastic
+  // corrections (which update the contact's pointers and twist), forces, torques and energies.
+  Tangential tangential_interaction(Contact& c, const Vec3& normal, double distance_m, bool first_evaluation) const;
+  void update_contacts();
+  void book_broken_contact(const Contact& c);
+  void compute_forces(bool first_evaluation);
+  Contact make_contact(int i, int j, double compression_old_m) const;
+  void check_capacity() const;
+  void check_finite() const;
+
+  EngineConfig config_;
+  ContactLaw law_;
+  Monomer monomer_;
+  Particles particles_;
+  std::vector<Contact> contacts_;
+  std::vector<double> compression_m_;              // per contact, at the last force evaluation
+  std::vector<Vec3> force_N_, torque_Nm_;          // at the current positions
+  std::vector<Vec3> force_old_N_, torque_old_Nm_;  // at the previous positions
+  std::vector<Vec3> position_old_m_;               // at the start of the step
+  EnergyLedger ledger_;  // elastic channels of the last evaluation, dissipation accumulated
+  std::int64_t step_count_ = 0;
+};
+
+}  // namespace dustagg::reference

@@ -1,0 +1,11 @@
+configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
+
+add_library(dustagg_core STATIC
+  engine/engine.cpp
+  experiments/pair_collision.cpp
+  io/atomic_output.cpp
+  io/h5md_writer.cpp
+  material/material_file.cpp
+)
+target_include_directories(dustagg_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(dustagg_core PUBLIC Eigen3::Eigen fmt::fmt PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5)

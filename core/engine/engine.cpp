@@ -1,0 +1,28 @@
+#include "engine/engine.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+#include "physics/characteristic.hpp"
+
+namespace dustagg {
+
+void validate(const EngineConfig& config) {
+  const CharacteristicScales scales = characteristic_scales(config.material);
+  if (!std::isfinite(config.dt_s) || config.dt_s <= 0.0)
+    throw std::invalid_argument(fmt::format("dt must be a positive number of seconds, got {}", config.dt_s));
+  if (config.dt_s > scales.dt_max_s)
+    throw std::invalid_argument(fmt::format(
+        "dt = {:.4g} s is above the stability limit 0.05 P_s = {:.4g} s of this material", config.dt_s,
+        scales.dt_max_s));
+  if (config.max_contacts_per_particle < 1)
+    throw std::invalid_argument("max_contacts_per_particle must be at least 1");
+}
+
+NonFiniteState::NonFiniteState(std::size_t particle_index, std::int64_t step_index)
+    : std::runtime_error(fmt::format("non-finite position or velocity of particle {} at step {}",
+                                     particle_index, step_index)),
+      particle(particle_index),
+      step(step_index) {}
+
+}  // namespace dustagg

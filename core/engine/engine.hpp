@@ -1,0 +1,59 @@
+// What every engine (the serial reference, the Kokkos backends) offers to experiments and apps.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "physics/damping.hpp"
+#include "physics/material.hpp"
+#include "state/energy.hpp"
+#include "state/particles.hpp"
+
+namespace dustagg {
+
+// The effects a run simulates; a disabled effect is not computed at all.
+struct Effects {
+  DampingModel damping = DampingModel::viscoelastic;
+  bool rolling = true;
+  bool sliding = true;
+  bool twisting = true;
+};
+
+struct EngineConfig {
+  Material material;
+  Effects effects;
+  double dt_s = 0.0;
+  int max_contacts_per_particle = 12;  // kissing number of equal spheres
+};
+
+// Throws std::invalid_argument naming the first impossible setting (dt above 0.05 P_s, ...).
+void validate(const EngineConfig& config);
+
+// Raised when a position or velocity stops being finite: names the particle and the step.
+struct NonFiniteState : std::runtime_error {
+  NonFiniteState(std::size_t particle, std::int64_t step);
+  std::size_t particle;
+  std::int64_t step;
+};
+
+struct ContactSnapshot {
+  int i, j;                 // i < j
+  double compression_m;     // delta at the last force evaluation
+};
+
+class Engine {
+ public:
+  virtual ~Engine() = default;
+  virtual std::string name() const = 0;
+  // Advances one velocity-Verlet step (physics.md §5.1).
+  virtual void step() = 0;
+  virtual const Particles& particles() const = 0;
+  virtual EnergyLedger energies() const = 0;
+  virtual std::vector<ContactSnapshot> contacts() const = 0;
+  virtual double time_s() const = 0;
+  virtual std::int64_t step_count() const = 0;
+};
+
+}  // namespace dustagg

@@ -1,0 +1,29 @@
+// Output directories that appear whole or not at all: everything is written into a hidden staging
+// directory beside the target, which is renamed onto the target only by commit(). If the run fails
+// (an exception, a signal ending the process before commit) no directory that looks complete is left.
+#pragma once
+
+#include <filesystem>
+
+namespace dustagg {
+
+class StagedDirectory {
+ public:
+  // Throws std::runtime_error if `target` exists and overwrite is false, or if its parent cannot
+  // be written.
+  StagedDirectory(std::filesystem::path target, bool overwrite);
+  ~StagedDirectory();
+  StagedDirectory(const StagedDirectory&) = delete;
+  StagedDirectory& operator=(const StagedDirectory&) = delete;
+
+  const std::filesystem::path& staging() const { return staging_; }
+  const std::filesystem::path& target() const { return target_; }
+  void commit();
+
+ private:
+  std::filesystem::path target_, staging_;
+  bool overwrite_;
+  bool committed_ = false;
+};
+
+}  // namespace dustagg

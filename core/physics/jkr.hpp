@@ -1,0 +1,60 @@
+// JKR normal interaction (physics.md §2): contact radius, force, potential, make/break rules.
+#pragma once
+
+#include "contact_law.hpp"
+#include "portability.hpp"
+
+namespace dustagg {
+
+// Compression delta(a) = a^2/R - (2/3) a0^(3/2) a^(1/2) / R  (physics.md §2.2).
+DUSTAGG_HD double jkr_compression(const ContactLaw& law, double a) {
+  const double a0_32 = law.a0_m * math::sqrt(law.a0_m);
+  return (a * a - (2.0 / 3.0) * a0_32 * math::sqrt(a)) / law.reduced_radius_m;
+}
+
+// Contact radius on the stable JKR branch for a compression delta >= -delta_c (clamped there).
+// Solves x^4 - (2/3) a0^(3/2) x - R delta = 0 for x = sqrt(a) by Newton's method. The start value
+// x0 = sqrt(a_break + c2 sqrt(delta + delta_c)) follows the square-root shape of a(delta) near
+// breaking, where d(delta)/da -> 0 and a plain start converges only linearly.
+DUSTAGG_HD double jkr_contact_radius(const ContactLaw& law, double delta) {
+  constexpr int max_iterations = 20;
+  constexpr double relative_tolerance = 1e-14;
+  const double d = math::fmax(delta, -law.delta_c_m);
+  const double a0_32 = law.a0_m * math::sqrt(law.a0_m);
+  const double r_delta = law.reduced_radius_m * d;
+  double x = math::sqrt(law.a_break_m + law.newton_start_c2 * math::sqrt(d + law.delta_c_m));
+  for (int it = 0; it < max_iterations; ++it) {
+    const double x3 = x * x * x;
+    const double slope = 4.0 * x3 - (2.0 / 3.0) * a0_32;
+    // At the breaking point the slope vanishes together with the residual: x is already the root
+    // (to round-off), and dividing two round-off-sized numbers would only lose it.
+    if (!(slope > 1e-12 * x3)) break;
+    const double x_new = (3.0 * x3 * x + r_delta) / slope;
+    const bool converged = math::fabs(x_new - x) < relative_tolerance * x_new;
+    x = x_new;
+    if (converged) break;
+  }
+  return x * x;
+}
+
+// Normal force, positive = repulsive: F = 4 F_c [(a/a0)^3 - (a/a0)^(3/2)]  (physics.md §2.1).
+DUSTAGG_HD double jkr_normal_force(const ContactLaw& law, double a) {
+  const double u = a / law.a0_m;
+  return 4.0 * law.pull_off_force_N * (u * u * u - u * math::sqrt(u));
+}
+
+// Elastic potential, zero at a = 0: U = 4 6^(1/3) F_c delta_c [(4/5)u^5 - (4/3)u^(7/2) + (1/3)u^2]
+// (physics.md §2.3); dU/d(delta) = F.
+DUSTAGG_HD double jkr_potential(const ContactLaw& law, double a) {
+  const double u = a / law.a0_m;
+  const double u2 = u * u;
+  const double scale = 4.0 * math::cbrt(6.0) * law.pull_off_force_N * law.delta_c_m;
+  return scale * ((4.0 / 5.0) * u2 * u2 * u - (4.0 / 3.0) * u2 * u * math::sqrt(u) + (1.0 / 3.0) * u2);
+}
+
+// A contact forms when two free surfaces touch (delta > 0) and breaks beyond the pull-off
+// extension (delta < -delta_c), physics.md §2.4. Between them the contact keeps its history.
+DUSTAGG_HD bool jkr_contact_forms(double delta) { return delta > 0.0; }
+DUSTAGG_HD bool jkr_contact_breaks(const ContactLaw& law, double delta) { return delta < -law.delta_c_m; }
+
+}  // namespace dustagg

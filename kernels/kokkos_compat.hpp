@@ -1,0 +1,62 @@
+// The one place where the differences between Kokkos 3.4 (Debian 12) and Kokkos 4.x are hidden.
+// Include it before any core/physics header in a Kokkos translation unit: the physics headers then
+// compile as KOKKOS_INLINE_FUNCTION with Kokkos's math, for host spaces and under nvcc/hipcc.
+#pragma once
+
+#include <Kokkos_Core.hpp>
+#include <string>
+
+#define DUSTAGG_KOKKOS_COMPAT 1
+#define DUSTAGG_KOKKOS_FUNCTION KOKKOS_INLINE_FUNCTION
+
+namespace dustagg {
+
+// Math functions: Kokkos::Experimental up to 3.6, Kokkos:: from 3.7 on.
+namespace kokkos_math {
+#if KOKKOS_VERSION >= 30700
+namespace ns = ::Kokkos;
+#else
+namespace ns = ::Kokkos::Experimental;
+#endif
+using ns::cbrt;
+using ns::cos;
+using ns::fabs;
+using ns::pow;
+using ns::sin;
+using ns::sqrt;
+}  // namespace kokkos_math
+
+namespace kokkos_compat {
+
+// Labelled fences exist from Kokkos 3.6 on; older versions fence without a label.
+inline void fence(const std::string& label) {
+#if KOKKOS_VERSION >= 30600
+  Kokkos::fence(label);
+#else
+  (void)label;
+  Kokkos::fence();
+#endif
+}
+
+// Initialises Kokkos with a thread count (0: Kokkos's default) and nothing else from argv.
+inline void initialize(int num_threads) {
+#if KOKKOS_VERSION >= 30700
+  Kokkos::InitializationSettings settings;
+  if (num_threads > 0) settings.set_num_threads(num_threads);
+  Kokkos::initialize(settings);
+#else
+  Kokkos::InitArguments arguments;
+  if (num_threads > 0) arguments.num_threads = num_threads;
+  Kokkos::initialize(arguments);
+#endif
+}
+
+}  // namespace kokkos_compat
+}  // namespace dustagg
+
+// printf from device code: Kokkos::printf from 4.2 on, the C printf (device-callable) before.
+#if KOKKOS_VERSION >= 40200
+#define DUSTAGG_DEVICE_PRINTF(...) Kokkos::printf(__VA_ARGS__)
+#else
+#define DUSTAGG_DEVICE_PRINTF(...) ::printf(__VA_ARGS__)
+#endif

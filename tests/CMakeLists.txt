@@ -1,0 +1,26 @@
+include(GoogleTest)
+
+# Host-only suites: physics formulas, materials, the reference engine, experiments and I/O.
+add_executable(dustagg_tests
+  test_constants.cpp
+  test_jkr.cpp
+  test_tangential.cpp
+  test_wall.cpp
+  test_material_file.cpp
+  test_cell_list.cpp
+  test_pair_collisions.cpp
+  test_energy_conservation.cpp
+  test_h5md.cpp
+)
+target_link_libraries(dustagg_tests PRIVATE dustagg_core dustagg_reference hdf5::hdf5 GTest::gtest_main)
+target_compile_definitions(dustagg_tests PRIVATE DUSTAGG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                                 DUSTAGG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+gtest_discover_tests(dustagg_tests DISCOVERY_TIMEOUT 60)
+
+# The physics headers compiled as Kokkos kernels, against the host evaluation.
+add_executable(dustagg_kokkos_tests test_physics_in_kokkos.cpp)
+target_link_libraries(dustagg_kokkos_tests PRIVATE dustagg_kernels GTest::gtest)
+gtest_discover_tests(dustagg_kokkos_tests DISCOVERY_TIMEOUT 60)
+
+# The command line: bad input gives a one-line error, a non-zero exit and no output left behind.
+add_subdirectory(cli)
