@@ -113,7 +113,9 @@ TEST(PairCollision, AContactPulledApartBreaksAtMinusDeltaC) {
   Particles p;
   p.add(Vec3(0.5 * d_eq, 0, 0), Vec3(0.15, 0, 0));
   p.add(Vec3(-0.5 * d_eq, 0, 0), Vec3(-0.15, 0, 0));
-  EngineConfig config{mat, {DampingModel::none, true, true, true}, characteristic_scales(mat).dt_default_s / 10, 12};
+  // dt = P_s/4000: the grains move apart by < 0.5 % of delta_c per step, so a break rule off by 1 %
+  // would show.
+  EngineConfig config{mat, {DampingModel::none, true, true, true}, characteristic_scales(mat).dt_default_s / 100, 12};
   reference::ReferenceEngine engine(config, p);
   ASSERT_EQ(engine.contacts().size(), 1u);
   double last_compression = 0.0;
