@@ -1,10 +1,17 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
 
 add_library(dustagg_core STATIC
+  analysis/structure.cpp
+  generators/aggregation.cpp
+  generators/bcca.cpp
+  generators/generators.cpp
+  generators/rbd.cpp
+  generators/spatial_hash.cpp
   engine/engine.cpp
   experiments/pair_collision.cpp
   io/atomic_output.cpp
   io/h5md_writer.cpp
+  io/sample_io.cpp
   material/material_file.cpp
 )
 target_include_directories(dustagg_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)

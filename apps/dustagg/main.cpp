@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   dustagg::app::add_info_command(app);
   dustagg::app::add_pair_command(app);
+  dustagg::app::add_generate_command(app);
+  dustagg::app::add_analyze_command(app);
   try {
     // CLI11 reports a mistyped command only as "a subcommand is required"; name it instead.
     if (argc > 1 && argv[1][0] != '-') {

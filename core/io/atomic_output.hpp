@@ -26,4 +26,22 @@ class StagedDirectory {
   bool committed_ = false;
 };
 
+// The same for a single file: written as a hidden file beside the target, renamed by commit().
+class StagedFile {
+ public:
+  // Throws std::runtime_error if `target` exists and overwrite is false, or if its directory is missing
+  // or not writable.
+  StagedFile(std::filesystem::path target, bool overwrite);
+  ~StagedFile();
+  StagedFile(const StagedFile&) = delete;
+  StagedFile& operator=(const StagedFile&) = delete;
+
+  const std::filesystem::path& staging() const { return staging_; }
+  void commit();
+
+ private:
+  std::filesystem::path target_, staging_;
+  bool committed_ = false;
+};
+
 }  // namespace dustagg

@@ -1,0 +1,138 @@
+#include "generators/generators.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <stdexcept>
+
+#include "analysis/structure.hpp"
+#include "generators/generator_detail.hpp"
+#include "physics/characteristic.hpp"
+
+namespace dustagg {
+
+const std::vector<std::string>& generator_kinds() {
+  static const std::vector<std::string> kinds{"rbd", "pca", "bpca", "bam1", "bam2", "bcca"};
+  return kinds;
+}
+
+void validate(const GeneratorOptions& o, const Material& mat) {
+  const auto& kinds = generator_kinds();
+  if (std::find(kinds.begin(), kinds.end(), o.kind) == kinds.end())
+    throw std::invalid_argument(fmt::format("unknown generator kind '{}' (allowed: {})", o.kind, fmt::join(kinds, ", ")));
+  const bool by_height = o.kind == "rbd" && o.target_height_m > 0.0;
+  if (!by_height && o.n <= 0) throw std::invalid_argument(fmt::format("--n must be a positive number of monomers, got {}", o.n));
+  if (o.n > 100'000'000) throw std::invalid_argument(fmt::format("--n = {} is more than 1e8 monomers", o.n));
+  if (o.kind == "bcca" && (o.n & (o.n - 1)) != 0)
+    throw std::invalid_argument(fmt::format("bcca joins equal clusters: --n must be a power of two, got {}", o.n));
+  if (o.kind == "rbd") {
+    for (double side : {o.base_x_m, o.base_z_m})
+      if (!std::isfinite(side) || side < 2.0 * mat.radius_m)
+        throw std::invalid_argument(fmt::format("the cake base ({:.4g} x {:.4g} um) must be at least one monomer diameter ({:.4g} um) wide",
+                                                o.base_x_m * 1e6, o.base_z_m * 1e6, 2e6 * mat.radius_m));
+    if (!std::isfinite(o.target_height_m) || o.target_height_m < 0.0)
+      throw std::invalid_argument("the target height must be a positive length");
+  }
+  if (!(o.slice_top_fraction >= 0.0 && o.slice_top_fraction < 1.0))
+    throw std::invalid_argument(fmt::format("the top slice must be a fraction in [0, 1), got {}", o.slice_top_fraction));
+  if (!std::isfinite(o.cut_sphere_radius_m) || o.cut_sphere_radius_m < 0.0)
+    throw std::invalid_argument("the cut sphere radius must be a positive length");
+  if (o.kind == "rbd" && o.cut_sphere_radius_m > 0.0) throw std::invalid_argument("a cake cannot be cut to a sphere");
+  if (o.kind != "rbd" && o.slice_top_fraction > 0.0) throw std::invalid_argument("only a cake (rbd) can be sliced from the top");
+}
+
+namespace detail {
+
+Geometry geometry_of(const Material& mat) {
+  const ContactLaw law = sphere_sphere_law(mat);
+  return {mat.radius_m, characteristic_scales(mat).equilibrium_distance_m, 1e-3 * law.delta0_m,
+          mat.radius_m - sphere_wall_law(mat).delta0_m};
+}
+
+bool equilibrium_position(const SpatialHash& hash, const Geometry& g, const Vec3& p) {
+  std::vector<int> near;
+  hash.neighbours(p, 2.0 * g.radius_m, near);
+  for (int j : near)
+    if (std::fabs((hash.points()[j] - p).norm() - g.d_eq_m) > g.tolerance_m) return false;
+  return true;
+}
+
+}  // namespace detail
+
+namespace {
+
+void keep_monomers(Sample& sample, const std::vector<bool>& keep) {
+  std::vector<Vec3> kept;
+  for (std::size_t i = 0; i < sample.position_m.size(); ++i)
+    if (keep[i]) kept.push_back(sample.position_m[i]);
+  sample.position_m = std::move(kept);
+}
+
+}  // namespace
+
+void remove_accidental_contacts(Sample& sample, const Material& mat) {
+  const detail::Geometry g = detail::geometry_of(mat);
+  std::vector<bool> keep(sample.position_m.size(), true);
+  for (const auto& [i, j] : find_contacts(sample, mat).pairs)
+    if (std::fabs((sample.position_m[i] - sample.position_m[j]).norm() - g.d_eq_m) > g.tolerance_m) keep[i] = keep[j] = false;
+  if (sample.floor_y_m)
+    for (std::size_t i = 0; i < sample.position_m.size(); ++i) {
+      const double height = sample.position_m[i].y() - *sample.floor_y_m;
+      if (height < mat.radius_m && std::fabs(height - g.floor_height_m) > g.tolerance_m) keep[i] = false;
+    }
+  keep_monomers(sample, keep);
+}
+
+void keep_largest_component(Sample& sample, const Material& mat) {
+  const Fragments f = find_fragments(sample.position_m.size(), find_contacts(sample, mat), sample.floor_y_m.has_value());
+  // A cake keeps what the wall holds; an aggregate its largest fragment.
+  const int wanted = sample.floor_y_m ? f.wall_label : 0;
+  std::vector<bool> keep(sample.position_m.size());
+  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = f.label[i] == wanted;
+  keep_monomers(sample, keep);
+}
+
+void cut_sphere(Sample& sample, const Material& mat, double radius_m) {
+  Vec3 com = Vec3::Zero();
+  for (const Vec3& p : sample.position_m) com += p;
+  com /= static_cast<double>(sample.position_m.size());
+  std::vector<bool> keep(sample.position_m.size());
+  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = (sample.position_m[i] - com).norm() < radius_m;
+  keep_monomers(sample, keep);
+  keep_largest_component(sample, mat);
+}
+
+Sample generate(const GeneratorOptions& o, const Material& mat) {
+  validate(o, mat);
+  const detail::Geometry g = detail::geometry_of(mat);
+  Random rng(o.seed);
+  Sample sample = o.kind == "rbd"    ? detail::random_ballistic_deposition(o, g, rng)
+                  : o.kind == "bcca" ? detail::cluster_cluster_aggregation(o, g, rng)
+                                     : detail::particle_cluster_aggregation(o, g, rng);
+  sample.kind = o.kind;
+  sample.seed = o.seed;
+  remove_accidental_contacts(sample, mat);
+  keep_largest_component(sample, mat);
+  if (o.slice_top_fraction > 0.0) {
+    double top = *sample.floor_y_m;
+    for (const Vec3& p : sample.position_m) top = std::max(top, p.y());
+    const double limit = *sample.floor_y_m + (1.0 - o.slice_top_fraction) * (top - *sample.floor_y_m);
+    std::vector<Vec3> kept;
+    for (const Vec3& p : sample.position_m)
+      if (p.y() <= limit) kept.push_back(p);
+    sample.position_m = std::move(kept);
+    keep_largest_component(sample, mat);
+  }
+  if (o.cut_sphere_radius_m > 0.0) cut_sphere(sample, mat, o.cut_sphere_radius_m);
+  if (sample.position_m.empty()) throw std::runtime_error("the generated sample is empty after filtering");
+  sample.parameters = {{"n_requested", static_cast<double>(o.n)},
+                       {"base_x_m", o.kind == "rbd" ? o.base_x_m : 0.0},
+                       {"base_z_m", o.kind == "rbd" ? o.base_z_m : 0.0},
+                       {"target_height_m", o.target_height_m},
+                       {"slice_top_fraction", o.slice_top_fraction},
+                       {"cut_sphere_radius_m", o.cut_sphere_radius_m},
+                       {"migration", static_cast<double>(o.migration)}};
+  return sample;
+}
+
+}  // namespace dustagg

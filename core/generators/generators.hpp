@@ -1,0 +1,44 @@
+// Sample generators of physics.md §6 with the decisions of §10. Every random draw comes from the seed.
+// Every monomer sits at the equilibrium distance d_eq from the monomer(s) it attaches to; a monomer
+// that ends up touching another at any other distance (an accidental contact, which would not be
+// force-free) is removed, and only the largest connected component is kept.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "generators/sample.hpp"
+#include "physics/material.hpp"
+
+namespace dustagg {
+
+// How BAM picks among valid migration positions (physics.md §6.3, §10.8).
+enum class MigrationChoice { random, closest, interior };
+
+struct GeneratorOptions {
+  std::string kind;                 // one of generator_kinds()
+  std::int64_t n = 0;               // number of monomers to place (bcca: a power of two)
+  double base_x_m = 100e-6, base_z_m = 100e-6;  // rbd: base of the cake
+  double target_height_m = 0.0;     // rbd: deposit until this height instead of n monomers
+  double slice_top_fraction = 0.0;  // rbd: remove this fraction of the height from the top
+  double cut_sphere_radius_m = 0.0; // aggregates: keep only monomers within this radius of the centre of mass
+  std::uint64_t seed = 1;
+  MigrationChoice migration = MigrationChoice::random;
+};
+
+const std::vector<std::string>& generator_kinds();
+
+// Throws std::invalid_argument naming the first impossible option.
+void validate(const GeneratorOptions& options, const Material& mat);
+
+Sample generate(const GeneratorOptions& options, const Material& mat);
+
+// Post-processing shared by the generators (physics.md §6): remove every monomer with a contact not at
+// d_eq (within 1e-3 delta0), then keep the largest connected component (for cakes, walls are nodes).
+void remove_accidental_contacts(Sample& sample, const Material& mat);
+void keep_largest_component(Sample& sample, const Material& mat);
+// Keep the monomers within radius_m of the centre of mass, then the largest component.
+void cut_sphere(Sample& sample, const Material& mat, double radius_m);
+
+}  // namespace dustagg
