@@ -11,6 +11,8 @@ add_executable(dustagg_tests
   test_pair_collisions.cpp
   test_energy_conservation.cpp
   test_h5md.cpp
+  test_generators.cpp
+  test_structure.cpp
 )
 target_link_libraries(dustagg_tests PRIVATE dustagg_core dustagg_reference hdf5::hdf5 GTest::gtest_main)
 target_compile_definitions(dustagg_tests PRIVATE DUSTAGG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

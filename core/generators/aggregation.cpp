@@ -48,22 +48,23 @@ std::optional<Vec3> migrate(const SpatialHash& hash, const Geometry& g, Random& 
   partners.erase(std::remove(partners.begin(), partners.end(), hit), partners.end());
   std::sort(partners.begin(), partners.end());
   if (rng.chance(0.5)) std::reverse(partners.begin(), partners.end());
-  std::vector<Vec3> candidates;
-  for (std::size_t a = 0; a < partners.size(); ++a) {
-    if (!double_migration) {
-      circle_candidates(x[hit], x[partners[a]], g, rng, candidates);
-      continue;
-    }
-    for (std::size_t b = 0; b < partners.size(); ++b)
-      if (a != b) triple_candidates(x[hit], x[partners[a]], x[partners[b]], g, candidates);
-  }
+  // Candidates are generated partner by partner and checked as they come: with the random rule the
+  // first valid one is taken, so most are never built.
   std::optional<Vec3> best;
   double best_score = 0.0;
-  for (const Vec3& p : candidates) {
-    if (!equilibrium_position(hash, g, p)) continue;
-    if (choice == MigrationChoice::random) return p;  // the first valid one in random order
-    const double score = choice == MigrationChoice::closest ? (p - default_position).squaredNorm() : p.squaredNorm();
-    if (!best || score < best_score) best = p, best_score = score;
+  std::vector<Vec3> candidates;
+  for (std::size_t a = 0; a < partners.size(); ++a) {
+    candidates.clear();
+    if (!double_migration) circle_candidates(x[hit], x[partners[a]], g, rng, candidates);
+    else
+      for (std::size_t b = 0; b < partners.size(); ++b)
+        if (a != b) triple_candidates(x[hit], x[partners[a]], x[partners[b]], g, candidates);
+    for (const Vec3& p : candidates) {
+      if (!equilibrium_position(hash, g, p)) continue;
+      if (choice == MigrationChoice::random) return p;  // the first valid one in random order
+      const double score = choice == MigrationChoice::closest ? (p - default_position).squaredNorm() : p.squaredNorm();
+      if (!best || score < best_score) best = p, best_score = score;
+    }
   }
   return best;
 }

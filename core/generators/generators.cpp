@@ -50,7 +50,7 @@ Geometry geometry_of(const Material& mat) {
 }
 
 bool equilibrium_position(const SpatialHash& hash, const Geometry& g, const Vec3& p) {
-  std::vector<int> near;
+  thread_local std::vector<int> near;  // reused: this runs for every migration candidate
   hash.neighbours(p, 2.0 * g.radius_m, near);
   for (int j : near)
     if (std::fabs((hash.points()[j] - p).norm() - g.d_eq_m) > g.tolerance_m) return false;

@@ -38,8 +38,13 @@ void write_array_attribute(hid_t object, const char* name, hid_t type, const std
   H5Sclose(space);
 }
 
+// Objects carry no creation times, so the same run writes the same bytes (reproducible files).
 hid_t make_group(hid_t parent, const char* name) {
-  return check_id(H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
+  const hid_t props = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_obj_track_times(props, false);
+  const hid_t group = check_id(H5Gcreate2(parent, name, H5P_DEFAULT, props, H5P_DEFAULT), name);
+  H5Pclose(props);
+  return group;
 }
 
 // An extendible dataset of frames: shape [0, frame_shape...], chunked one frame at a time.
@@ -53,6 +58,7 @@ hid_t make_frames_dataset(hid_t group, const char* name, hid_t type, const std::
   const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data());
   const hid_t props = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(props, static_cast<int>(chunk.size()), chunk.data());
+  H5Pset_obj_track_times(props, false);
   const hid_t dataset = check_id(H5Dcreate2(group, name, type, space, H5P_DEFAULT, props, H5P_DEFAULT), name);
   H5Pclose(props);
   H5Sclose(space);
