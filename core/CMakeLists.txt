@@ -13,6 +13,7 @@ add_library(dustagg_core STATIC
   io/h5md_writer.cpp
   io/sample_io.cpp
   material/material_file.cpp
+  render/sphere_renderer.cpp
 )
 target_include_directories(dustagg_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(dustagg_core PUBLIC Eigen3::Eigen fmt::fmt PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5)
+target_link_libraries(dustagg_core PUBLIC Eigen3::Eigen fmt::fmt PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5 PNG::PNG)

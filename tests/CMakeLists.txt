@@ -17,12 +17,13 @@ add_executable(dustagg_tests
 target_link_libraries(dustagg_tests PRIVATE dustagg_core dustagg_reference hdf5::hdf5 GTest::gtest_main)
 target_compile_definitions(dustagg_tests PRIVATE DUSTAGG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                  DUSTAGG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-gtest_discover_tests(dustagg_tests DISCOVERY_TIMEOUT 60)
+# PRE_TEST: list the tests when ctest runs, not at build time (a CUDA build may lack a GPU to run on).
+gtest_discover_tests(dustagg_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 # The physics headers compiled as Kokkos kernels, against the host evaluation.
 add_executable(dustagg_kokkos_tests test_physics_in_kokkos.cpp)
 target_link_libraries(dustagg_kokkos_tests PRIVATE dustagg_kernels GTest::gtest)
-gtest_discover_tests(dustagg_kokkos_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(dustagg_kokkos_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 # The command line: bad input gives a one-line error, a non-zero exit and no output left behind.
 add_subdirectory(cli)

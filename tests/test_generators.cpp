@@ -68,7 +68,8 @@ Mean mean_over_seeds(const std::string& kind, std::int64_t n) {
 TEST(Generators, RbdCakeStatistics) {
   // §9 #7: interior phi 0.155, n_c 2.0, height 70-74 um for 1e5 monomers on 100 x 100 um, i.e. for an
   // areal density of 10 monomers per um^2. Here 6000 monomers on 25 x 25 um (9.6 per um^2): height
-  // 68-72 um expected. Seed scatter at this size: phi 0.002, n_c 0.001, height 2 um.
+  // 68-72 um expected. Seed scatter at this size: phi 0.002, n_c 0.001, height 2 um. (At the paper's
+  // 100 x 100 um the rougher top pulls the same core box down to 0.146: docs/generators.md.)
   const Mean m = mean_over_seeds("rbd", 6000);
   EXPECT_NEAR(m.filling, 0.155, 0.008);
   // Each arriving monomer makes one contact (with a monomer: counted for both; with the wall: once),

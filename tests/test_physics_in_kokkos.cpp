@@ -11,11 +11,10 @@
 namespace dustagg {
 namespace {
 
-TEST(PhysicsInKokkos, JkrAndSlidingInAKernelMatchTheHost) {
-  const ContactLaw law = sphere_sphere_law(silicate());
-  const double r = silicate().radius_m;
-  constexpr int n = 1000;
-  Kokkos::View<double* [3], Kokkos::DefaultExecutionSpace> out("out", n);
+using SampleView = Kokkos::View<double* [3], Kokkos::DefaultExecutionSpace>;
+
+// A free function: nvcc does not allow device lambdas inside a test body (a private member function).
+void evaluate_on_device(const ContactLaw law, const double r, const int n, SampleView out) {
   Kokkos::parallel_for(
       "physics_samples", Kokkos::RangePolicy<Kokkos::DefaultExecutionSpace>(0, n), KOKKOS_LAMBDA(const int k) {
         const double delta = -law.delta_c_m + k * (0.01 * r) / n;
@@ -27,6 +26,14 @@ TEST(PhysicsInKokkos, JkrAndSlidingInAKernelMatchTheHost) {
         out(k, 2) = sliding_force_torques(law, r, 2 * r - delta, n1, n2, Vec3(1, 0, 0)).force_i.y();
       });
   dustagg::kokkos_compat::fence("physics_samples");
+}
+
+TEST(PhysicsInKokkos, JkrAndSlidingInAKernelMatchTheHost) {
+  const ContactLaw law = sphere_sphere_law(silicate());
+  const double r = silicate().radius_m;
+  constexpr int n = 1000;
+  SampleView out("out", n);
+  evaluate_on_device(law, r, n, out);
   auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), out);
   for (int k = 0; k < n; ++k) {
     const double delta = -law.delta_c_m + k * (0.01 * r) / n;

@@ -14,6 +14,8 @@ void add_info_command(CLI::App& app);
 void add_pair_command(CLI::App& app);
 void add_generate_command(CLI::App& app);
 void add_analyze_command(CLI::App& app);
+void add_render_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 
 // Engines this build can run, fastest last; and a factory for one of them by name.
 std::vector<std::string> available_backends();

@@ -10,7 +10,7 @@ namespace dustagg {
 
 ContactGraph find_contacts(const Sample& sample, const Material& mat) {
   const double contact_distance = 2.0 * mat.radius_m;
-  SpatialHash hash(contact_distance);
+  SpatialHash hash(2.0 * contact_distance);  // a query of radius 2r then looks at no more than 8 cells
   ContactGraph graph;
   std::vector<int> near;
   for (std::size_t i = 0; i < sample.position_m.size(); ++i) {

@@ -40,11 +40,13 @@ void triple_candidates(const Vec3& a, const Vec3& b, const Vec3& c, const Geomet
 }
 
 // Shen et al. (2008) migration from the hit position: returns the chosen valid candidate, if any.
-std::optional<Vec3> migrate(const SpatialHash& hash, const Geometry& g, Random& rng, int hit, const Vec3& default_position,
-                            bool double_migration, MigrationChoice choice) {
-  const std::vector<Vec3>& x = hash.points();
+// `paths` (cells of 2 d_eq) finds the partners; `contacts` (cells of 4r: a query of radius 2r looks
+// at most at 8 cells) checks the candidates, the inner loop.
+std::optional<Vec3> migrate(const SpatialHash& paths, const SpatialHash& contacts, const Geometry& g, Random& rng,
+                            int hit, const Vec3& default_position, bool double_migration, MigrationChoice choice) {
+  const std::vector<Vec3>& x = paths.points();
   std::vector<int> partners;
-  hash.neighbours(x[hit], 2.0 * g.d_eq_m, partners);
+  paths.neighbours(x[hit], 2.0 * g.d_eq_m, partners);
   partners.erase(std::remove(partners.begin(), partners.end(), hit), partners.end());
   std::sort(partners.begin(), partners.end());
   if (rng.chance(0.5)) std::reverse(partners.begin(), partners.end());
@@ -60,7 +62,7 @@ std::optional<Vec3> migrate(const SpatialHash& hash, const Geometry& g, Random& 
       for (std::size_t b = 0; b < partners.size(); ++b)
         if (a != b) triple_candidates(x[hit], x[partners[a]], x[partners[b]], g, candidates);
     for (const Vec3& p : candidates) {
-      if (!equilibrium_position(hash, g, p)) continue;
+      if (!equilibrium_position(contacts, g, p)) continue;
       if (choice == MigrationChoice::random) return p;  // the first valid one in random order
       const double score = choice == MigrationChoice::closest ? (p - default_position).squaredNorm() : p.squaredNorm();
       if (!best || score < best_score) best = p, best_score = score;
@@ -76,9 +78,10 @@ Sample particle_cluster_aggregation(const GeneratorOptions& o, const Geometry& g
   const double p_migrate = (o.kind == "bam1" || o.kind == "bam2") ? 1.0 : 0.0;
   const double p_double = o.kind == "bam2" ? 1.0 : 0.0;
   Sample sample;
-  SpatialHash hash(2.0 * g.d_eq_m);
+  SpatialHash hash(2.0 * g.d_eq_m), contacts(4.0 * g.radius_m);
   const auto add = [&](const Vec3& p) {
     hash.insert(static_cast<int>(sample.position_m.size()), p);
+    contacts.insert(static_cast<int>(sample.position_m.size()), p);
     sample.position_m.push_back(p);
   };
   add(Vec3::Zero());
@@ -93,7 +96,7 @@ Sample particle_cluster_aggregation(const GeneratorOptions& o, const Geometry& g
     const std::size_t n = sample.position_m.size();
     if (n >= 2 && rng.chance(p_migrate)) {
       const bool twice = n >= 4 && rng.chance(p_double);
-      if (auto moved = migrate(hash, g, rng, hit->index, p, twice, o.migration)) p = *moved;
+      if (auto moved = migrate(hash, contacts, g, rng, hit->index, p, twice, o.migration)) p = *moved;
     }
     add(p);
     outer = std::max(outer, p.norm());

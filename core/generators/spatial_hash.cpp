@@ -20,12 +20,16 @@ void SpatialHash::insert(int index, const Vec3& p) {
 }
 
 void SpatialHash::neighbours(const Vec3& p, double radius_m, std::vector<int>& out) const {
+  // Only the cells that overlap the query's bounding box: at most 2 per axis when the radius is at
+  // most half a cell (hash look-ups, not distance checks, are the cost here).
   out.clear();
-  const std::int64_t cx = cell(p.x()), cy = cell(p.y()), cz = cell(p.z());
-  for (std::int64_t dx = -1; dx <= 1; ++dx)
-    for (std::int64_t dy = -1; dy <= 1; ++dy)
-      for (std::int64_t dz = -1; dz <= 1; ++dz) {
-        const auto it = cells_.find(key(cx + dx, cy + dy, cz + dz));
+  const std::int64_t x0 = cell(p.x() - radius_m), x1 = cell(p.x() + radius_m);
+  const std::int64_t y0 = cell(p.y() - radius_m), y1 = cell(p.y() + radius_m);
+  const std::int64_t z0 = cell(p.z() - radius_m), z1 = cell(p.z() + radius_m);
+  for (std::int64_t ix = x0; ix <= x1; ++ix)
+    for (std::int64_t iy = y0; iy <= y1; ++iy)
+      for (std::int64_t iz = z0; iz <= z1; ++iz) {
+        const auto it = cells_.find(key(ix, iy, iz));
         if (it == cells_.end()) continue;
         for (int j : it->second)
           if ((points_[j] - p).squaredNorm() < radius_m * radius_m) out.push_back(j);

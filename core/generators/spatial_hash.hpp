@@ -16,7 +16,7 @@ class SpatialHash {
   explicit SpatialHash(double cell_width_m) : width_(cell_width_m) {}
 
   void insert(int index, const Vec3& position);
-  // Indices of the points closer than `radius_m` to p (radius_m <= cell width).
+  // Indices of the points closer than `radius_m` to p, in no particular order.
   void neighbours(const Vec3& p, double radius_m, std::vector<int>& out) const;
 
   struct Hit {

@@ -1,0 +1,61 @@
+// `dustagg export FILE.h5 --format csv|xyz --output FILE`: samples for other tools.
+#include <fmt/format.h>
+#include <fmt/os.h>
+#include <memory>
+
+#include "analysis/structure.hpp"
+#include "commands.hpp"
+#include "io/atomic_output.hpp"
+#include "io/sample_io.hpp"
+
+namespace dustagg::app {
+namespace {
+
+struct ExportOptions {
+  std::string file, output, format = "csv";
+  long frame = -1;
+  std::string material_file;
+  bool overwrite = false;
+};
+
+void run_export(const ExportOptions& o) {
+  const Material mat = material_from_option(o.material_file);
+  StagedFile staged(o.output, o.overwrite);
+  const Sample s = read_sample(o.file, o.frame >= 0 ? std::optional<long>(o.frame) : std::nullopt);
+  const Fragments f = find_fragments(s.position_m.size(), find_contacts(s, mat), s.floor_y_m.has_value());
+  {
+    auto out = fmt::output_file(staged.staging().string());
+    if (o.format == "csv") {
+      out.print("# dustagg export of {} ({}, seed {}); SI units\nx_m,y_m,z_m,radius_m,fragment\n", o.file, s.kind, s.seed);
+      for (std::size_t i = 0; i < s.position_m.size(); ++i) {
+        const Vec3& p = s.position_m[i];
+        out.print("{:.17g},{:.17g},{:.17g},{:.17g},{}\n", p.x(), p.y(), p.z(), mat.radius_m, f.label[i]);
+      }
+    } else {
+      // Extended XYZ (read by OVITO, ASE): positions in metres, a radius and a fragment per monomer.
+      out.print("{}\nProperties=species:S:1:pos:R:3:radius:R:1:fragment:I:1 units=m kind={} seed={}\n",
+                s.position_m.size(), s.kind, s.seed);
+      for (std::size_t i = 0; i < s.position_m.size(); ++i) {
+        const Vec3& p = s.position_m[i];
+        out.print("Si {:.17g} {:.17g} {:.17g} {:.17g} {}\n", p.x(), p.y(), p.z(), mat.radius_m, f.label[i]);
+      }
+    }
+  }
+  staged.commit();
+}
+
+}  // namespace
+
+void add_export_command(CLI::App& app) {
+  auto o = std::make_shared<ExportOptions>();
+  CLI::App* cmd = app.add_subcommand("export", "Write a sample or trajectory frame as CSV or extended XYZ");
+  cmd->add_option("file", o->file, "Sample or trajectory file (HDF5, H5MD)")->required();
+  cmd->add_option("--format", o->format, "csv or xyz (extended XYZ)")->check(CLI::IsMember({"csv", "xyz"}));
+  cmd->add_option("--output", o->output, "File to write")->required();
+  cmd->add_option("--frame", o->frame, "Frame (default: the last)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--material", o->material_file, "Material file (for the monomer radius); default: silicate");
+  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing file");
+  cmd->callback([o] { run_export(*o); });
+}
+
+}  // namespace dustagg::app
