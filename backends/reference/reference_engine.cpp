@@ -4,8 +4,6 @@
 #include <cmath>
 #include <fmt/format.h>
 
-#include "physics/jkr.hpp"
-#include "physics/tangential.hpp"
 #include "reference/cell_list.hpp"
 
 namespace dustagg::reference {
@@ -27,6 +25,8 @@ ReferenceEngine::ReferenceEngine(const EngineConfig& config, Particles initial)
   const std::size_t n = particles_.size();
   force_N_.assign(n, Vec3::Zero());
   torque_Nm_.assign(n, Vec3::Zero());
+  force_old_N_.assign(n, Vec3::Zero());
+  torque_old_Nm_.assign(n, Vec3::Zero());
   for (const auto& [i, j] : pairs_within(particles_.position_m, 2.0 * monomer_.radius_m)) {
     const double compression = 2.0 * monomer_.radius_m - (particles_.position_m[i] - particles_.position_m[j]).norm();
     contacts_.push_back(make_contact(i, j, compression));
@@ -41,9 +41,9 @@ Contact ReferenceEngine::make_contact(int i, int j, double compression_old_m) co
   c.i = i;
   c.j = j;
   // Initial pointers n1 = -nc, n2 = +nc (physics.md §2.4), stored in the body frames.
-  c.pointer_i_body = particles_.orientation[i].conjugate() * (-normal);
-  c.pointer_j_body = particles_.orientation[j].conjugate() * normal;
-  c.twist_rad = 0.0;
+  c.tangential.pointer_i_body = particles_.orientation[i].conjugate() * (-normal);
+  c.tangential.pointer_j_body = particles_.orientation[j].conjugate() * normal;
+  c.tangential.twist_rad = 0.0;
   c.normal_old = normal;
   c.compression_old_m = compression_old_m;
   c.is_new = false;
@@ -118,67 +118,26 @@ void ReferenceEngine::book_broken_contact(const Contact& c) {
   // The JKR potential at the pull-off point leaves with the contact (physics.md §2.4); as at creation,
   // the surfaces part on average in mid-step, where the last half-kick has done the work up to it.
   ledger_.dissipated_contact_J += jkr_potential(law_, law_.a_break_m);
-  // The tangential springs vanish too. Their forces acted for half of this step (the Verlet half-kick),
-  // so what is lost is the mean of their energy at the last evaluation and at the end of the step
-  // (including what the inelastic limits would have removed by then): the trapezoid rule again.
   const Vec3 separation = particles_.position_m[c.i] - particles_.position_m[c.j];
   // The damping force of the last evaluation also acted in that half-kick: trapezoid with zero.
   const double compression = 2.0 * monomer_.radius_m - separation.norm();
   ledger_.dissipated_damping_J += 0.5 * c.damping_force_old_N * (compression - c.compression_old_m);
+  // The tangential springs vanish too (contact_interaction.hpp: broken_spring_loss).
   Contact at_end = c;
-  const Tangential end = tangential_interaction(at_end, separation.normalized(), separation.norm(), false);
-  add(ledger_, {0.5 * (c.springs_old.rolling_J + end.elastic.rolling_J + end.dissipated.rolling_J),
-                0.5 * (c.springs_old.sliding_J + end.elastic.sliding_J + end.dissipated.sliding_J),
-                0.5 * (c.springs_old.twisting_J + end.elastic.twisting_J + end.dissipated.twisting_J)});
+  add(ledger_, broken_spring_loss(c.springs_old, tangential(at_end, separation.normalized(), separation.norm(), false)));
 }
 
-ReferenceEngine::Tangential ReferenceEngine::tangential_interaction(Contact& c, const Vec3& normal, double distance_m,
-                                                                    bool first_evaluation) const {
-  const double r = monomer_.radius_m;
+TangentialInteraction ReferenceEngine::tangential(Contact& c, const Vec3& normal, double distance_m,
+                                                  bool first_evaluation) const {
   const Effects& fx = config_.effects;
-  Tangential out;
-  // Pointers in the lab frame; inelastic corrections, sliding first, then rolling (§3.5).
-  const Quat& qi = particles_.orientation[c.i];
-  const Quat& qj = particles_.orientation[c.j];
-  Vec3 n1 = qi * c.pointer_i_body, n2 = qj * c.pointer_j_body;
-  if (!first_evaluation) {
-    if (fx.sliding) out.dissipated.sliding_J = apply_inelastic_sliding(law_, r, n1, n2, normal);
-    if (fx.rolling) out.dissipated.rolling_J = apply_inelastic_rolling(law_, n1, n2);
-    if (out.dissipated.sliding_J > 0.0 || out.dissipated.rolling_J > 0.0) {
-      c.pointer_i_body = qi.conjugate() * n1;
-      c.pointer_j_body = qj.conjugate() * n2;
-    }
-  }
-  if (fx.sliding) {
-    const PairForceTorque s = sliding_force_torques(law_, r, distance_m, n1, n2, normal);
-    out.force_i = s.force_i;
-    out.torque_i = s.torque_i;
-    out.torque_j = s.torque_j;
-    out.elastic.sliding_J = spring_energy(law_.k_slide_N_m, sliding_displacement(r, n1, n2, normal).squaredNorm());
-  }
-  if (fx.rolling) {
-    const Vec3 t = rolling_torque(law_, n1, n2);
-    out.torque_i += t;
-    out.torque_j -= t;
-    out.elastic.rolling_J = spring_energy(law_.k_roll_N_m, rolling_displacement(law_, n1, n2).squaredNorm());
-  }
-  if (fx.twisting) {
-    if (!first_evaluation) {
-      c.twist_rad += twisting_increment(config_.dt_s, monomer_.inertia_kg_m2, particles_.angular_velocity_rad_s[c.i],
-                                        particles_.angular_velocity_rad_s[c.j], torque_old_Nm_[c.i],
-                                        torque_old_Nm_[c.j], c.normal_old, normal);
-      out.dissipated.twisting_J = apply_inelastic_twisting(law_, c.twist_rad);
-    }
-    const Vec3 t = twisting_torque(law_, c.twist_rad, normal);
-    out.torque_i += t;
-    out.torque_j -= t;
-    out.elastic.twisting_J = spring_energy(law_.k_twist_Nm_rad, c.twist_rad * c.twist_rad);
-  }
-  return out;
+  const SpinState spin{particles_.angular_velocity_rad_s[c.i], particles_.angular_velocity_rad_s[c.j],
+                       torque_old_Nm_[c.i], torque_old_Nm_[c.j]};
+  return tangential_interaction(law_, {fx.rolling, fx.sliding, fx.twisting}, monomer_.radius_m, monomer_.inertia_kg_m2,
+                                config_.dt_s, particles_.orientation[c.i], particles_.orientation[c.j], spin,
+                                c.normal_old, normal, distance_m, first_evaluation, c.tangential);
 }
 
 void ReferenceEngine::compute_forces(bool first_evaluation) {
-  const double dt = config_.dt_s;
   const double r = monomer_.radius_m;
   std::fill(force_N_.begin(), force_N_.end(), Vec3::Zero());
   std::fill(torque_Nm_.begin(), torque_Nm_.end(), Vec3::Zero());
@@ -194,20 +153,18 @@ void ReferenceEngine::compute_forces(bool first_evaluation) {
     compression_m_[k] = compression;
 
     // Normal force: JKR plus damping with the backward-difference compression rate (physics.md §4).
-    const double a = jkr_contact_radius(law_, compression);
-    const double v_delta = (compression - (c.is_new ? 0.0 : c.compression_old_m)) / dt;
-    const double damping = normal_damping_force(config_.effects.damping, law_, a, v_delta);
-    // Work of the damping force over the step by the trapezoid rule, as velocity Verlet applies it.
-    ledger_.dissipated_damping_J += 0.5 * (c.damping_force_old_N + damping) * (compression - c.compression_old_m);
-    ledger_.elastic_normal_J += jkr_potential(law_, a);
+    const NormalInteraction nrm = normal_interaction(law_, config_.effects.damping, config_.dt_s, compression,
+                                                     c.compression_old_m, c.is_new, c.damping_force_old_N);
+    ledger_.dissipated_damping_J += nrm.damping_work_J;
+    ledger_.elastic_normal_J += nrm.potential_J;
 
-    const Tangential t = tangential_interaction(c, normal, distance, first_evaluation);
+    const TangentialInteraction t = tangential(c, normal, distance, first_evaluation);
     add(ledger_, t.dissipated);
     ledger_.elastic_rolling_J += t.elastic.rolling_J;
     ledger_.elastic_sliding_J += t.elastic.sliding_J;
     ledger_.elastic_twisting_J += t.elastic.twisting_J;
 
-    const Vec3 force_i = (jkr_normal_force(law_, a) + damping) * normal + t.force_i;
+    const Vec3 force_i = nrm.force_N * normal + t.force_i;
     force_N_[c.i] += force_i;
     force_N_[c.j] -= force_i;
     torque_Nm_[c.i] += t.torque_i;
@@ -216,7 +173,7 @@ void ReferenceEngine::compute_forces(bool first_evaluation) {
     c.normal_old = normal;
     c.compression_old_m = compression;
     c.is_new = false;
-    c.damping_force_old_N = damping;
+    c.damping_force_old_N = nrm.damping_N;
     c.springs_old = t.elastic;
   }
 }

@@ -5,22 +5,15 @@
 #include <vector>
 
 #include "engine/engine.hpp"
-#include "physics/contact_law.hpp"
+#include "physics/contact_interaction.hpp"
 
 namespace dustagg::reference {
-
-// Energies of the three tangential springs of one contact.
-struct SpringEnergies {
-  double rolling_J = 0.0, sliding_J = 0.0, twisting_J = 0.0;
-};
 
 // The history a contact carries from step to step (physics.md §3.1), with per-particle orientations:
 // the contact pointers are stored in each particle's body frame.
 struct Contact {
   int i, j;                   // i < j
-  Vec3 pointer_i_body;        // n1 in i's body frame
-  Vec3 pointer_j_body;        // n2 in j's body frame
-  double twist_rad;           // phi
+  TangentialHistory tangential;  // body-frame pointers and twisting angle
   Vec3 normal_old;            // contact normal at the previous force evaluation
   double compression_old_m;   // delta at the previous force evaluation (at creation: at the step's start)
   bool is_new;                // created in this step, not yet evaluated
@@ -46,13 +39,8 @@ class ReferenceEngine final : public Engine {
   const std::vector<Contact>& contact_histories() const { return contacts_; }
 
  private:
-  struct Tangential {
-    Vec3 force_i = Vec3::Zero(), torque_i = Vec3::Zero(), torque_j = Vec3::Zero();
-    SpringEnergies elastic, dissipated;
-  };
-  // Rolling, sliding and twisting of one contact at the current configuration: inelastic
-  // corrections (which update the contact's pointers and twist), forces, torques and energies.
-  Tangential tangential_interaction(Contact& c, const Vec3& normal, double distance_m, bool first_evaluation) const;
+  // Rolling, sliding and twisting of one contact at the current configuration (updates its history).
+  TangentialInteraction tangential(Contact& c, const Vec3& normal, double distance_m, bool first_evaluation) const;
   void update_contacts();
   void book_broken_contact(const Contact& c);
   void compute_forces(bool first_evaluation);
