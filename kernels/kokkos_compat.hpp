@@ -21,6 +21,8 @@ namespace ns = ::Kokkos::Experimental;
 using ns::cbrt;
 using ns::cos;
 using ns::fabs;
+using ns::floor;
+using ns::isfinite;
 using ns::pow;
 using ns::sin;
 using ns::sqrt;

@@ -1,0 +1,74 @@
+#include "kokkos/kokkos_engines.hpp"
+
+#include <cstdlib>
+#include <fmt/format.h>
+#include <stdexcept>
+
+#include "kokkos_compat.hpp"
+
+namespace dustagg {
+
+// Defined by the per-space files compiled for this Kokkos.
+#if defined(KOKKOS_ENABLE_SERIAL)
+std::unique_ptr<Engine> make_kokkos_serial_engine(const EngineConfig& config, const Particles& particles);
+#endif
+#if defined(KOKKOS_ENABLE_OPENMP)
+std::unique_ptr<Engine> make_kokkos_openmp_engine(const EngineConfig& config, const Particles& particles);
+#endif
+#if defined(KOKKOS_ENABLE_CUDA)
+std::unique_ptr<Engine> make_kokkos_cuda_engine(const EngineConfig& config, const Particles& particles);
+#endif
+#if defined(KOKKOS_ENABLE_HIP)
+std::unique_ptr<Engine> make_kokkos_hip_engine(const EngineConfig& config, const Particles& particles);
+#endif
+
+namespace {
+using Factory = std::unique_ptr<Engine> (*)(const EngineConfig&, const Particles&);
+const std::vector<std::pair<std::string, Factory>>& registry() {
+  static const std::vector<std::pair<std::string, Factory>> entries{
+#if defined(KOKKOS_ENABLE_SERIAL)
+      {"kokkos-serial", &make_kokkos_serial_engine},
+#endif
+#if defined(KOKKOS_ENABLE_OPENMP)
+      {"kokkos-openmp", &make_kokkos_openmp_engine},
+#endif
+#if defined(KOKKOS_ENABLE_CUDA)
+      {"kokkos-cuda", &make_kokkos_cuda_engine},
+#endif
+#if defined(KOKKOS_ENABLE_HIP)
+      {"kokkos-hip", &make_kokkos_hip_engine},
+#endif
+  };
+  return entries;
+}
+void ensure_kokkos_initialized() {
+  static const bool initialized_here = [] {
+    if (Kokkos::is_initialized()) return false;
+    kokkos_compat::initialize(0);
+    std::atexit([] {
+      if (Kokkos::is_initialized()) Kokkos::finalize();
+    });
+    return true;
+  }();
+  (void)initialized_here;
+}
+
+}  // namespace
+
+std::vector<std::string> kokkos_backends() {
+  std::vector<std::string> names;
+  for (const auto& entry : registry()) names.push_back(entry.first);
+  return names;
+}
+
+std::unique_ptr<Engine> make_kokkos_engine(const std::string& backend, const EngineConfig& config, const Particles& particles) {
+  for (const auto& [name, factory] : registry())
+    if (name == backend) {
+      ensure_kokkos_initialized();
+      return factory(config, particles);
+    }
+  throw std::invalid_argument(fmt::format("backend '{}' is not in this build (Kokkos backends: {})", backend,
+                                          fmt::join(kokkos_backends(), ", ")));
+}
+
+}  // namespace dustagg

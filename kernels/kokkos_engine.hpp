@@ -1,0 +1,607 @@
+// The Kokkos engine: the step of physics.md §5.1 as parallel kernels on structure-of-arrays views,
+// templated on the execution space and on the effect set. It evaluates core/physics through
+// contact_interaction.hpp, like the reference engine, and sums every particle's contributions in the
+// reference's order (by partner index), so host backends reproduce the reference to round-off.
+//
+// Per step: predictor and exact rotation (particle-parallel); cell list by hashed counting sort;
+// touching pairs (particle-parallel, two passes); contact update keeping every survivor's history and
+// appending new contacts (contact-parallel, prefix sums); per-particle contact slots sorted by partner;
+// contact-parallel forces with one JKR solve per contact; per-particle gather; corrector.
+// Include kokkos_compat.hpp first (it is included here).
+#pragma once
+
+#include "kokkos_compat.hpp"
+
+#include <fmt/format.h>
+#include <stdexcept>
+#include <string>
+
+#include "effect_set.hpp"
+#include "engine/engine.hpp"
+#include "physics/characteristic.hpp"
+#include "physics/contact_interaction.hpp"
+
+namespace dustagg {
+
+template <class Space, class Fx>
+class KokkosEngine final : public Engine {
+ public:
+  using memory_space = typename Space::memory_space;
+  template <class T>
+  using View = Kokkos::View<T, memory_space>;
+  static constexpr int slots_per_particle = 12;  // kissing number of equal spheres
+  enum Channel { e_normal, e_rolling, e_sliding, e_twisting, d_damping, d_rolling, d_sliding, d_twisting, n_channels };
+
+  KokkosEngine(const EngineConfig& config, const Particles& initial, std::string name)
+      : config_(config),
+        name_(std::move(name)),
+        law_(sphere_sphere_law(config.material)),
+        monomer_(make_monomer(config.material)),
+        n_(static_cast<int>(initial.size())),
+        capacity_(std::max(1, n_ * slots_per_particle / 2)) {
+    validate(config_);
+    if (config_.max_contacts_per_particle > slots_per_particle)
+      throw std::invalid_argument(fmt::format("the Kokkos engine holds at most {} contacts per particle", slots_per_particle));
+    allocate();
+    upload(initial);
+    find_touching_pairs();
+    adopt_initial_contacts();
+    compute_forces(true);
+  }
+
+  std::string name() const override { return name_; }
+  double time_s() const override { return static_cast<double>(step_count_) * config_.dt_s; }
+  std::int64_t step_count() const override { return step_count_; }
+
+  void step() override {
+    Kokkos::deep_copy(f_old_, f_);
+    Kokkos::deep_copy(t_old_, t_);
+    Kokkos::deep_copy(x_old_, x_);
+    predict();
+    find_touching_pairs();
+    update_contacts();
+    compute_forces(false);
+    correct();
+    ++step_count_;
+    host_valid_ = false;
+    check_finite();
+  }
+
+  const Particles& particles() const override {
+    if (!host_valid_) download();
+    return host_;
+  }
+
+  EnergyLedger energies() const override {
+    EnergyLedger out = ledger_;
+    const double m = monomer_.mass_kg, inertia = monomer_.inertia_kg_m2;
+    auto v = v_;
+    auto w = w_;
+    double kt = 0.0, kr = 0.0;
+    Kokkos::parallel_reduce(
+        "dustagg::kinetic_translational", Kokkos::RangePolicy<Space>(0, n_),
+        KOKKOS_LAMBDA(const int p, double& sum) { sum += 0.5 * m * (v(p, 0) * v(p, 0) + v(p, 1) * v(p, 1) + v(p, 2) * v(p, 2)); },
+        kt);
+    Kokkos::parallel_reduce(
+        "dustagg::kinetic_rotational", Kokkos::RangePolicy<Space>(0, n_),
+        KOKKOS_LAMBDA(const int p, double& sum) { sum += 0.5 * inertia * (w(p, 0) * w(p, 0) + w(p, 1) * w(p, 1) + w(p, 2) * w(p, 2)); },
+        kr);
+    out.kinetic_translational_J = kt;
+    out.kinetic_rotational_J = kr;
+    return out;
+  }
+
+  std::vector<ContactSnapshot> contacts() const override {
+    auto ci = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ci_);
+    auto cj = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cj_);
+    auto delta = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), delta_);
+    std::vector<ContactSnapshot> out;
+    for (int c = 0; c < n_contacts_; ++c) out.push_back({ci(c), cj(c), delta(c)});
+    std::sort(out.begin(), out.end(), [](const ContactSnapshot& a, const ContactSnapshot& b) {
+      return a.i != b.i ? a.i < b.i : a.j < b.j;
+    });
+    return out;
+  }
+
+  // Bytes of state per particle and per contact that this effect set stores (run summaries).
+  static std::size_t bytes_per_particle() { return sizeof(double) * (8 * 3 + 4) + sizeof(int) * (slots_per_particle + 2); }
+  static std::size_t bytes_per_contact() {
+    return sizeof(int) * 3 + sizeof(double) * (3 + 1 + 1 + 9) + (Fx::pointers ? sizeof(double) * 6 : 0) +
+           (Fx::twisting ? sizeof(double) : 0) + (Fx::damping_history ? sizeof(double) : 0) +
+           (Fx::rolling || Fx::sliding || Fx::twisting ? sizeof(double) * 3 : 0) + sizeof(double) * n_channels;
+  }
+
+ // The steps below launch device lambdas; nvcc requires their enclosing member functions to be public.
+  // ---- storage ---------------------------------------------------------------------------------
+  void allocate() {
+    const int n = n_, cap = capacity_;
+    x_ = View<double* [3]>("x", n), v_ = View<double* [3]>("v", n), w_ = View<double* [3]>("omega", n);
+    q_ = View<double* [4]>("orientation", n);
+    f_ = View<double* [3]>("f", n), t_ = View<double* [3]>("tau", n);
+    f_old_ = View<double* [3]>("f_old", n), t_old_ = View<double* [3]>("tau_old", n), x_old_ = View<double* [3]>("x_old", n);
+    slot_ = View<int**>("slot", n, slots_per_particle), slot_count_ = View<int*>("slot_count", n);
+    allocate_contacts(cap);
+  }
+
+  struct ContactArrays {
+    View<int*> ci, cj, is_new;
+    View<double* [3]> normal_old, b1, b2;
+    View<double*> delta, delta_old, twist, damping_old;
+    View<double* [3]> springs_old;
+  };
+
+  void allocate_contacts(int cap) {
+    for (ContactArrays* a : {&cur_, &next_}) {
+      a->ci = View<int*>("ci", cap), a->cj = View<int*>("cj", cap), a->is_new = View<int*>("is_new", cap);
+      a->normal_old = View<double* [3]>("normal_old", cap);
+      a->delta = View<double*>("delta", cap), a->delta_old = View<double*>("delta_old", cap);
+      // History of disabled effects is not stored.
+      a->b1 = View<double* [3]>("pointer_i", Fx::pointers ? cap : 0);
+      a->b2 = View<double* [3]>("pointer_j", Fx::pointers ? cap : 0);
+      a->twist = View<double*>("twist", Fx::twisting ? cap : 0);
+      a->damping_old = View<double*>("damping_old", Fx::damping_history ? cap : 0);
+      a->springs_old = View<double* [3]>("springs_old", Fx::pointers || Fx::twisting ? cap : 0);
+    }
+    bind_current();
+    cf_ = View<double* [3]>("contact_force", cap), cti_ = View<double* [3]>("contact_torque_i", cap);
+    ctj_ = View<double* [3]>("contact_torque_j", cap);
+    energy_ = View<double* [n_channels]>("contact_energy", cap);
+  }
+
+  void bind_current() {
+    ci_ = cur_.ci, cj_ = cur_.cj, delta_ = cur_.delta;
+  }
+
+  void upload(const Particles& p) {
+    auto x = Kokkos::create_mirror_view(x_);
+    auto v = Kokkos::create_mirror_view(v_);
+    auto w = Kokkos::create_mirror_view(w_);
+    auto q = Kokkos::create_mirror_view(q_);
+    for (int i = 0; i < n_; ++i) {
+      for (int k = 0; k < 3; ++k) x(i, k) = p.position_m[i][k], v(i, k) = p.velocity_m_s[i][k], w(i, k) = p.angular_velocity_rad_s[i][k];
+      q(i, 0) = p.orientation[i].w(), q(i, 1) = p.orientation[i].x(), q(i, 2) = p.orientation[i].y(), q(i, 3) = p.orientation[i].z();
+    }
+    Kokkos::deep_copy(x_, x), Kokkos::deep_copy(v_, v), Kokkos::deep_copy(w_, w), Kokkos::deep_copy(q_, q);
+    Kokkos::deep_copy(x_old_, x_);
+  }
+
+  void download() const {
+    auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), x_);
+    auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v_);
+    auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), w_);
+    auto q = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), q_);
+    host_ = Particles();
+    for (int i = 0; i < n_; ++i) {
+      host_.add(Vec3(x(i, 0), x(i, 1), x(i, 2)), Vec3(v(i, 0), v(i, 1), v(i, 2)), Vec3(w(i, 0), w(i, 1), w(i, 2)));
+      host_.orientation.back() = Quat(q(i, 0), q(i, 1), q(i, 2), q(i, 3));
+    }
+    host_valid_ = true;
+  }
+
+  // ---- small device helpers ----------------------------------------------------------------------
+  KOKKOS_INLINE_FUNCTION static Vec3 row(const View<double* [3]>& a, int i) { return Vec3(a(i, 0), a(i, 1), a(i, 2)); }
+  KOKKOS_INLINE_FUNCTION static void set_row(const View<double* [3]>& a, int i, const Vec3& v) {
+    a(i, 0) = v.x(), a(i, 1) = v.y(), a(i, 2) = v.z();
+  }
+  KOKKOS_INLINE_FUNCTION static Quat quat(const View<double* [4]>& q, int i) { return Quat(q(i, 0), q(i, 1), q(i, 2), q(i, 3)); }
+
+  // ---- 1, 2: predictor and rotation ----------------------------------------------------------------
+  void predict() {
+    const double dt = config_.dt_s, m = monomer_.mass_kg, inertia = monomer_.inertia_kg_m2;
+    auto x = x_, v = v_, w = w_, f = f_old_, t = t_old_;
+    auto q = q_;
+    Kokkos::parallel_for(
+        "dustagg::predict", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int p) {
+          set_row(x, p, row(x, p) + (row(v, p) * dt + row(f, p) * (dt * dt / (2.0 * m))));  // the reference's association
+          const Vec3 spin = row(w, p) + row(t, p) * (dt / (2.0 * inertia));
+          const double angle = spin.norm() * dt;
+          if (angle > 0.0) {
+            Quat turned = Quat(Eigen::AngleAxisd(angle, spin.normalized())) * quat(q, p);
+            turned.normalize();
+            q(p, 0) = turned.w(), q(p, 1) = turned.x(), q(p, 2) = turned.y(), q(p, 3) = turned.z();
+          }
+        });
+  }
+
+  // ---- 3a: cell list and touching pairs ----------------------------------------------------------
+  KOKKOS_INLINE_FUNCTION static std::int64_t cell_of(double coordinate, double width) {
+    return static_cast<std::int64_t>(kokkos_math::floor(coordinate / width));
+  }
+  KOKKOS_INLINE_FUNCTION static int bucket_of(std::int64_t ix, std::int64_t iy, std::int64_t iz, int mask) {
+    const std::uint64_t h = static_cast<std::uint64_t>(ix) * 73856093ull ^ static_cast<std::uint64_t>(iy) * 19349663ull ^
+                            static_cast<std::uint64_t>(iz) * 83492791ull;
+    return static_cast<int>(h & static_cast<std::uint64_t>(mask));
+  }
+
+  void find_touching_pairs() {
+    const double width = 2.0 * monomer_.radius_m, touch2 = width * width;
+    int buckets = 1;
+    while (buckets < 2 * n_) buckets *= 2;
+    const int mask = buckets - 1;
+    if (static_cast<int>(bucket_start_.extent(0)) != buckets + 1) {
+      bucket_start_ = View<int*>("bucket_start", buckets + 1);
+      bucket_fill_ = View<int*>("bucket_fill", buckets);
+      sorted_ = View<int*>("sorted", n_);
+      pair_count_ = View<int*>("pair_count", n_ + 1);
+    }
+    auto x = x_;
+    auto start = bucket_start_, fill = bucket_fill_, sorted = sorted_, count = pair_count_;
+    Kokkos::deep_copy(start, 0);
+    Kokkos::deep_copy(fill, 0);
+    const int n = n_;
+    // Counting sort of particles by hashed cell.
+    Kokkos::parallel_for(
+        "dustagg::cell_count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int p) {
+          const int b = bucket_of(cell_of(x(p, 0), width), cell_of(x(p, 1), width), cell_of(x(p, 2), width), mask);
+          Kokkos::atomic_add(&start(b + 1), 1);
+        });
+    Kokkos::parallel_scan(
+        "dustagg::cell_offsets", Kokkos::RangePolicy<Space>(0, buckets + 1),
+        KOKKOS_LAMBDA(const int b, int& sum, const bool final) {
+          const int here = start(b);
+          sum += here;
+          if (final) start(b) = sum;
+        });
+    Kokkos::parallel_for(
+        "dustagg::cell_fill", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int p) {
+          const int b = bucket_of(cell_of(x(p, 0), width), cell_of(x(p, 1), width), cell_of(x(p, 2), width), mask);
+          sorted(start(b) + Kokkos::atomic_fetch_add(&fill(b), 1)) = p;
+        });
+    // Partners j > i closer than 2r, in two passes (count, then fill), each i's list sorted by j.
+    const auto visit = [=] KOKKOS_FUNCTION(const int i, int* out) {
+      const std::int64_t cx = cell_of(x(i, 0), width), cy = cell_of(x(i, 1), width), cz = cell_of(x(i, 2), width);
+      int seen[27];
+      int n_seen = 0, found = 0;
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const int b = bucket_of(cx + dx, cy + dy, cz + dz, mask);
+            bool duplicate = false;  // two neighbour cells may share a bucket
+            for (int s = 0; s < n_seen; ++s) duplicate = duplicate || seen[s] == b;
+            if (duplicate) continue;
+            seen[n_seen++] = b;
+            for (int k = start(b); k < start(b + 1); ++k) {
+              const int j = sorted(k);
+              if (j <= i) continue;
+              const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
+              if (ddx * ddx + ddy * ddy + ddz * ddz < touch2) {
+                if (out) out[found] = j;
+                ++found;
+              }
+            }
+          }
+      return found;
+    };
+    Kokkos::parallel_for(
+        "dustagg::pair_count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) { count(i) = visit(i, nullptr); });
+    int total = 0;
+    Kokkos::parallel_scan(
+        "dustagg::pair_offsets", Kokkos::RangePolicy<Space>(0, n + 1),
+        KOKKOS_LAMBDA(const int i, int& sum, const bool final) {
+          const int here = i < n ? count(i) : 0;
+          if (final) count(i) = sum;
+          sum += here;
+        },
+        total);
+    if (static_cast<int>(pair_j_.extent(0)) < total) pair_j_ = View<int*>("pair_j", total + total / 2 + 16);
+    auto pair_j = pair_j_;
+    Kokkos::parallel_for(
+        "dustagg::pair_fill", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
+          if (count(i + 1) == count(i)) return;
+          int* out = &pair_j(count(i));
+          const int found = visit(i, out);
+          for (int a = 1; a < found; ++a)  // insertion sort: a handful of partners
+            for (int b = a; b > 0 && out[b - 1] > out[b]; --b) {
+              const int tmp = out[b];
+              out[b] = out[b - 1], out[b - 1] = tmp;
+            }
+        });
+    n_pairs_ = total;
+  }
+
+  // ---- 3b: contact update ------------------------------------------------------------------------
+  // Initial contacts: every touching pair, zero displacement, delta_old = delta (physics.md §10.6).
+  void adopt_initial_contacts() {
+    n_contacts_ = 0;
+    append_new_contacts(/*initial=*/true);
+    rebuild_slots();
+  }
+
+  void update_contacts() {
+    const double r = monomer_.radius_m;
+    const ContactLaw law = law_;
+    const double inertia = monomer_.inertia_kg_m2, dt = config_.dt_s;
+    const TangentialSwitches fx{Fx::rolling, Fx::sliding, Fx::twisting};
+    ContactArrays a = cur_, b = next_;
+    auto x = x_, q = q_, w = w_, t_old = t_old_;
+    // Broken contacts: book their losses (physics.md §2.4, contact_interaction.hpp) and drop them.
+    double lost_contact = 0, lost_damping = 0, lost_rolling = 0, lost_sliding = 0, lost_twisting = 0;
+    const double potential_at_break = jkr_potential(law, law.a_break_m);
+    Kokkos::parallel_reduce(
+        "dustagg::broken_contacts", Kokkos::RangePolicy<Space>(0, n_contacts_),
+        KOKKOS_LAMBDA(const int c, double& contact, double& damping, double& rolling, double& sliding, double& twisting) {
+          const int i = a.ci(c), j = a.cj(c);
+          const Vec3 separation = row(x, i) - row(x, j);
+          const double compression = 2.0 * r - separation.norm();
+          if (!jkr_contact_breaks(law, compression)) return;
+          contact += potential_at_break;
+          if constexpr (Fx::damping_history) damping += 0.5 * a.damping_old(c) * (compression - a.delta_old(c));
+          if constexpr (Fx::pointers || Fx::twisting) {
+            TangentialHistory h = history(a, c);
+            const SpinState spin{row(w, i), row(w, j), row(t_old, i), row(t_old, j)};
+            const TangentialInteraction end = tangential_interaction(law, fx, r, inertia, dt, quat(q, i), quat(q, j), spin,
+                                                                     row(a.normal_old, c), separation.normalized(),
+                                                                     separation.norm(), false, h);
+            const SpringEnergies last{a.springs_old(c, 0), a.springs_old(c, 1), a.springs_old(c, 2)};
+            const SpringEnergies lost = broken_spring_loss(last, end);
+            rolling += lost.rolling_J, sliding += lost.sliding_J, twisting += lost.twisting_J;
+          }
+        },
+        lost_contact, lost_damping, lost_rolling, lost_sliding, lost_twisting);
+    ledger_.dissipated_contact_J += lost_contact;
+    ledger_.dissipated_damping_J += lost_damping;
+    ledger_.dissipated_rolling_J += lost_rolling;
+    ledger_.dissipated_sliding_J += lost_sliding;
+    ledger_.dissipated_twisting_J += lost_twisting;
+    // Survivors keep their order and history.
+    int kept = 0;
+    Kokkos::parallel_scan(
+        "dustagg::keep_contacts", Kokkos::RangePolicy<Space>(0, n_contacts_),
+        KOKKOS_LAMBDA(const int c, int& position, const bool final) {
+          const double compression = 2.0 * r - (row(x, a.ci(c)) - row(x, a.cj(c))).norm();
+          if (jkr_contact_breaks(law, compression)) return;
+          if (final) copy_contact(a, c, b, position);
+          ++position;
+        },
+        kept);
+    std::swap(cur_, next_);
+    bind_current();
+    n_contacts_ = kept;
+    append_new_contacts(/*initial=*/false);
+    rebuild_slots();
+  }
+
+  KOKKOS_INLINE_FUNCTION static TangentialHistory history(const ContactArrays& a, int c) {
+    TangentialHistory h{Vec3::Zero(), Vec3::Zero(), 0.0};
+    if constexpr (Fx::pointers) h.pointer_i_body = row(a.b1, c), h.pointer_j_body = row(a.b2, c);
+    if constexpr (Fx::twisting) h.twist_rad = a.twist(c);
+    return h;
+  }
+  KOKKOS_INLINE_FUNCTION static void store_history(const ContactArrays& a, int c, const TangentialHistory& h) {
+    if constexpr (Fx::pointers) set_row(a.b1, c, h.pointer_i_body), set_row(a.b2, c, h.pointer_j_body);
+    if constexpr (Fx::twisting) a.twist(c) = h.twist_rad;
+  }
+  KOKKOS_INLINE_FUNCTION static void copy_contact(const ContactArrays& from, int c, const ContactArrays& to, int d) {
+    to.ci(d) = from.ci(c), to.cj(d) = from.cj(c), to.is_new(d) = from.is_new(c);
+    set_row(to.normal_old, d, row(from.normal_old, c));
+    to.delta(d) = from.delta(c), to.delta_old(d) = from.delta_old(c);
+    store_history(to, d, history(from, c));
+    if constexpr (Fx::damping_history) to.damping_old(d) = from.damping_old(c);
+    if constexpr (Fx::pointers || Fx::twisting)
+      for (int k = 0; k < 3; ++k) to.springs_old(d, k) = from.springs_old(c, k);
+  }
+
+  // New contacts for touching pairs not yet in contact, appended in (i, j) order.
+  void append_new_contacts(bool initial) {
+    const double r = monomer_.radius_m;
+    ContactArrays a = cur_;
+    auto x = x_, x_old = x_old_, q = q_;
+    auto count = pair_count_, pair_j = pair_j_;
+    auto slot = slot_, slot_count = slot_count_;
+    const int n = n_, base = n_contacts_, cap = capacity_;
+    // For every i, which of its touching partners is new: search i's slots of the previous step.
+    if (static_cast<int>(pair_new_.extent(0)) < n_pairs_ + 1) pair_new_ = View<int*>("pair_new", n_pairs_ + n_pairs_ / 2 + 16);
+    auto is_new_pair = pair_new_;
+    auto previous = next_;  // the contact arrays the slots point into (before the survivors' copy)
+    Kokkos::parallel_for(
+        "dustagg::new_pairs", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
+          for (int k = count(i); k < count(i + 1); ++k) {
+            const int j = pair_j(k);
+            bool known = false;
+            if (!initial)
+              for (int s = 0; s < slot_count(i); ++s) {
+                const int c = slot(i, s);
+                known = known || (previous.ci(c) == i && previous.cj(c) == j);
+              }
+            is_new_pair(k) = known ? 0 : 1;
+          }
+        });
+    int added = 0;
+    Kokkos::parallel_scan(
+        "dustagg::new_offsets", Kokkos::RangePolicy<Space>(0, n_pairs_),
+        KOKKOS_LAMBDA(const int k, int& sum, const bool final) {
+          const int here = is_new_pair(k);
+          if (final) is_new_pair(k) = here ? sum : -1;
+          sum += here;
+        },
+        added);
+    if (base + added > cap) throw std::runtime_error("contact capacity exceeded");
+    Kokkos::parallel_for(
+        "dustagg::create_contacts", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
+          for (int k = count(i); k < count(i + 1); ++k) {
+            if (is_new_pair(k) < 0) continue;
+            const int j = pair_j(k), c = base + is_new_pair(k);
+            const Vec3 normal = (row(x, i) - row(x, j)).normalized();
+            a.ci(c) = i, a.cj(c) = j;
+            set_row(a.normal_old, c, normal);
+            const double compression = 2.0 * r - (row(x, i) - row(x, j)).norm();
+            // Loaded samples start at delta_old = delta; contacts made in a step from the true
+            // compression at the step's start, with the damping rate counted from 0 (physics.md §4a).
+            a.delta(c) = compression;
+            a.delta_old(c) = initial ? compression : 2.0 * r - (row(x_old, i) - row(x_old, j)).norm();
+            a.is_new(c) = initial ? 0 : 1;
+            store_history(a, c, {quat(q, i).conjugate() * (-normal), quat(q, j).conjugate() * normal, 0.0});
+            if constexpr (Fx::damping_history) a.damping_old(c) = 0.0;
+          }
+        });
+    if (!initial) ledger_.dissipated_contact_J -= added * jkr_potential(law_, jkr_contact_radius(law_, 0.0));
+    n_contacts_ = base + added;
+  }
+
+  // Per-particle contact slots, sorted by partner index: the gather then adds contributions in the
+  // reference engine's order.
+  void rebuild_slots() {
+    ContactArrays a = cur_;
+    auto slot = slot_, slot_count = slot_count_;
+    const int capacity = std::min(config_.max_contacts_per_particle, int(slots_per_particle));
+    Kokkos::deep_copy(slot_count, 0);
+    Kokkos::parallel_for(
+        "dustagg::slots", Kokkos::RangePolicy<Space>(0, n_contacts_), KOKKOS_LAMBDA(const int c) {
+          const int si = Kokkos::atomic_fetch_add(&slot_count(a.ci(c)), 1);
+          if (si < slots_per_particle) slot(a.ci(c), si) = c;
+          const int sj = Kokkos::atomic_fetch_add(&slot_count(a.cj(c)), 1);
+          if (sj < slots_per_particle) slot(a.cj(c), sj) = c;
+        });
+    int most = 0;
+    Kokkos::parallel_reduce(
+        "dustagg::slot_overflow", Kokkos::RangePolicy<Space>(0, n_),
+        KOKKOS_LAMBDA(const int p, int& largest) {
+          if (slot_count(p) > largest) largest = slot_count(p);
+        },
+        Kokkos::Max<int>(most));
+    if (most > capacity) {
+      // Name the lowest offending particle, as the reference engine does.
+      auto counts = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), slot_count_);
+      int first = 0;
+      while (counts(first) <= capacity) ++first;
+      throw std::runtime_error(fmt::format("contact capacity exceeded: particle {} has more than {} contacts at step {}",
+                                           first, capacity, step_count_));
+    }
+    Kokkos::parallel_for(
+        "dustagg::sort_slots", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int p) {
+          const auto partner = [&](int c) { return a.ci(c) == p ? a.cj(c) : a.ci(c); };
+          for (int s = 1; s < slot_count(p); ++s)
+            for (int u = s; u > 0 && partner(slot(p, u - 1)) > partner(slot(p, u)); --u) {
+              const int tmp = slot(p, u);
+              slot(p, u) = slot(p, u - 1), slot(p, u - 1) = tmp;
+            }
+        });
+  }
+
+  // ---- 4: forces -----------------------------------------------------------------------------------
+  void compute_forces(bool first_evaluation) {
+    const double r = monomer_.radius_m, dt = config_.dt_s, inertia = monomer_.inertia_kg_m2;
+    const ContactLaw law = law_;
+    const TangentialSwitches fx{Fx::rolling, Fx::sliding, Fx::twisting};
+    ContactArrays a = cur_;
+    auto x = x_, q = q_, w = w_, t_old = t_old_;
+    auto cf = cf_, cti = cti_, ctj = ctj_;
+    auto energy = energy_;
+    Kokkos::parallel_for(
+        "dustagg::contact_forces", Kokkos::RangePolicy<Space>(0, n_contacts_), KOKKOS_LAMBDA(const int c) {
+          const int i = a.ci(c), j = a.cj(c);
+          const Vec3 separation = row(x, i) - row(x, j);
+          const double distance = separation.norm();
+          const Vec3 normal = separation / distance;
+          const double compression = 2.0 * r - distance;
+          a.delta(c) = compression;
+          const double damping_old = Fx::damping_history ? a.damping_old(c) : 0.0;
+          const NormalInteraction nrm =
+              normal_interaction(law, Fx::damping, dt, compression, a.delta_old(c), a.is_new(c) != 0, damping_old);
+          Vec3 force = nrm.force_N * normal, torque_i = Vec3::Zero(), torque_j = Vec3::Zero();
+          SpringEnergies elastic, dissipated;
+          if constexpr (Fx::pointers || Fx::twisting) {
+            TangentialHistory h = history(a, c);
+            const SpinState spin{row(w, i), row(w, j), row(t_old, i), row(t_old, j)};
+            const TangentialInteraction t = tangential_interaction(law, fx, r, inertia, dt, quat(q, i), quat(q, j), spin,
+                                                                   row(a.normal_old, c), normal, distance,
+                                                                   first_evaluation, h);
+            store_history(a, c, h);
+            force += t.force_i, torque_i = t.torque_i, torque_j = t.torque_j;
+            elastic = t.elastic, dissipated = t.dissipated;
+            a.springs_old(c, 0) = elastic.rolling_J, a.springs_old(c, 1) = elastic.sliding_J, a.springs_old(c, 2) = elastic.twisting_J;
+          }
+          set_row(cf, c, force), set_row(cti, c, torque_i), set_row(ctj, c, torque_j);
+          energy(c, e_normal) = nrm.potential_J;
+          energy(c, e_rolling) = elastic.rolling_J, energy(c, e_sliding) = elastic.sliding_J, energy(c, e_twisting) = elastic.twisting_J;
+          energy(c, d_damping) = nrm.damping_work_J;
+          energy(c, d_rolling) = dissipated.rolling_J, energy(c, d_sliding) = dissipated.sliding_J;
+          energy(c, d_twisting) = dissipated.twisting_J;
+          set_row(a.normal_old, c, normal);
+          a.delta_old(c) = compression;
+          a.is_new(c) = 0;
+          if constexpr (Fx::damping_history) a.damping_old(c) = nrm.damping_N;
+        });
+    gather();
+    double sums[n_channels];
+    for (int ch = 0; ch < n_channels; ++ch) {
+      sums[ch] = 0.0;
+      Kokkos::parallel_reduce(
+          "dustagg::energy_channel", Kokkos::RangePolicy<Space>(0, n_contacts_),
+          KOKKOS_LAMBDA(const int c, double& sum) { sum += energy(c, ch); }, sums[ch]);
+    }
+    ledger_.elastic_normal_J = sums[e_normal];
+    ledger_.elastic_rolling_J = sums[e_rolling];
+    ledger_.elastic_sliding_J = sums[e_sliding];
+    ledger_.elastic_twisting_J = sums[e_twisting];
+    ledger_.dissipated_damping_J += sums[d_damping];
+    ledger_.dissipated_rolling_J += sums[d_rolling];
+    ledger_.dissipated_sliding_J += sums[d_sliding];
+    ledger_.dissipated_twisting_J += sums[d_twisting];
+  }
+
+  // Each particle sums its contacts' contributions in partner order (deterministic, no atomics).
+  void gather() {
+    ContactArrays a = cur_;
+    auto f = f_, t = t_, cf = cf_, cti = cti_, ctj = ctj_;
+    auto slot = slot_, slot_count = slot_count_;
+    Kokkos::parallel_for(
+        "dustagg::gather", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int p) {
+          Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+          for (int s = 0; s < slot_count(p); ++s) {
+            const int c = slot(p, s);
+            if (a.ci(c) == p) force += row(cf, c), torque += row(cti, c);
+            else force -= row(cf, c), torque += row(ctj, c);
+          }
+          set_row(f, p, force), set_row(t, p, torque);
+        });
+  }
+
+  // ---- 5: corrector --------------------------------------------------------------------------------
+  void correct() {
+    const double dt = config_.dt_s, m = monomer_.mass_kg, inertia = monomer_.inertia_kg_m2;
+    auto v = v_, w = w_, f = f_, t = t_, f_old = f_old_, t_old = t_old_;
+    Kokkos::parallel_for(
+        "dustagg::correct", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int p) {
+          set_row(v, p, row(v, p) + (row(f_old, p) + row(f, p)) * (dt / (2.0 * m)));
+          set_row(w, p, row(w, p) + (row(t_old, p) + row(t, p)) * (dt / (2.0 * inertia)));
+        });
+  }
+
+  void check_finite() const {
+    auto x = x_, v = v_;
+    int first_bad = n_;
+    Kokkos::parallel_reduce(
+        "dustagg::finite", Kokkos::RangePolicy<Space>(0, n_),
+        KOKKOS_LAMBDA(const int p, int& lowest) {
+          bool finite = true;
+          for (int k = 0; k < 3; ++k) finite = finite && kokkos_math::isfinite(x(p, k)) && kokkos_math::isfinite(v(p, k));
+          if (!finite && p < lowest) lowest = p;
+        },
+        Kokkos::Min<int>(first_bad));
+    if (first_bad < n_) throw NonFiniteState(static_cast<std::size_t>(first_bad), step_count_);
+  }
+
+ private:
+  EngineConfig config_;
+  std::string name_;
+  ContactLaw law_;
+  Monomer monomer_;
+  int n_, capacity_;
+  View<double* [3]> x_, v_, w_, f_, t_, f_old_, t_old_, x_old_;
+  View<double* [4]> q_;
+  ContactArrays cur_, next_;
+  View<int*> ci_, cj_;
+  View<double*> delta_;
+  View<double* [3]> cf_, cti_, ctj_;
+  View<double* [n_channels]> energy_;
+  View<int**> slot_;
+  View<int*> slot_count_, bucket_start_, bucket_fill_, sorted_, pair_count_, pair_j_, pair_new_;
+  int n_pairs_ = 0, n_contacts_ = 0;
+  EnergyLedger ledger_;
+  std::int64_t step_count_ = 0;
+  mutable Particles host_;
+  mutable bool host_valid_ = false;
+};
+
+}  // namespace dustagg
