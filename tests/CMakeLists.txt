@@ -20,9 +20,9 @@ target_compile_definitions(dustagg_tests PRIVATE DUSTAGG_TEST_DATA_DIR="${CMAKE_
 # PRE_TEST: list the tests when ctest runs, not at build time (a CUDA build may lack a GPU to run on).
 gtest_discover_tests(dustagg_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
-# The physics headers compiled as Kokkos kernels, against the host evaluation.
-add_executable(dustagg_kokkos_tests test_physics_in_kokkos.cpp)
-target_link_libraries(dustagg_kokkos_tests PRIVATE dustagg_kernels GTest::gtest)
+# The physics headers compiled as Kokkos kernels, and every Kokkos backend against the reference.
+add_executable(dustagg_kokkos_tests test_physics_in_kokkos.cpp test_equivalence.cpp)
+target_link_libraries(dustagg_kokkos_tests PRIVATE dustagg_kernels dustagg_kokkos dustagg_reference GTest::gtest)
 gtest_discover_tests(dustagg_kokkos_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 # The command line: bad input gives a one-line error, a non-zero exit and no output left behind.

@@ -98,6 +98,8 @@ Sample particle_cluster_aggregation(const GeneratorOptions& o, const Geometry& g
       const bool twice = n >= 4 && rng.chance(p_double);
       if (auto moved = migrate(hash, contacts, g, rng, hit->index, p, twice, o.migration)) p = *moved;
     }
+    // A hit-and-stick place that grazes another monomer off d_eq would not be force-free: new path.
+    if (!equilibrium_position(contacts, g, p)) continue;
     add(p);
     outer = std::max(outer, p.norm());
   }

@@ -52,6 +52,12 @@ Sample cluster_cluster_aggregation(const GeneratorOptions& o, const Geometry& g,
         }
       }
       if (!first) continue;  // missed: draw a new direction and impact parameter
+      // Joined clusters must touch only at d_eq (force-free); otherwise draw a new approach.
+      SpatialHash contacts(4.0 * g.radius_m);
+      for (std::size_t i = 0; i < cluster.size(); ++i) contacts.insert(static_cast<int>(i), cluster[i]);
+      bool clean = true;
+      for (const Vec3& q : copy) clean = clean && equilibrium_position(contacts, g, start + q + first->t * d);
+      if (!clean) continue;
       for (const Vec3& q : copy) cluster.push_back(start + q + first->t * d);
       break;
     }

@@ -1,0 +1,143 @@
+// Every Kokkos backend of this build against the reference engine (the oracle): the same trajectory
+// for two-grain collisions, and the same contacts, positions and energies for a small cake hit by
+// monomers. Tolerances (stated once, below) allow for round-off only: host backends sum in the
+// reference's order and agree to the bit; a GPU may contract multiply-adds differently.
+#include "kokkos_compat.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "experiments/pair_collision.hpp"
+#include "generators/generators.hpp"
+#include "generators/random.hpp"
+#include "kokkos/kokkos_engines.hpp"
+#include "physics/characteristic.hpp"
+#include "reference/reference_engine.hpp"
+
+namespace dustagg {
+namespace {
+
+constexpr double trajectory_tolerance = 1e-12;  // two grains, relative, per step
+constexpr double position_tolerance_r = 1e-9;   // cake: positions in units of the monomer radius
+constexpr double energy_tolerance = 1e-9;       // cake: each channel, relative to the total energy
+
+double relative_difference(const Vec3& a, const Vec3& b, double scale) { return (a - b).norm() / std::max(a.norm(), scale); }
+
+class Equivalence : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Equivalence, TwoGrainCollisionsFollowTheReferenceStepByStep) {
+  const Material mat = silicate();
+  struct Case {
+    double speed, offset;
+  };
+  for (const Case c : {Case{1.0, 0.0}, Case{5.0, 0.5}}) {
+    PairCollisionSetup setup;
+    setup.engine.material = mat;
+    setup.engine.dt_s = characteristic_scales(mat).dt_default_s;
+    setup.speed_m_s = c.speed;
+    setup.offset = c.offset;
+    const Particles start = pair_collision_particles(setup);
+    reference::ReferenceEngine oracle(setup.engine, start);
+    const auto engine = make_kokkos_engine(GetParam(), setup.engine, start);
+    double worst = 0.0;
+    for (int step = 0; step < 200; ++step) {
+      oracle.step();
+      engine->step();
+      const Particles &a = oracle.particles(), &b = engine->particles();
+      for (std::size_t p = 0; p < 2; ++p) {
+        worst = std::max(worst, relative_difference(a.position_m[p], b.position_m[p], mat.radius_m));
+        worst = std::max(worst, relative_difference(a.velocity_m_s[p], b.velocity_m_s[p], c.speed));
+        worst = std::max(worst, relative_difference(a.angular_velocity_rad_s[p], b.angular_velocity_rad_s[p],
+                                                    c.speed / mat.radius_m));
+      }
+      ASSERT_EQ(oracle.contacts().size(), engine->contacts().size()) << "step " << step;
+    }
+    EXPECT_LT(worst, trajectory_tolerance) << GetParam() << " at " << c.speed << " m/s, offset " << c.offset;
+  }
+}
+
+// A small RBD cake (about 2000 monomers) with 10 monomers falling on it at 15 m/s.
+Particles bombarded_cake(const Material& mat) {
+  GeneratorOptions o;
+  o.kind = "rbd";
+  o.n = 2000;
+  o.base_x_m = o.base_z_m = 15e-6;
+  o.seed = 3;
+  const Sample cake = generate(o, mat);
+  Particles p;
+  for (const Vec3& x : cake.position_m) p.add(x, Vec3::Zero());
+  // Each projectile starts 0.05 r to 1 um above the highest cake monomer under its fall line, so it
+  // hits within about 400 steps.
+  Random rng(99);
+  const double r = mat.radius_m;
+  for (int added = 0; added < 10;) {
+    const double x = rng.uniform(2 * r, 15e-6 - 2 * r), z = rng.uniform(2 * r, 15e-6 - 2 * r);
+    double column_top = 0.0;
+    for (const Vec3& c : cake.position_m)
+      if (std::hypot(c.x() - x, c.z() - z) < 2 * r) column_top = std::max(column_top, c.y());
+    const Vec3 start(x, column_top + 2.05 * r + rng.uniform(0.0, 1e-6), z);
+    bool free = true;
+    for (const Vec3& other : p.position_m) free = free && (other - start).norm() > 2.05 * r;
+    if (!free) continue;
+    p.add(start, Vec3(0.0, -15.0, 0.0));
+    ++added;
+  }
+  return p;
+}
+
+std::vector<std::pair<int, int>> pairs_of(const std::vector<ContactSnapshot>& contacts) {
+  std::vector<std::pair<int, int>> out;
+  for (const ContactSnapshot& c : contacts) out.emplace_back(c.i, c.j);
+  return out;
+}
+
+TEST_P(Equivalence, BombardedCakeHasTheSameContactsPositionsAndEnergies) {
+  const Material mat = silicate();
+  EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12};
+  const Particles start = bombarded_cake(mat);
+  reference::ReferenceEngine oracle(config, start);
+  const auto engine = make_kokkos_engine(GetParam(), config, start);
+  const int first_projectile = static_cast<int>(start.size()) - 10;
+  std::size_t most_contacts = 0, projectile_contacts = 0;
+  for (int step = 1; step <= 2000; ++step) {
+    oracle.step();
+    engine->step();
+    if (step % 50 != 0) continue;
+    const auto expected = pairs_of(oracle.contacts());
+    ASSERT_EQ(expected, pairs_of(engine->contacts())) << "contact sets differ at step " << step;
+    most_contacts = std::max(most_contacts, expected.size());
+    for (const auto& [i, j] : expected) projectile_contacts += j >= first_projectile;
+    const Particles &a = oracle.particles(), &b = engine->particles();
+    double worst = 0.0;
+    for (std::size_t p = 0; p < a.size(); ++p) worst = std::max(worst, (a.position_m[p] - b.position_m[p]).norm());
+    ASSERT_LT(worst, position_tolerance_r * mat.radius_m) << "step " << step;
+    const EnergyLedger ea = oracle.energies(), eb = engine->energies();
+    const double scale = std::fabs(ea.total());
+    const auto ca = ea.channels(), cb = eb.channels();
+    for (std::size_t k = 0; k < ca.size(); ++k)
+      ASSERT_LE(std::fabs(ca[k].second - cb[k].second), energy_tolerance * scale) << ca[k].first << " at step " << step;
+  }
+  // The run did what it is meant to test: the projectiles hit and made contacts.
+  EXPECT_GT(projectile_contacts, 0u);
+  std::printf("[ compared ] %s vs reference: %zu monomers, up to %zu contacts\n", GetParam().c_str(), start.size(), most_contacts);
+}
+
+std::vector<std::string> backends_under_test() {
+  const std::vector<std::string> names = kokkos_backends();
+  std::printf("[ backends ] compared with reference: ");
+  for (const std::string& n : names) std::printf("%s ", n.c_str());
+  std::printf("\n");
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Equivalence, ::testing::ValuesIn(backends_under_test()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param;
+                           for (char& ch : name)
+                             if (ch == '-') ch = '_';
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace dustagg
