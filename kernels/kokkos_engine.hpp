@@ -7,7 +7,9 @@
 // touching pairs (particle-parallel, two passes); contact update keeping every survivor's history and
 // appending new contacts (contact-parallel, prefix sums); per-particle contact slots sorted by partner;
 // contact-parallel forces with one JKR solve per contact; per-particle gather; corrector.
-// Include kokkos_compat.hpp first (it is included here).
+// Effect switches are constexpr members of Fx: `if constexpr` in the helpers, and a plain `if` on the
+// same constant inside device lambdas (nvcc rejects a lambda's first capture in a constexpr-if branch);
+// either way the disabled branch is compiled out.
 #pragma once
 
 #include "kokkos_compat.hpp"
@@ -188,7 +190,11 @@ class KokkosEngine final : public Engine {
   // ---- 1, 2: predictor and rotation ----------------------------------------------------------------
   void predict() {
     const double dt = config_.dt_s, m = monomer_.mass_kg, inertia = monomer_.inertia_kg_m2;
-    auto x = x_, v = v_, w = w_, f = f_old_, t = t_old_;
+    auto x = x_;
+    auto v = v_;
+    auto w = w_;
+    auto f = f_old_;
+    auto t = t_old_;
     auto q = q_;
     Kokkos::parallel_for(
         "dustagg::predict", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int p) {
@@ -207,33 +213,62 @@ class KokkosEngine final : public Engine {
   KOKKOS_INLINE_FUNCTION static std::int64_t cell_of(double coordinate, double width) {
     return static_cast<std::int64_t>(kokkos_math::floor(coordinate / width));
   }
-  KOKKOS_INLINE_FUNCTION static int bucket_of(std::int64_t ix, std::int64_t iy, std::int64_t iz, int mask) {
-    const std::uint64_t h = static_cast<std::uint64_t>(ix) * 73856093ull ^ static_cast<std::uint64_t>(iy) * 19349663ull ^
-                            static_cast<std::uint64_t>(iz) * 83492791ull;
-    return static_cast<int>(h & static_cast<std::uint64_t>(mask));
+  // Linear cell hash, bucket = (ix A + iy B + iz) mod 2^k. A and B are chosen on the host so that
+  // the 27 cells around any cell fall into 27 different buckets; a bucket may still hold far-away
+  // cells, which the distance check rejects.
+  struct CellHash {
+    std::uint64_t a, b, mask;
+    KOKKOS_INLINE_FUNCTION int operator()(std::int64_t ix, std::int64_t iy, std::int64_t iz) const {
+      return static_cast<int>((static_cast<std::uint64_t>(ix) * a + static_cast<std::uint64_t>(iy) * b +
+                               static_cast<std::uint64_t>(iz)) & mask);
+    }
+  };
+  static CellHash make_cell_hash(int buckets) {
+    const std::uint64_t mask = static_cast<std::uint64_t>(buckets) - 1;
+    const auto neighbours_distinct = [mask](std::uint64_t a, std::uint64_t b) {
+      // No difference of two neighbour offsets (each coordinate in -2..2) may vanish modulo 2^k.
+      for (int dx = -2; dx <= 2; ++dx)
+        for (int dy = -2; dy <= 2; ++dy)
+          for (int dz = -2; dz <= 2; ++dz)
+            if ((dx || dy || dz) && ((static_cast<std::uint64_t>(dx) * a + static_cast<std::uint64_t>(dy) * b +
+                                      static_cast<std::uint64_t>(dz)) & mask) == 0)
+              return false;
+      return true;
+    };
+    // Large odd multipliers (golden-ratio fractions of 2^k) spread cells over the buckets; the first
+    // pair that keeps neighbours apart wins. (25, 5) always does for 2^k >= 128, as a last resort.
+    std::uint64_t a = static_cast<std::uint64_t>(0.618034 * buckets) | 1, b = static_cast<std::uint64_t>(0.381966 * buckets) | 1;
+    for (int attempt = 0; attempt < 1000; ++attempt, a += 2, b += 4)
+      if (neighbours_distinct(a, b)) return {a, b, mask};
+    return {25, 5, mask};
   }
 
   void find_touching_pairs() {
     const double width = 2.0 * monomer_.radius_m, touch2 = width * width;
-    int buckets = 1;
+    int buckets = 128;
     while (buckets < 2 * n_) buckets *= 2;
-    const int mask = buckets - 1;
     if (static_cast<int>(bucket_start_.extent(0)) != buckets + 1) {
       bucket_start_ = View<int*>("bucket_start", buckets + 1);
       bucket_fill_ = View<int*>("bucket_fill", buckets);
       sorted_ = View<int*>("sorted", n_);
       pair_count_ = View<int*>("pair_count", n_ + 1);
+      partners_ = View<int**>("partners", n_, slots_per_particle);
+      cell_hash_ = make_cell_hash(buckets);
     }
+    const CellHash hash = cell_hash_;
     auto x = x_;
-    auto start = bucket_start_, fill = bucket_fill_, sorted = sorted_, count = pair_count_;
+    auto start = bucket_start_;
+    auto fill = bucket_fill_;
+    auto sorted = sorted_;
+    auto count = pair_count_;
+    auto partners = partners_;
     Kokkos::deep_copy(start, 0);
     Kokkos::deep_copy(fill, 0);
     const int n = n_;
     // Counting sort of particles by hashed cell.
     Kokkos::parallel_for(
         "dustagg::cell_count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int p) {
-          const int b = bucket_of(cell_of(x(p, 0), width), cell_of(x(p, 1), width), cell_of(x(p, 2), width), mask);
-          Kokkos::atomic_add(&start(b + 1), 1);
+          Kokkos::atomic_add(&start(hash(cell_of(x(p, 0), width), cell_of(x(p, 1), width), cell_of(x(p, 2), width)) + 1), 1);
         });
     Kokkos::parallel_scan(
         "dustagg::cell_offsets", Kokkos::RangePolicy<Space>(0, buckets + 1),
@@ -244,36 +279,41 @@ class KokkosEngine final : public Engine {
         });
     Kokkos::parallel_for(
         "dustagg::cell_fill", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int p) {
-          const int b = bucket_of(cell_of(x(p, 0), width), cell_of(x(p, 1), width), cell_of(x(p, 2), width), mask);
+          const int b = hash(cell_of(x(p, 0), width), cell_of(x(p, 1), width), cell_of(x(p, 2), width));
           sorted(start(b) + Kokkos::atomic_fetch_add(&fill(b), 1)) = p;
         });
-    // Partners j > i closer than 2r, in two passes (count, then fill), each i's list sorted by j.
-    const auto visit = [=] KOKKOS_FUNCTION(const int i, int* out) {
-      const std::int64_t cx = cell_of(x(i, 0), width), cy = cell_of(x(i, 1), width), cz = cell_of(x(i, 2), width);
-      int seen[27];
-      int n_seen = 0, found = 0;
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            const int b = bucket_of(cx + dx, cy + dy, cz + dz, mask);
-            bool duplicate = false;  // two neighbour cells may share a bucket
-            for (int s = 0; s < n_seen; ++s) duplicate = duplicate || seen[s] == b;
-            if (duplicate) continue;
-            seen[n_seen++] = b;
-            for (int k = start(b); k < start(b + 1); ++k) {
-              const int j = sorted(k);
-              if (j <= i) continue;
-              const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
-              if (ddx * ddx + ddy * ddy + ddz * ddz < touch2) {
-                if (out) out[found] = j;
-                ++found;
+    // Partners j > i closer than 2r, one pass into a fixed capacity per particle (more than 12 touching
+    // partners cannot all become contacts: reported as a capacity error), each list sorted by j.
+    int most = 0;
+    Kokkos::parallel_reduce(
+        "dustagg::touching_pairs", Kokkos::RangePolicy<Space>(0, n),
+        KOKKOS_LAMBDA(const int i, int& largest) {
+          const std::int64_t cx = cell_of(x(i, 0), width), cy = cell_of(x(i, 1), width), cz = cell_of(x(i, 2), width);
+          int found = 0;
+          for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+              for (int dz = -1; dz <= 1; ++dz) {
+                const int b = hash(cx + dx, cy + dy, cz + dz);
+                for (int k = start(b); k < start(b + 1); ++k) {
+                  const int j = sorted(k);
+                  if (j <= i) continue;
+                  const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
+                  if (ddx * ddx + ddy * ddy + ddz * ddz >= touch2) continue;
+                  if (found < slots_per_particle) {
+                    int u = found;  // insertion into the sorted list
+                    for (; u > 0 && partners(i, u - 1) > j; --u) partners(i, u) = partners(i, u - 1);
+                    partners(i, u) = j;
+                  }
+                  ++found;
+                }
               }
-            }
-          }
-      return found;
-    };
-    Kokkos::parallel_for(
-        "dustagg::pair_count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) { count(i) = visit(i, nullptr); });
+          count(i) = found;
+          if (found > largest) largest = found;
+        },
+        Kokkos::Max<int>(most));
+    if (most > slots_per_particle)
+      throw std::runtime_error(fmt::format("contact capacity exceeded: a particle touches more than {} others at step {}",
+                                           int(slots_per_particle), step_count_));
     int total = 0;
     Kokkos::parallel_scan(
         "dustagg::pair_offsets", Kokkos::RangePolicy<Space>(0, n + 1),
@@ -286,15 +326,8 @@ class KokkosEngine final : public Engine {
     if (static_cast<int>(pair_j_.extent(0)) < total) pair_j_ = View<int*>("pair_j", total + total / 2 + 16);
     auto pair_j = pair_j_;
     Kokkos::parallel_for(
-        "dustagg::pair_fill", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
-          if (count(i + 1) == count(i)) return;
-          int* out = &pair_j(count(i));
-          const int found = visit(i, out);
-          for (int a = 1; a < found; ++a)  // insertion sort: a handful of partners
-            for (int b = a; b > 0 && out[b - 1] > out[b]; --b) {
-              const int tmp = out[b];
-              out[b] = out[b - 1], out[b - 1] = tmp;
-            }
+        "dustagg::pair_compact", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
+          for (int k = count(i); k < count(i + 1); ++k) pair_j(k) = partners(i, k - count(i));
         });
     n_pairs_ = total;
   }
@@ -313,7 +346,10 @@ class KokkosEngine final : public Engine {
     const double inertia = monomer_.inertia_kg_m2, dt = config_.dt_s;
     const TangentialSwitches fx{Fx::rolling, Fx::sliding, Fx::twisting};
     ContactArrays a = cur_, b = next_;
-    auto x = x_, q = q_, w = w_, t_old = t_old_;
+    auto x = x_;
+    auto q = q_;
+    auto w = w_;
+    auto t_old = t_old_;
     // Broken contacts: book their losses (physics.md §2.4, contact_interaction.hpp) and drop them.
     double lost_contact = 0, lost_damping = 0, lost_rolling = 0, lost_sliding = 0, lost_twisting = 0;
     const double potential_at_break = jkr_potential(law, law.a_break_m);
@@ -325,8 +361,8 @@ class KokkosEngine final : public Engine {
           const double compression = 2.0 * r - separation.norm();
           if (!jkr_contact_breaks(law, compression)) return;
           contact += potential_at_break;
-          if constexpr (Fx::damping_history) damping += 0.5 * a.damping_old(c) * (compression - a.delta_old(c));
-          if constexpr (Fx::pointers || Fx::twisting) {
+          if (Fx::damping_history) damping += 0.5 * a.damping_old(c) * (compression - a.delta_old(c));
+          if (Fx::pointers || Fx::twisting) {
             TangentialHistory h = history(a, c);
             const SpinState spin{row(w, i), row(w, j), row(t_old, i), row(t_old, j)};
             const TangentialInteraction end = tangential_interaction(law, fx, r, inertia, dt, quat(q, i), quat(q, j), spin,
@@ -385,9 +421,13 @@ class KokkosEngine final : public Engine {
   void append_new_contacts(bool initial) {
     const double r = monomer_.radius_m;
     ContactArrays a = cur_;
-    auto x = x_, x_old = x_old_, q = q_;
-    auto count = pair_count_, pair_j = pair_j_;
-    auto slot = slot_, slot_count = slot_count_;
+    auto x = x_;
+    auto x_old = x_old_;
+    auto q = q_;
+    auto count = pair_count_;
+    auto pair_j = pair_j_;
+    auto slot = slot_;
+    auto slot_count = slot_count_;
     const int n = n_, base = n_contacts_, cap = capacity_;
     // For every i, which of its touching partners is new: search i's slots of the previous step.
     if (static_cast<int>(pair_new_.extent(0)) < n_pairs_ + 1) pair_new_ = View<int*>("pair_new", n_pairs_ + n_pairs_ / 2 + 16);
@@ -431,7 +471,7 @@ class KokkosEngine final : public Engine {
             a.delta_old(c) = initial ? compression : 2.0 * r - (row(x_old, i) - row(x_old, j)).norm();
             a.is_new(c) = initial ? 0 : 1;
             store_history(a, c, {quat(q, i).conjugate() * (-normal), quat(q, j).conjugate() * normal, 0.0});
-            if constexpr (Fx::damping_history) a.damping_old(c) = 0.0;
+            if (Fx::damping_history) a.damping_old(c) = 0.0;
           }
         });
     if (!initial) ledger_.dissipated_contact_J -= added * jkr_potential(law_, jkr_contact_radius(law_, 0.0));
@@ -442,7 +482,8 @@ class KokkosEngine final : public Engine {
   // reference engine's order.
   void rebuild_slots() {
     ContactArrays a = cur_;
-    auto slot = slot_, slot_count = slot_count_;
+    auto slot = slot_;
+    auto slot_count = slot_count_;
     const int capacity = std::min(config_.max_contacts_per_particle, int(slots_per_particle));
     Kokkos::deep_copy(slot_count, 0);
     Kokkos::parallel_for(
@@ -484,8 +525,13 @@ class KokkosEngine final : public Engine {
     const ContactLaw law = law_;
     const TangentialSwitches fx{Fx::rolling, Fx::sliding, Fx::twisting};
     ContactArrays a = cur_;
-    auto x = x_, q = q_, w = w_, t_old = t_old_;
-    auto cf = cf_, cti = cti_, ctj = ctj_;
+    auto x = x_;
+    auto q = q_;
+    auto w = w_;
+    auto t_old = t_old_;
+    auto cf = cf_;
+    auto cti = cti_;
+    auto ctj = ctj_;
     auto energy = energy_;
     Kokkos::parallel_for(
         "dustagg::contact_forces", Kokkos::RangePolicy<Space>(0, n_contacts_), KOKKOS_LAMBDA(const int c) {
@@ -500,7 +546,7 @@ class KokkosEngine final : public Engine {
               normal_interaction(law, Fx::damping, dt, compression, a.delta_old(c), a.is_new(c) != 0, damping_old);
           Vec3 force = nrm.force_N * normal, torque_i = Vec3::Zero(), torque_j = Vec3::Zero();
           SpringEnergies elastic, dissipated;
-          if constexpr (Fx::pointers || Fx::twisting) {
+          if (Fx::pointers || Fx::twisting) {
             TangentialHistory h = history(a, c);
             const SpinState spin{row(w, i), row(w, j), row(t_old, i), row(t_old, j)};
             const TangentialInteraction t = tangential_interaction(law, fx, r, inertia, dt, quat(q, i), quat(q, j), spin,
@@ -520,7 +566,7 @@ class KokkosEngine final : public Engine {
           set_row(a.normal_old, c, normal);
           a.delta_old(c) = compression;
           a.is_new(c) = 0;
-          if constexpr (Fx::damping_history) a.damping_old(c) = nrm.damping_N;
+          if (Fx::damping_history) a.damping_old(c) = nrm.damping_N;
         });
     gather();
     double sums[n_channels];
@@ -543,8 +589,13 @@ class KokkosEngine final : public Engine {
   // Each particle sums its contacts' contributions in partner order (deterministic, no atomics).
   void gather() {
     ContactArrays a = cur_;
-    auto f = f_, t = t_, cf = cf_, cti = cti_, ctj = ctj_;
-    auto slot = slot_, slot_count = slot_count_;
+    auto f = f_;
+    auto t = t_;
+    auto cf = cf_;
+    auto cti = cti_;
+    auto ctj = ctj_;
+    auto slot = slot_;
+    auto slot_count = slot_count_;
     Kokkos::parallel_for(
         "dustagg::gather", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int p) {
           Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
@@ -560,7 +611,12 @@ class KokkosEngine final : public Engine {
   // ---- 5: corrector --------------------------------------------------------------------------------
   void correct() {
     const double dt = config_.dt_s, m = monomer_.mass_kg, inertia = monomer_.inertia_kg_m2;
-    auto v = v_, w = w_, f = f_, t = t_, f_old = f_old_, t_old = t_old_;
+    auto v = v_;
+    auto w = w_;
+    auto f = f_;
+    auto t = t_;
+    auto f_old = f_old_;
+    auto t_old = t_old_;
     Kokkos::parallel_for(
         "dustagg::correct", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int p) {
           set_row(v, p, row(v, p) + (row(f_old, p) + row(f, p)) * (dt / (2.0 * m)));
@@ -569,7 +625,8 @@ class KokkosEngine final : public Engine {
   }
 
   void check_finite() const {
-    auto x = x_, v = v_;
+    auto x = x_;
+    auto v = v_;
     int first_bad = n_;
     Kokkos::parallel_reduce(
         "dustagg::finite", Kokkos::RangePolicy<Space>(0, n_),
@@ -595,7 +652,8 @@ class KokkosEngine final : public Engine {
   View<double*> delta_;
   View<double* [3]> cf_, cti_, ctj_;
   View<double* [n_channels]> energy_;
-  View<int**> slot_;
+  View<int**> slot_, partners_;
+  CellHash cell_hash_{};
   View<int*> slot_count_, bucket_start_, bucket_fill_, sorted_, pair_count_, pair_j_, pair_new_;
   int n_pairs_ = 0, n_contacts_ = 0;
   EnergyLedger ledger_;
