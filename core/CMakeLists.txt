@@ -12,8 +12,10 @@ add_library(dustagg_core STATIC
   io/atomic_output.cpp
   io/h5md_writer.cpp
   io/sample_io.cpp
+  io/xdmf.cpp
   material/material_file.cpp
   render/sphere_renderer.cpp
+  scene/scene.cpp
 )
 target_include_directories(dustagg_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(dustagg_core PUBLIC Eigen3::Eigen fmt::fmt PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5 PNG::PNG)

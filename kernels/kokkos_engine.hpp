@@ -105,9 +105,12 @@ class KokkosEngine final : public Engine {
     return out;
   }
 
+  std::size_t bytes_per_particle() const override { return particle_bytes(); }
+  std::size_t bytes_per_contact() const override { return contact_bytes(); }
+
   // Bytes of state per particle and per contact that this effect set stores (run summaries).
-  static std::size_t bytes_per_particle() { return sizeof(double) * (8 * 3 + 4) + sizeof(int) * (slots_per_particle + 2); }
-  static std::size_t bytes_per_contact() {
+  static std::size_t particle_bytes() { return sizeof(double) * (8 * 3 + 4) + sizeof(int) * (slots_per_particle + 2); }
+  static std::size_t contact_bytes() {
     return sizeof(int) * 3 + sizeof(double) * (3 + 1 + 1 + 9) + (Fx::pointers ? sizeof(double) * 6 : 0) +
            (Fx::twisting ? sizeof(double) : 0) + (Fx::damping_history ? sizeof(double) : 0) +
            (Fx::rolling || Fx::sliding || Fx::twisting ? sizeof(double) * 3 : 0) + sizeof(double) * n_channels;

@@ -10,10 +10,10 @@
 
 #include "experiments/pair_collision.hpp"
 #include "generators/generators.hpp"
-#include "generators/random.hpp"
 #include "kokkos/kokkos_engines.hpp"
 #include "physics/characteristic.hpp"
 #include "reference/reference_engine.hpp"
+#include "scene/scene.hpp"
 
 namespace dustagg {
 namespace {
@@ -57,33 +57,20 @@ TEST_P(Equivalence, TwoGrainCollisionsFollowTheReferenceStepByStep) {
   }
 }
 
-// A small RBD cake (about 2000 monomers) with 10 monomers falling on it at 15 m/s.
+// A small RBD cake (about 2000 monomers) with 10 monomers falling on it at 15 m/s, placed as a scene
+// places them (examples/cake_bombardment.toml).
 Particles bombarded_cake(const Material& mat) {
+  Scene scene;
+  scene.material = mat;
   GeneratorOptions o;
   o.kind = "rbd";
   o.n = 2000;
   o.base_x_m = o.base_z_m = 15e-6;
   o.seed = 3;
-  const Sample cake = generate(o, mat);
-  Particles p;
-  for (const Vec3& x : cake.position_m) p.add(x, Vec3::Zero());
-  // Each projectile starts 0.05 r to 1 um above the highest cake monomer under its fall line, so it
-  // hits within about 400 steps.
-  Random rng(99);
-  const double r = mat.radius_m;
-  for (int added = 0; added < 10;) {
-    const double x = rng.uniform(2 * r, 15e-6 - 2 * r), z = rng.uniform(2 * r, 15e-6 - 2 * r);
-    double column_top = 0.0;
-    for (const Vec3& c : cake.position_m)
-      if (std::hypot(c.x() - x, c.z() - z) < 2 * r) column_top = std::max(column_top, c.y());
-    const Vec3 start(x, column_top + 2.05 * r + rng.uniform(0.0, 1e-6), z);
-    bool free = true;
-    for (const Vec3& other : p.position_m) free = free && (other - start).norm() > 2.05 * r;
-    if (!free) continue;
-    p.add(start, Vec3(0.0, -15.0, 0.0));
-    ++added;
-  }
-  return p;
+  scene.generator = o;
+  scene.seed = 99;
+  scene.projectiles = {10, 15.0, 0.0, 1e-6};
+  return build_particles(scene);
 }
 
 std::vector<std::pair<int, int>> pairs_of(const std::vector<ContactSnapshot>& contacts) {

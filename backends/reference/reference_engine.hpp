@@ -35,6 +35,9 @@ class ReferenceEngine final : public Engine {
   std::vector<ContactSnapshot> contacts() const override;
   double time_s() const override { return static_cast<double>(step_count_) * config_.dt_s; }
   std::int64_t step_count() const override { return step_count_; }
+  // Position, velocity, spin, orientation, new and old force and torque, old position.
+  std::size_t bytes_per_particle() const override { return 8 * sizeof(Vec3) + sizeof(Quat); }
+  std::size_t bytes_per_contact() const override { return sizeof(Contact) + sizeof(double); }
 
   const std::vector<Contact>& contact_histories() const { return contacts_; }
 

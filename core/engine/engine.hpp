@@ -54,6 +54,9 @@ class Engine {
   virtual std::vector<ContactSnapshot> contacts() const = 0;
   virtual double time_s() const = 0;
   virtual std::int64_t step_count() const = 0;
+  // Bytes of state the engine keeps per particle and per contact (depends on the effects simulated).
+  virtual std::size_t bytes_per_particle() const = 0;
+  virtual std::size_t bytes_per_contact() const = 0;
 };
 
 }  // namespace dustagg

@@ -29,6 +29,7 @@ class H5mdWriter {
   void write_frame(std::int64_t step, double time_s, const Particles& particles, const EnergyLedger& energy);
   // Flushes and closes the file; further frames are an error.
   void close();
+  std::uint64_t frames() const { return frames_; }
 
  private:
   struct Series {

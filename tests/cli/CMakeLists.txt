@@ -40,3 +40,22 @@ dustagg_cli_error(analyze_foreign "not an HDF5 file" analyze ${foreign})
 dustagg_cli_error(render_foreign "not an HDF5 file" render ${foreign} --output ${out}/render_foreign)
 dustagg_cli_error(export_foreign "not an HDF5 file" export ${foreign} --output ${out}/export_foreign)
 add_test(NAME cli.samples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_samples.sh $<TARGET_FILE:dustagg> ${out}/samples)
+
+# Scenes: every example runs (shortened), and bad scenes are refused naming the key.
+set(examples ${PROJECT_SOURCE_DIR}/examples)
+foreach(example cake_bombardment aggregate_at_rest)
+  add_test(NAME cli.example_${example}
+           COMMAND dustagg run ${examples}/${example}.toml --set run.steps=20 --set run.output_every=10
+                   --output ${out}/example_${example} --overwrite)
+endforeach()
+dustagg_cli_error(scene_missing "no such file" run ${out}/missing.toml --output ${out}/scene_missing)
+dustagg_cli_error(scene_unknown_key "unknown key 'run.stpes'" run ${examples}/cake_bombardment.toml --set run.stpes=5 --output ${out}/scene_unknown_key)
+dustagg_cli_error(scene_wrong_type "'run.steps' must be an integer" run ${examples}/cake_bombardment.toml --set run.steps=\"many\" --output ${out}/scene_wrong_type)
+dustagg_cli_error(scene_negative_speed "projectiles.speed_m_s" run ${examples}/cake_bombardment.toml --set projectiles.speed_m_s=-15 --output ${out}/scene_negative_speed)
+dustagg_cli_error(scene_nan_dt "run.dt_s" run ${examples}/cake_bombardment.toml --set run.dt_s=nan --output ${out}/scene_nan_dt)
+dustagg_cli_error(scene_dt_too_large "run.dt_s" run ${examples}/cake_bombardment.toml --set run.dt_s=1e-9 --output ${out}/scene_dt_too_large)
+dustagg_cli_error(scene_bad_damping "effects.damping" run ${examples}/cake_bombardment.toml --set effects.damping=\"sticky\" --output ${out}/scene_bad_damping)
+dustagg_cli_error(scene_unknown_backend "unknown backend 'gpu9000'" run ${examples}/cake_bombardment.toml --backend gpu9000 --output ${out}/scene_unknown_backend)
+dustagg_cli_error(scene_missing_sample_file "sample.file" run ${examples}/cake_bombardment.toml --set sample.file=\"nothere.h5\" --output ${out}/scene_missing_sample_file)
+dustagg_cli_error(scene_bad_set "KEY=VALUE" run ${examples}/cake_bombardment.toml --set runsteps --output ${out}/scene_bad_set)
+add_test(NAME cli.run_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_run.sh $<TARGET_FILE:dustagg> ${out}/run_outputs ${examples})

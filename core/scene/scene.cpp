@@ -1,0 +1,250 @@
+#include "scene/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <toml++/toml.h>
+
+#include "generators/random.hpp"
+#include "io/sample_io.hpp"
+#include "material/material_file.hpp"
+#include "physics/characteristic.hpp"
+
+namespace dustagg {
+namespace {
+
+struct SceneError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The keys each table may hold; anything else is an error, never silently ignored.
+const std::map<std::string, std::set<std::string>> schema{
+    {"", {"name", "seed", "material", "effects", "sample", "projectiles", "run"}},
+    {"material", {"file"}},
+    {"effects", {"damping", "rolling", "sliding", "twisting"}},
+    {"sample", {"file", "generator", "n", "base_um", "seed", "migration"}},
+    {"projectiles", {"count", "speed_m_s", "gap_um"}},
+    {"run", {"dt_s", "steps", "output_every", "backend"}},
+};
+
+std::string joined(const std::set<std::string>& keys) {
+  std::string out;
+  for (const std::string& k : keys) out += (out.empty() ? "" : ", ") + k;
+  return out;
+}
+
+void check_keys(const toml::table& table, const std::string& section) {
+  const auto& allowed = schema.at(section);
+  for (const auto& [key, node] : table) {
+    const std::string name(key.str());
+    const std::string full = section.empty() ? name : section + "." + name;
+    if (!allowed.count(name)) throw SceneError(fmt::format("unknown key '{}' (allowed here: {})", full, joined(allowed)));
+    if (section.empty() && schema.count(name) && !node.is_table())
+      throw SceneError(fmt::format("'{}' must be a table ([{}])", name, name));
+    if (section.empty() && schema.count(name)) check_keys(*node.as_table(), name);
+  }
+}
+
+class Reader {
+ public:
+  explicit Reader(const toml::table& root) : root_(root) {}
+
+  const toml::node* find(const std::string& path) const { return root_.at_path(path).node(); }
+
+  double number(const std::string& path, std::optional<double> fallback, double lo, double hi, const char* unit) const {
+    const toml::node* node = find(path);
+    if (!node) {
+      if (fallback) return *fallback;
+      throw SceneError(fmt::format("missing key '{}' ({})", path, unit));
+    }
+    const auto value = node->value<double>();
+    if (!value || !(node->is_floating_point() || node->is_integer()))
+      throw SceneError(fmt::format("'{}' must be a number ({})", path, unit));
+    if (!std::isfinite(*value) || *value < lo || *value > hi)
+      throw SceneError(fmt::format("'{}' = {} is outside [{}, {}] ({})", path, *value, lo, hi, unit));
+    return *value;
+  }
+
+  std::int64_t integer(const std::string& path, std::optional<std::int64_t> fallback, std::int64_t lo, std::int64_t hi) const {
+    const toml::node* node = find(path);
+    if (!node) {
+      if (fallback) return *fallback;
+      throw SceneError(fmt::format("missing key '{}' (an integer)", path));
+    }
+    if (!node->is_integer()) throw SceneError(fmt::format("'{}' must be an integer", path));
+    const std::int64_t value = *node->value<std::int64_t>();
+    if (value < lo || value > hi) throw SceneError(fmt::format("'{}' = {} is outside [{}, {}]", path, value, lo, hi));
+    return value;
+  }
+
+  bool boolean(const std::string& path, bool fallback) const {
+    const toml::node* node = find(path);
+    if (!node) return fallback;
+    if (!node->is_boolean()) throw SceneError(fmt::format("'{}' must be true or false", path));
+    return *node->value<bool>();
+  }
+
+  std::string choice(const std::string& path, std::optional<std::string> fallback, const std::set<std::string>& allowed) const {
+    const toml::node* node = find(path);
+    if (!node) {
+      if (fallback) return *fallback;
+      throw SceneError(fmt::format("missing key '{}' (one of: {})", path, joined(allowed)));
+    }
+    if (!node->is_string()) throw SceneError(fmt::format("'{}' must be a string (one of: {})", path, joined(allowed)));
+    const std::string value = *node->value<std::string>();
+    if (!allowed.empty() && !allowed.count(value))
+      throw SceneError(fmt::format("'{}' = '{}' is not allowed (one of: {})", path, value, joined(allowed)));
+    return value;
+  }
+
+  std::vector<double> pair(const std::string& path, std::vector<double> fallback, double lo, double hi, const char* unit) const {
+    const toml::node* node = find(path);
+    if (!node) return fallback;
+    const toml::array* array = node->as_array();
+    if (!array || array->size() != 2) throw SceneError(fmt::format("'{}' must be a list of two numbers ({})", path, unit));
+    std::vector<double> out;
+    for (const toml::node& item : *array) {
+      const auto v = item.value<double>();
+      if (!v || !std::isfinite(*v) || *v < lo || *v > hi)
+        throw SceneError(fmt::format("'{}' must hold two numbers in [{}, {}] ({})", path, lo, hi, unit));
+      out.push_back(*v);
+    }
+    return out;
+  }
+
+ private:
+  const toml::table& root_;
+};
+
+void apply_override(toml::table& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw SceneError(fmt::format("--set '{}' is not KEY=VALUE (e.g. run.steps=100)", assignment));
+  const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("value = " + text);
+  } catch (const toml::parse_error&) {
+    // A bare word is taken as a string (--set run.backend=reference).
+    parsed = toml::parse("value = \"" + text + "\"");
+  }
+  toml::table* table = &root;
+  std::size_t from = 0;
+  for (std::size_t dot; (dot = path.find('.', from)) != std::string::npos; from = dot + 1) {
+    const std::string part = path.substr(from, dot - from);
+    if (!table->contains(part)) table->insert(part, toml::table{});
+    table = (*table)[part].as_table();
+    if (!table) throw SceneError(fmt::format("--set '{}': '{}' is not a table", assignment, part));
+  }
+  table->insert_or_assign(path.substr(from), *parsed["value"].node());
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  try {
+    if (!std::filesystem::exists(path)) throw SceneError("no such file");
+    toml::table root;
+    try {
+      root = toml::parse_file(path);
+    } catch (const toml::parse_error& e) {
+      throw SceneError(fmt::format("not valid TOML at line {}: {}", e.source().begin.line, std::string(e.description())));
+    }
+    for (const std::string& o : overrides) apply_override(root, o);
+    check_keys(root, "");
+    const Reader r(root);
+    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    const auto relative = [&](const std::string& file) { return std::filesystem::path(file).is_absolute() ? file : (dir / file).string(); };
+
+    Scene s;
+    s.source = path;
+    s.name = r.choice("name", std::filesystem::path(path).stem().string(), {});
+    s.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+    s.material = r.find("material.file") ? load_material_file(relative(r.choice("material.file", std::nullopt, {}))) : silicate();
+
+    const std::string damping = r.choice("effects.damping", "viscoelastic", {"viscoelastic", "constant", "none"});
+    s.effects.damping = damping == "viscoelastic" ? DampingModel::viscoelastic : damping == "constant" ? DampingModel::constant : DampingModel::none;
+    s.effects.rolling = r.boolean("effects.rolling", true);
+    s.effects.sliding = r.boolean("effects.sliding", true);
+    s.effects.twisting = r.boolean("effects.twisting", true);
+
+    const bool from_file = r.find("sample.file") != nullptr, from_generator = r.find("sample.generator") != nullptr;
+    if (from_file == from_generator) throw SceneError("[sample] needs exactly one of 'sample.file' and 'sample.generator'");
+    if (from_file) {
+      for (const char* key : {"sample.n", "sample.base_um", "sample.seed", "sample.migration"})
+        if (r.find(key)) throw SceneError(fmt::format("'{}' belongs to a generator, not to 'sample.file'", key));
+      s.sample_file = relative(r.choice("sample.file", std::nullopt, {}));
+      if (!std::filesystem::exists(s.sample_file))
+        throw SceneError(fmt::format("'sample.file' = '{}': no such file", s.sample_file));
+    } else {
+      const auto& kinds = generator_kinds();
+      GeneratorOptions g;
+      g.kind = r.choice("sample.generator", std::nullopt, std::set<std::string>(kinds.begin(), kinds.end()));
+      g.n = r.integer("sample.n", std::nullopt, 1, 100'000'000);
+      const std::vector<double> base = r.pair("sample.base_um", {100.0, 100.0}, 1e-3, 1e6, "um");
+      g.base_x_m = base[0] * 1e-6, g.base_z_m = base[1] * 1e-6;
+      g.seed = static_cast<std::uint64_t>(r.integer("sample.seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+      const std::string migration = r.choice("sample.migration", "random", {"random", "closest", "interior"});
+      g.migration = migration == "closest" ? MigrationChoice::closest : migration == "interior" ? MigrationChoice::interior : MigrationChoice::random;
+      try {
+        validate(g, s.material);
+      } catch (const std::invalid_argument& e) {
+        throw SceneError(fmt::format("[sample]: {}", e.what()));
+      }
+      s.generator = g;
+    }
+
+    s.projectiles.count = static_cast<int>(r.integer("projectiles.count", 0, 0, 1'000'000));
+    if (s.projectiles.count > 0) {
+      s.projectiles.speed_m_s = r.number("projectiles.speed_m_s", std::nullopt, 1e-9, 1e4, "m/s, > 0");
+      const std::vector<double> gap = r.pair("projectiles.gap_um", {0.0, 1.0}, 0.0, 1e6, "um");
+      if (gap[1] < gap[0]) throw SceneError("'projectiles.gap_um' must be [lower, upper] with lower <= upper");
+      s.projectiles.gap_min_m = gap[0] * 1e-6, s.projectiles.gap_max_m = gap[1] * 1e-6;
+    }
+
+    const CharacteristicScales scales = characteristic_scales(s.material);
+    s.dt_s = r.number("run.dt_s", scales.dt_default_s, 1e-18, scales.dt_max_s, "s, at most 0.05 P_s of the material");
+    s.steps = r.integer("run.steps", std::nullopt, 1, std::int64_t{1} << 40);
+    s.output_every = static_cast<int>(r.integer("run.output_every", std::max<std::int64_t>(1, s.steps / 100), 1, 1 << 30));
+    s.backend = r.choice("run.backend", "reference", {});
+    return s;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("scene '{}': {}", path, e.what()));
+  }
+}
+
+Particles build_particles(const Scene& scene) {
+  const Sample sample = scene.generator ? generate(*scene.generator, scene.material) : read_sample(scene.sample_file);
+  Particles p;
+  for (const Vec3& x : sample.position_m) p.add(x, Vec3::Zero());
+  if (scene.projectiles.count == 0) return p;
+  // Projectiles: uniform over the sample's footprint (x, z) shrunk by 2r, each starting gap_min..gap_max
+  // above the highest monomer under its fall line (2r wide), at least 2.05 r from every monomer, moving -y.
+  const double r = scene.material.radius_m;
+  Vec3 lo = sample.position_m.front(), hi = lo;
+  for (const Vec3& x : sample.position_m) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  Random rng(scene.seed);
+  for (int added = 0, attempts = 0; added < scene.projectiles.count; ++attempts) {
+    if (attempts > 1000 * scene.projectiles.count)
+      throw std::runtime_error(fmt::format("scene '{}': no free place for projectile {} above the sample", scene.source, added));
+    const double x = rng.uniform(lo.x() + 2 * r, std::max(lo.x() + 2 * r, hi.x() - 2 * r));
+    const double z = rng.uniform(lo.z() + 2 * r, std::max(lo.z() + 2 * r, hi.z() - 2 * r));
+    double column_top = -1e300;
+    for (const Vec3& c : sample.position_m)
+      if (std::hypot(c.x() - x, c.z() - z) < 2 * r) column_top = std::max(column_top, c.y());
+    if (column_top == -1e300) continue;  // a gap in the sample: draw again
+    const Vec3 start(x, column_top + 2.05 * r + rng.uniform(scene.projectiles.gap_min_m, scene.projectiles.gap_max_m), z);
+    bool free = true;
+    for (const Vec3& other : p.position_m) free = free && (other - start).norm() > 2.05 * r;
+    if (!free) continue;
+    p.add(start, Vec3(0.0, -scene.projectiles.speed_m_s, 0.0));
+    ++added;
+  }
+  return p;
+}
+
+}  // namespace dustagg

@@ -1,0 +1,44 @@
+// Scenes: a TOML file that says what to simulate (material, effects, the sample, projectiles, time
+// step and length, outputs, seed), validated into a typed description. Every error names the key,
+// the value and what is allowed. See examples/*.toml.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/engine.hpp"
+#include "generators/generators.hpp"
+
+namespace dustagg {
+
+struct ProjectileSpec {
+  int count = 0;
+  double speed_m_s = 0.0;
+  double gap_min_m = 0.0, gap_max_m = 1e-6;  // start height above the sample's surface under the fall line
+};
+
+struct Scene {
+  std::string source;        // the file it came from
+  std::string name;
+  std::uint64_t seed = 1;    // projectile placement (the generator has its own seed)
+  Material material;
+  Effects effects;
+  std::string sample_file;                  // either a file ...
+  std::optional<GeneratorOptions> generator;  // ... or a generator
+  ProjectileSpec projectiles;
+  double dt_s = 0.0;
+  std::int64_t steps = 0;
+  int output_every = 0;
+  std::string backend = "reference";
+};
+
+// Reads and validates a scene; overrides are "section.key=value" with a TOML value, applied before
+// validation (so they are checked like the file). Throws std::runtime_error("scene 'F': ...").
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// The particles of the scene: the sample (centred as stored) plus the projectiles, falling along -y.
+Particles build_particles(const Scene& scene);
+
+}  // namespace dustagg

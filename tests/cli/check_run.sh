@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# dustagg run writes trajectory.h5, trajectory.xdmf and summary.json; refuses an existing directory;
+# the Kokkos backends follow the reference's trajectory to the bit (they sum forces in the same order),
+# so the final kinetic energies, which depend on the state alone, print identically. (The energy
+# channels summed over contacts may differ in the last digit: contacts are stored in another order.)
+set -eu
+dustagg=$1; work=$2; examples=$3
+rm -rf "$work"; mkdir -p "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+"$dustagg" run "$examples/cake_bombardment.toml" --set run.steps=40 --output "$work/ref" > /dev/null 2>&1
+for f in trajectory.h5 trajectory.xdmf summary.json; do [ -s "$work/ref/$f" ] || fail "no $f"; done
+grep -q '"backend": "reference"' "$work/ref/summary.json" || fail "summary does not name the backend"
+grep -q 'particle_steps_per_s' "$work/ref/summary.json" || fail "summary has no throughput"
+grep -q 'Polyvertex' "$work/ref/trajectory.xdmf" || fail "XDMF has no point topology"
+if "$dustagg" run "$examples/cake_bombardment.toml" --set run.steps=5 --output "$work/ref" 2> "$work/err"; then fail "existing output overwritten"; fi
+grep -q "exists" "$work/err" || fail "refusal does not say why"
+for backend in $("$dustagg" info --json | grep -o '"kokkos-[a-z]*"' | tr -d '"' | grep -v cuda | grep -v hip); do
+  "$dustagg" run "$examples/cake_bombardment.toml" --set run.steps=40 --backend "$backend" --output "$work/$backend" > /dev/null 2>&1
+  a=$(grep -A14 '"final": {' "$work/ref/summary.json" | grep kinetic)
+  b=$(grep -A14 '"final": {' "$work/$backend/summary.json" | grep kinetic)
+  [ -n "$a" ] && [ "$a" = "$b" ] || fail "$backend final kinetic energies differ from the reference"
+  echo "compared $backend with reference"
+done
+echo ok
