@@ -10,6 +10,7 @@ add_library(dustagg_core STATIC
   engine/engine.cpp
   experiments/pair_collision.cpp
   io/atomic_output.cpp
+  io/checkpoint.cpp
   io/h5md_writer.cpp
   io/sample_io.cpp
   io/xdmf.cpp

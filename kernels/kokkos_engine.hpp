@@ -105,6 +105,79 @@ class KokkosEngine final : public Engine {
     return out;
   }
 
+  EngineState state() const override {
+    EngineState s;
+    s.step = step_count_;
+    s.particles = particles();
+    s.ledger = ledger_;
+    auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), f_);
+    auto t = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), t_);
+    for (int p = 0; p < n_; ++p) {
+      s.force_N.emplace_back(f(p, 0), f(p, 1), f(p, 2));
+      s.torque_Nm.emplace_back(t(p, 0), t(p, 1), t(p, 2));
+    }
+    const auto host = [](const auto& view) { return Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), view); };
+    auto ci = host(cur_.ci), cj = host(cur_.cj);
+    auto normal = host(cur_.normal_old);
+    auto delta = host(cur_.delta);
+    auto b1 = host(cur_.b1), b2 = host(cur_.b2);
+    auto twist = host(cur_.twist), damping = host(cur_.damping_old);
+    auto springs = host(cur_.springs_old);
+    for (int c = 0; c < n_contacts_; ++c) {
+      ContactRecord r{ci(c), cj(c), {Vec3::Zero(), Vec3::Zero(), 0.0}, Vec3(normal(c, 0), normal(c, 1), normal(c, 2)),
+                      delta(c), 0.0, {}};
+      if constexpr (Fx::pointers) {
+        r.tangential.pointer_i_body = Vec3(b1(c, 0), b1(c, 1), b1(c, 2));
+        r.tangential.pointer_j_body = Vec3(b2(c, 0), b2(c, 1), b2(c, 2));
+      }
+      if constexpr (Fx::twisting) r.tangential.twist_rad = twist(c);
+      if constexpr (Fx::damping_history) r.damping_force_old_N = damping(c);
+      if constexpr (Fx::pointers || Fx::twisting) r.springs_old = {springs(c, 0), springs(c, 1), springs(c, 2)};
+      s.contacts.push_back(r);
+    }
+    return s;
+  }
+
+  void restore(const EngineState& s) override {
+    if (static_cast<int>(s.particles.size()) != n_) throw std::invalid_argument("state has a different number of particles");
+    if (static_cast<int>(s.contacts.size()) > capacity_) throw std::runtime_error("contact capacity exceeded by the restored state");
+    upload(s.particles);
+    auto f = Kokkos::create_mirror_view(f_);
+    auto t = Kokkos::create_mirror_view(t_);
+    for (int p = 0; p < n_; ++p)
+      for (int k = 0; k < 3; ++k) f(p, k) = s.force_N[p][k], t(p, k) = s.torque_Nm[p][k];
+    Kokkos::deep_copy(f_, f);
+    Kokkos::deep_copy(t_, t);
+    const auto mirror = [](const auto& view) { return Kokkos::create_mirror_view(view); };
+    auto ci = mirror(cur_.ci), cj = mirror(cur_.cj), is_new = mirror(cur_.is_new);
+    auto normal = mirror(cur_.normal_old);
+    auto delta = mirror(cur_.delta), delta_old = mirror(cur_.delta_old);
+    auto b1 = mirror(cur_.b1), b2 = mirror(cur_.b2);
+    auto twist = mirror(cur_.twist), damping = mirror(cur_.damping_old);
+    auto springs = mirror(cur_.springs_old);
+    for (std::size_t c = 0; c < s.contacts.size(); ++c) {
+      const ContactRecord& r = s.contacts[c];
+      ci(c) = r.i, cj(c) = r.j, is_new(c) = 0;
+      for (int k = 0; k < 3; ++k) normal(c, k) = r.normal_old[k];
+      delta(c) = delta_old(c) = r.compression_m;
+      if constexpr (Fx::pointers)
+        for (int k = 0; k < 3; ++k) b1(c, k) = r.tangential.pointer_i_body[k], b2(c, k) = r.tangential.pointer_j_body[k];
+      if constexpr (Fx::twisting) twist(c) = r.tangential.twist_rad;
+      if constexpr (Fx::damping_history) damping(c) = r.damping_force_old_N;
+      if constexpr (Fx::pointers || Fx::twisting)
+        springs(c, 0) = r.springs_old.rolling_J, springs(c, 1) = r.springs_old.sliding_J, springs(c, 2) = r.springs_old.twisting_J;
+    }
+    Kokkos::deep_copy(cur_.ci, ci), Kokkos::deep_copy(cur_.cj, cj), Kokkos::deep_copy(cur_.is_new, is_new);
+    Kokkos::deep_copy(cur_.normal_old, normal), Kokkos::deep_copy(cur_.delta, delta), Kokkos::deep_copy(cur_.delta_old, delta_old);
+    Kokkos::deep_copy(cur_.b1, b1), Kokkos::deep_copy(cur_.b2, b2), Kokkos::deep_copy(cur_.twist, twist);
+    Kokkos::deep_copy(cur_.damping_old, damping), Kokkos::deep_copy(cur_.springs_old, springs);
+    n_contacts_ = static_cast<int>(s.contacts.size());
+    rebuild_slots();
+    ledger_ = s.ledger;
+    step_count_ = s.step;
+    host_valid_ = false;
+  }
+
   std::size_t bytes_per_particle() const override { return particle_bytes(); }
   std::size_t bytes_per_contact() const override { return contact_bytes(); }
 

@@ -13,6 +13,7 @@ add_executable(dustagg_tests
   test_h5md.cpp
   test_generators.cpp
   test_structure.cpp
+  test_checkpoint.cpp
 )
 target_link_libraries(dustagg_tests PRIVATE dustagg_core dustagg_reference hdf5::hdf5 GTest::gtest_main)
 target_compile_definitions(dustagg_tests PRIVATE DUSTAGG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -4,13 +4,16 @@
 #include <chrono>
 #include <cstdio>
 #include <fmt/format.h>
+#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include "commands.hpp"
 #include "io/atomic_output.hpp"
+#include "io/checkpoint.hpp"
 #include "io/h5md_writer.hpp"
 #include "io/xdmf.hpp"
 #include "scene/scene.hpp"
@@ -24,6 +27,9 @@ struct RunOptions {
   std::vector<std::string> overrides;
   std::string backend;
   std::string output;
+  std::string resume;
+  std::int64_t checkpoint_every = 0;  // 0: every tenth of the run
+  std::int64_t stop_after = 0;        // testing: stop after this many steps as if killed
   bool overwrite = false;
 };
 
@@ -60,63 +66,127 @@ nlohmann::json energy_json(const EnergyLedger& e) {
   return j;
 }
 
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
 void run_scene(const RunOptions& o) {
-  std::vector<std::string> overrides = o.overrides;
-  if (!o.backend.empty()) overrides.push_back("run.backend=\"" + o.backend + "\"");
-  const Scene scene = load_scene(o.scene, overrides);
+  namespace fs = std::filesystem;
+  const bool resuming = !o.resume.empty();
+  if (resuming && (!o.scene.empty() || !o.overrides.empty() || !o.backend.empty() || !o.output.empty()))
+    throw std::invalid_argument("--resume DIR takes no scene, --set, --backend or --output: they come from the checkpoint");
+  if (!resuming && o.scene.empty()) throw std::invalid_argument("give a scene file, or --resume DIR");
+
+  // What the run is: from the command line, or, on resume, from the checkpoint of the interrupted run.
+  CheckpointInfo info;
+  std::optional<EngineState> restored;
+  std::optional<StagedDirectory> staged;
+  if (resuming) {
+    staged.emplace(StagedDirectory::resume(o.resume));
+    restored = read_checkpoint((staged->staging() / "checkpoint.h5").string(), info);
+    if (file_text(info.scene_path) != info.scene_text)
+      throw std::runtime_error(fmt::format("scene '{}' has changed since the run started; resume needs the same scene", info.scene_path));
+  } else {
+    info.scene_path = o.scene;
+    info.scene_text = file_text(o.scene);
+    info.overrides = o.overrides;
+    if (!o.backend.empty()) info.overrides.push_back("run.backend=\"" + o.backend + "\"");
+  }
+  const Scene scene = load_scene(info.scene_path, info.overrides);
   const EngineFactory factory = engine_factory(scene.backend);  // refuses an unknown backend before any work
-  StagedDirectory staged(o.output.empty() ? scene.name + "-output" : o.output, o.overwrite);
+  info.backend = scene.backend;
+  if (!resuming) staged.emplace(StagedDirectory::resumable(o.output.empty() ? scene.name + "-output" : o.output, o.overwrite));
+  const fs::path trajectory = staged->staging() / "trajectory.h5", snapshot = staged->staging() / "trajectory.h5.at-checkpoint";
+  const std::int64_t checkpoint_every = o.checkpoint_every > 0 ? o.checkpoint_every : std::max<std::int64_t>(1, scene.steps / 10);
 
   const Particles particles = build_particles(scene);
   EngineConfig config{scene.material, scene.effects, scene.dt_s, 12};
   std::unique_ptr<Engine> engine = factory(config, particles);
-  RunParameters params{{{"command", "run"}, {"scene", scene.source}, {"name", scene.name}, {"backend", engine->name()},
-                        {"precision", "double"}, {"version", version_string}, {"units", "SI"}, {"seed", std::to_string(scene.seed)}},
-                       {{"dt_s", scene.dt_s}, {"steps", static_cast<double>(scene.steps)},
-                        {"output_every", static_cast<double>(scene.output_every)}, {"radius_m", scene.material.radius_m}}};
-  H5mdWriter writer((staged.staging() / "trajectory.h5").string(), particles.size(), params);
-  std::vector<double> frame_times;
-  const auto write_frame = [&] {
-    writer.write_frame(engine->step_count(), engine->time_s(), engine->particles(), engine->energies());
-    frame_times.push_back(engine->time_s());
+  std::optional<H5mdWriter> writer;
+  if (restored) {
+    engine->restore(*restored);
+    // The trajectory as it was at the checkpoint; frames written after it are dropped.
+    fs::copy_file(snapshot, trajectory, fs::copy_options::overwrite_existing);
+    writer.emplace(H5mdWriter::append(trajectory.string(), info.frames_written));
+  } else {
+    RunParameters params{{{"command", "run"}, {"scene", scene.source}, {"name", scene.name}, {"backend", engine->name()},
+                          {"precision", "double"}, {"version", version_string}, {"units", "SI"}, {"seed", std::to_string(scene.seed)}},
+                         {{"dt_s", scene.dt_s}, {"steps", static_cast<double>(scene.steps)},
+                          {"output_every", static_cast<double>(scene.output_every)}, {"radius_m", scene.material.radius_m}}};
+    writer.emplace(trajectory.string(), particles.size(), params);
+  }
+  const auto write_frame = [&] { writer->write_frame(engine->step_count(), engine->time_s(), engine->particles(), engine->energies()); };
+  const auto checkpoint = [&] {
+    writer->flush();
+    const fs::path copy = staged->staging() / ".trajectory.h5.copy";
+    fs::copy_file(trajectory, copy, fs::copy_options::overwrite_existing);
+    fs::rename(copy, snapshot);
+    info.frames_written = writer->frames();
+    write_checkpoint((staged->staging() / "checkpoint.h5").string(), engine->state(), info);
   };
-  write_frame();
+  if (!restored) {
+    write_frame();
+    checkpoint();
+  }
   const EnergyLedger initial = engine->energies();
   Progress progress(scene.steps);
   std::size_t max_contacts = engine->contacts().size();
   double contact_updates = 0.0;
+  const std::int64_t first_step = engine->step_count();
   const auto start = std::chrono::steady_clock::now();
-  for (std::int64_t k = 0; k < scene.steps; ++k) {
-    engine->step();
+  while (engine->step_count() < scene.steps) {
+    try {
+      engine->step();
+    } catch (const NonFiniteState& e) {
+      throw std::runtime_error(fmt::format("{}; the last good checkpoint is in {} (step {})", e.what(),
+                                           staged->staging().string(), (engine->step_count() / checkpoint_every) * checkpoint_every));
+    }
     const std::size_t contacts = engine->contacts().size();
     contact_updates += static_cast<double>(contacts);
     max_contacts = std::max(max_contacts, contacts);
-    if (engine->step_count() % scene.output_every == 0 || k + 1 == scene.steps) write_frame();
+    const std::int64_t step = engine->step_count();
+    if (step % scene.output_every == 0 || step == scene.steps) write_frame();
+    if (step % checkpoint_every == 0 && step < scene.steps) checkpoint();
     progress.update(*engine, contacts);
+    if (o.stop_after > 0 && step - first_step >= o.stop_after) {
+      std::fprintf(stderr, "dustagg: stopped after %lld steps as asked; continue with --resume %s\n",
+                   static_cast<long long>(step - first_step), staged->target().string().c_str());
+      std::exit(3);
+    }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  writer.close();
-  write_xdmf((staged.staging() / "trajectory.xdmf").string(), "trajectory.h5", particles.size(), frame_times);
+  std::vector<double> frame_times;
+  writer->close();
+  // Frame f holds step f * output_every, the last one the final step.
+  const std::uint64_t frames = writer->frames();
+  for (std::uint64_t f = 0; f < frames; ++f) {
+    const std::int64_t step = std::min<std::int64_t>(static_cast<std::int64_t>(f) * scene.output_every, scene.steps);
+    frame_times.push_back(static_cast<double>(step) * scene.dt_s);
+  }
+  write_xdmf((staged->staging() / "trajectory.xdmf").string(), "trajectory.h5", particles.size(), frame_times);
+  fs::remove(snapshot);
+  fs::remove(staged->staging() / "checkpoint.h5");
 
   const EnergyLedger final_energy = engine->energies();
+  const std::int64_t steps_here = engine->step_count() - first_step;
   const nlohmann::json summary{
       {"scene", scene.source}, {"name", scene.name}, {"backend", engine->name()},
       {"device", engine->name() == "kokkos-cuda" || engine->name() == "kokkos-hip" ? "GPU" : "host CPU"},
       {"precision", "double"}, {"version", version_string}, {"seed", scene.seed},
-      {"particles", particles.size()}, {"steps", engine->step_count()}, {"dt_s", scene.dt_s},
-      {"simulated_time_s", engine->time_s()}, {"wall_time_s", wall},
-      {"particle_steps_per_s", particles.size() * static_cast<double>(scene.steps) / wall},
+      {"particles", particles.size()}, {"steps", engine->step_count()}, {"resumed_from_step", restored ? restored->step : 0},
+      {"dt_s", scene.dt_s}, {"simulated_time_s", engine->time_s()}, {"wall_time_s", wall},
+      {"particle_steps_per_s", particles.size() * static_cast<double>(steps_here) / wall},
       {"contact_updates_per_s", contact_updates / wall},
       {"contacts", {{"final", engine->contacts().size()}, {"max", max_contacts}}},
       {"bytes_per_particle", engine->bytes_per_particle()}, {"bytes_per_contact", engine->bytes_per_contact()},
-      {"energy_J", {{"initial", energy_json(initial)}, {"final", energy_json(final_energy)},
-                    {"balance_residual", (final_energy.total() - initial.total()) / std::max(1e-300, std::fabs(initial.total()))}}},
-      {"frames", frame_times.size()}};
-  std::ofstream(staged.staging() / "summary.json") << summary.dump(2) << "\n";
-  staged.commit();
+      {"energy_J", {{"at_start_of_this_invocation", energy_json(initial)}, {"final", energy_json(final_energy)}}},
+      {"frames", frames}};
+  std::ofstream(staged->staging() / "summary.json") << summary.dump(2) << "\n";
+  staged->commit();
   fmt::print("{}: {} steps of {} particles on {} in {:.3g} s ({:.3g} particle-steps/s); output in {}\n", scene.name,
-             scene.steps, particles.size(), engine->name(), wall, summary["particle_steps_per_s"].get<double>(),
-             staged.target().string());
+             steps_here, particles.size(), engine->name(), wall, summary["particle_steps_per_s"].get<double>(),
+             staged->target().string());
 }
 
 }  // namespace
@@ -124,11 +194,16 @@ void run_scene(const RunOptions& o) {
 void add_run_command(CLI::App& app) {
   auto o = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand("run", "Simulate a scene (TOML): trajectory, XDMF sidecar and summary");
-  cmd->add_option("scene", o->scene, "Scene file (see examples/)")->required();
+  cmd->add_option("scene", o->scene, "Scene file (see examples/)");
   cmd->add_option("--set", o->overrides, "Override a scene value: SECTION.KEY=VALUE (repeatable)");
   cmd->add_option("--backend", o->backend, "Engine (default: the scene's run.backend)");
   cmd->add_option("--output", o->output, "Output directory to create (default: <scene name>-output)");
-  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing output directory");
+  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing output directory (or interrupted run)");
+  cmd->add_option("--resume", o->resume, "Continue the interrupted run whose output directory this was");
+  cmd->add_option("--checkpoint-every", o->checkpoint_every, "Steps between checkpoints (default: a tenth of the run)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--stop-after", o->stop_after, "Stop after this many steps as if interrupted (for testing resume)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([o] { run_scene(*o); });
 }
 

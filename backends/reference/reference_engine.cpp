@@ -195,6 +195,33 @@ std::vector<ContactSnapshot> ReferenceEngine::contacts() const {
   return out;
 }
 
+EngineState ReferenceEngine::state() const {
+  EngineState s;
+  s.step = step_count_;
+  s.particles = particles_;
+  s.force_N = force_N_;
+  s.torque_Nm = torque_Nm_;
+  s.ledger = ledger_;
+  for (const Contact& c : contacts_)
+    s.contacts.push_back({c.i, c.j, c.tangential, c.normal_old, c.compression_old_m, c.damping_force_old_N, c.springs_old});
+  return s;
+}
+
+void ReferenceEngine::restore(const EngineState& s) {
+  if (s.particles.size() != particles_.size()) throw std::invalid_argument("state has a different number of particles");
+  step_count_ = s.step;
+  particles_ = s.particles;
+  force_N_ = s.force_N;
+  torque_Nm_ = s.torque_Nm;
+  ledger_ = s.ledger;
+  contacts_.clear();
+  compression_m_.clear();
+  for (const ContactRecord& r : s.contacts) {
+    contacts_.push_back({r.i, r.j, r.tangential, r.normal_old, r.compression_m, false, r.damping_force_old_N, r.springs_old});
+    compression_m_.push_back(r.compression_m);
+  }
+}
+
 void ReferenceEngine::check_capacity() const {
   std::vector<int> count(particles_.size(), 0);
   for (const Contact& c : contacts_)

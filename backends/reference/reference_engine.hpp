@@ -39,6 +39,9 @@ class ReferenceEngine final : public Engine {
   std::size_t bytes_per_particle() const override { return 8 * sizeof(Vec3) + sizeof(Quat); }
   std::size_t bytes_per_contact() const override { return sizeof(Contact) + sizeof(double); }
 
+  EngineState state() const override;
+  void restore(const EngineState& state) override;
+
   const std::vector<Contact>& contact_histories() const { return contacts_; }
 
  private:

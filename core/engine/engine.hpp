@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/engine_state.hpp"
 #include "physics/damping.hpp"
 #include "physics/material.hpp"
 #include "state/energy.hpp"
@@ -57,6 +58,10 @@ class Engine {
   // Bytes of state the engine keeps per particle and per contact (depends on the effects simulated).
   virtual std::size_t bytes_per_particle() const = 0;
   virtual std::size_t bytes_per_contact() const = 0;
+  // The complete state, and its restoration: a restored engine continues bit for bit as if it had
+  // not stopped (same backend, same configuration).
+  virtual EngineState state() const = 0;
+  virtual void restore(const EngineState& state) = 0;
 };
 
 }  // namespace dustagg

@@ -22,8 +22,51 @@ StagedDirectory::StagedDirectory(fs::path target, bool overwrite)
                                          err ? err.message() : "unknown error"));
 }
 
+namespace {
+fs::path resumable_staging(const fs::path& target) {
+  return fs::absolute(target).parent_path() / fmt::format(".{}.partial", target.filename().string());
+}
+}  // namespace
+
+StagedDirectory StagedDirectory::resumable(fs::path target, bool overwrite) {
+  StagedDirectory d;
+  d.target_ = std::move(target);
+  d.overwrite_ = overwrite;
+  d.keep_on_failure_ = true;
+  if (fs::exists(d.target_) && !overwrite)
+    throw std::runtime_error(fmt::format("output directory '{}' exists; choose another or pass --overwrite", d.target_.string()));
+  d.staging_ = resumable_staging(d.target_);
+  if (fs::exists(d.staging_)) {
+    if (!overwrite)
+      throw std::runtime_error(fmt::format("an interrupted run of '{}' exists ({}): continue it with --resume {}, or pass --overwrite",
+                                           d.target_.string(), d.staging_.string(), d.target_.string()));
+    fs::remove_all(d.staging_);
+  }
+  std::error_code err;
+  if (!fs::create_directories(d.staging_, err) || err)
+    throw std::runtime_error(fmt::format("cannot create output directory '{}': {}", d.staging_.string(), err ? err.message() : "unknown error"));
+  return d;
+}
+
+StagedDirectory StagedDirectory::resume(fs::path target) {
+  StagedDirectory d;
+  d.target_ = std::move(target);
+  d.keep_on_failure_ = true;
+  d.staging_ = resumable_staging(d.target_);
+  if (!fs::is_directory(d.staging_))
+    throw std::runtime_error(fmt::format("no interrupted run of '{}' to resume (no {})", d.target_.string(), d.staging_.string()));
+  if (fs::exists(d.target_)) throw std::runtime_error(fmt::format("'{}' exists already: that run has finished", d.target_.string()));
+  return d;
+}
+
+StagedDirectory::StagedDirectory(StagedDirectory&& other) noexcept
+    : target_(std::move(other.target_)), staging_(std::move(other.staging_)), overwrite_(other.overwrite_),
+      committed_(other.committed_), keep_on_failure_(other.keep_on_failure_) {
+  other.committed_ = true;  // the moved-from object owns nothing
+}
+
 StagedDirectory::~StagedDirectory() {
-  if (!committed_) {
+  if (!committed_ && !keep_on_failure_) {
     std::error_code err;
     fs::remove_all(staging_, err);
   }

@@ -12,6 +12,11 @@ class StagedDirectory {
   // Throws std::runtime_error if `target` exists and overwrite is false, or if its parent cannot
   // be written.
   StagedDirectory(std::filesystem::path target, bool overwrite);
+  // A resumable run stages into .NAME.partial (no process id), which survives a failure or a kill with
+  // its last checkpoint; `resume` reopens it.
+  static StagedDirectory resumable(std::filesystem::path target, bool overwrite);
+  static StagedDirectory resume(std::filesystem::path target);
+  StagedDirectory(StagedDirectory&& other) noexcept;
   ~StagedDirectory();
   StagedDirectory(const StagedDirectory&) = delete;
   StagedDirectory& operator=(const StagedDirectory&) = delete;
@@ -21,9 +26,11 @@ class StagedDirectory {
   void commit();
 
  private:
+  StagedDirectory() = default;
   std::filesystem::path target_, staging_;
-  bool overwrite_;
+  bool overwrite_ = false;
   bool committed_ = false;
+  bool keep_on_failure_ = false;
 };
 
 // The same for a single file: written as a hidden file beside the target, renamed by commit().

@@ -126,6 +126,51 @@ H5mdWriter::H5mdWriter(const std::string& path, std::size_t n_particles, const R
   H5Gclose(params);
 }
 
+H5mdWriter::H5mdWriter(H5mdWriter&& other) noexcept
+    : file_(other.file_), n_particles_(other.n_particles_), frames_(other.frames_),
+      particle_series_(std::move(other.particle_series_)), energy_series_(std::move(other.energy_series_)) {
+  other.file_ = -1;
+}
+
+H5mdWriter::Series H5mdWriter::open_series(std::int64_t file, const std::string& path, std::uint64_t keep_frames) {
+  Series s;
+  s.group = H5Gopen2(file, path.c_str(), H5P_DEFAULT);
+  if (s.group < 0) throw std::runtime_error(fmt::format("trajectory has no {}", path));
+  s.step = H5Dopen2(s.group, "step", H5P_DEFAULT);
+  s.time = H5Dopen2(s.group, "time", H5P_DEFAULT);
+  s.value = H5Dopen2(s.group, "value", H5P_DEFAULT);
+  const hid_t space = H5Dget_space(s.value);
+  std::vector<hsize_t> dims(H5Sget_simple_extent_ndims(space));
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  H5Sclose(space);
+  if (dims.empty() || dims[0] < keep_frames) throw std::runtime_error(fmt::format("trajectory {} has fewer frames than the checkpoint", path));
+  s.frame_shape.assign(dims.begin() + 1, dims.end());
+  // Drop the frames written after the checkpoint.
+  dims[0] = keep_frames;
+  const hsize_t frames[1] = {keep_frames};
+  check(H5Dset_extent(s.value, dims.data()), "extent");
+  check(H5Dset_extent(s.step, frames), "extent");
+  check(H5Dset_extent(s.time, frames), "extent");
+  return s;
+}
+
+H5mdWriter H5mdWriter::append(const std::string& path, std::uint64_t keep_frames) {
+  H5mdWriter w;
+  w.file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (w.file_ < 0) throw std::runtime_error(fmt::format("cannot reopen trajectory '{}'", path));
+  for (const char* name : {"position", "velocity", "angular_velocity", "orientation"})
+    w.particle_series_.push_back(w.open_series(w.file_, std::string("particles/all/") + name, keep_frames));
+  for (const auto& [name, value] : EnergyLedger{}.channels())
+    w.energy_series_.push_back(w.open_series(w.file_, std::string("observables/energy/") + name, keep_frames));
+  w.n_particles_ = w.particle_series_.front().frame_shape.at(0);
+  w.frames_ = keep_frames;
+  return w;
+}
+
+void H5mdWriter::flush() {
+  if (file_ >= 0) check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush");
+}
+
 H5mdWriter::~H5mdWriter() {
   try {
     close();

@@ -59,3 +59,4 @@ dustagg_cli_error(scene_unknown_backend "unknown backend 'gpu9000'" run ${exampl
 dustagg_cli_error(scene_missing_sample_file "sample.file" run ${examples}/cake_bombardment.toml --set sample.file=\"nothere.h5\" --output ${out}/scene_missing_sample_file)
 dustagg_cli_error(scene_bad_set "KEY=VALUE" run ${examples}/cake_bombardment.toml --set runsteps --output ${out}/scene_bad_set)
 add_test(NAME cli.run_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_run.sh $<TARGET_FILE:dustagg> ${out}/run_outputs ${examples})
+add_test(NAME cli.resume_is_bit_identical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.sh $<TARGET_FILE:dustagg> ${out}/resume ${examples}/cake_bombardment.toml)

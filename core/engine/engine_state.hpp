@@ -1,0 +1,31 @@
+// Everything an engine needs to continue a run exactly where it stopped: written to checkpoints and
+// read back by --resume. Between steps no contact is "new", so that flag is not part of the state.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "physics/contact_interaction.hpp"
+#include "state/energy.hpp"
+#include "state/particles.hpp"
+
+namespace dustagg {
+
+struct ContactRecord {
+  int i, j;                         // i < j
+  TangentialHistory tangential;     // body-frame pointers and twist
+  Vec3 normal_old;                  // normal of the last evaluation
+  double compression_m;             // delta of the last evaluation
+  double damping_force_old_N;       // damping force of the last evaluation
+  SpringEnergies springs_old;       // spring energies of the last evaluation
+};
+
+struct EngineState {
+  std::int64_t step = 0;
+  Particles particles;
+  std::vector<Vec3> force_N, torque_Nm;  // at the current positions (the next step's "old" ones)
+  std::vector<ContactRecord> contacts;   // in the engine's storage order
+  EnergyLedger ledger;                   // dissipated channels accumulated so far
+};
+
+}  // namespace dustagg
