@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # dustagg run writes trajectory.h5, trajectory.xdmf and summary.json; refuses an existing directory;
 # the Kokkos backends follow the reference's trajectory to the bit (they sum forces in the same order),
-# so the final kinetic energies, which depend on the state alone, print identically. (The energy
-# channels summed over contacts may differ in the last digit: contacts are stored in another order.)
+# so the final positions and velocities are identical. (Energies may differ in the last digit: they are
+# parallel reductions, whose order depends on the threads.)
 set -eu
 dustagg=$1; work=$2; examples=$3
 rm -rf "$work"; mkdir -p "$work"
@@ -14,11 +14,11 @@ grep -q 'particle_steps_per_s' "$work/ref/summary.json" || fail "summary has no 
 grep -q 'Polyvertex' "$work/ref/trajectory.xdmf" || fail "XDMF has no point topology"
 if "$dustagg" run "$examples/cake_bombardment.toml" --set run.steps=5 --output "$work/ref" 2> "$work/err"; then fail "existing output overwritten"; fi
 grep -q "exists" "$work/err" || fail "refusal does not say why"
+"$dustagg" export "$work/ref/trajectory.h5" --format csv --output "$work/ref.csv"
 for backend in $("$dustagg" info --json | grep -o '"kokkos-[a-z]*"' | tr -d '"' | grep -v cuda | grep -v hip); do
   "$dustagg" run "$examples/cake_bombardment.toml" --set run.steps=40 --backend "$backend" --output "$work/$backend" > /dev/null 2>&1
-  a=$(grep -A14 '"final": {' "$work/ref/summary.json" | grep kinetic)
-  b=$(grep -A14 '"final": {' "$work/$backend/summary.json" | grep kinetic)
-  [ -n "$a" ] && [ "$a" = "$b" ] || fail "$backend final kinetic energies differ from the reference"
+  "$dustagg" export "$work/$backend/trajectory.h5" --format csv --output "$work/$backend.csv"
+  cmp -s <(tail -n +2 "$work/ref.csv") <(tail -n +2 "$work/$backend.csv") || fail "$backend final positions differ from the reference"
   echo "compared $backend with reference"
 done
 echo ok
