@@ -222,3 +222,41 @@ TEST(Generators, BadOptionsAreRefusedWithTheReason) {
 
 }  // namespace
 }  // namespace dustagg
+
+namespace dustagg {
+namespace {
+
+TEST(Generators, CutsKeepTheInsideAndOneComponent) {
+  GeneratorOptions o;
+  o.kind = "bam2";
+  o.n = 3000;
+  o.seed = 8;
+  o.cut_box_m = Vec3(12e-6, 8e-6, 12e-6);
+  const Sample box = generate(o, mat);
+  Vec3 com = Vec3::Zero();
+  for (const Vec3& p : box.position_m) com += p;
+  com /= static_cast<double>(box.position_m.size());
+  Vec3 extent = Vec3::Zero();
+  for (const Vec3& p : box.position_m) extent = extent.cwiseMax((p - com).cwiseAbs());
+  // Centres lie inside the box about the (original) centre of mass; the kept part's own centre of mass
+  // moves a little, so allow one monomer diameter.
+  EXPECT_LT(extent.y(), 4e-6 + 2 * mat.radius_m);
+  EXPECT_GT(box.position_m.size(), 100u);
+  EXPECT_LT(box.position_m.size(), 3000u);
+  EXPECT_EQ(analyze_structure(box, mat).n_components, 1u);
+  o.cut_box_m = Vec3::Zero();
+  o.cut_sphere_radius_m = 5e-6;
+  const Sample ball = generate(o, mat);
+  EXPECT_LT(analyze_structure(ball, mat).outer_radius_m, 5e-6 + 2 * mat.radius_m);
+  o.kind = "rbd";
+  o.cut_sphere_radius_m = 0.0;
+  o.n = 3000;
+  o.base_x_m = o.base_z_m = 25e-6;  // as make() builds the whole cake
+  o.slice_top_fraction = 0.25;
+  const Sample sliced = generate(o, mat);
+  const Sample whole = make("rbd", 3000, 8);
+  EXPECT_LT(analyze_structure(sliced, mat).height_m.value(), 0.8 * analyze_structure(whole, mat).height_m.value());
+}
+
+}  // namespace
+}  // namespace dustagg

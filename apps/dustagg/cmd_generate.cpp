@@ -20,6 +20,7 @@ struct GenerateOptions {
   double height_um = 0.0;
   double slice_top = 0.0;
   double cut_sphere_um = 0.0;
+  std::vector<double> cut_box_um;
   std::uint64_t seed = 1;
   std::string migration = "random";
   std::string material_file;
@@ -37,6 +38,7 @@ void run_generate(const GenerateOptions& o) {
   g.target_height_m = o.height_um * 1e-6;
   g.slice_top_fraction = o.slice_top;
   g.cut_sphere_radius_m = o.cut_sphere_um * 1e-6;
+  if (!o.cut_box_um.empty()) g.cut_box_m = 1e-6 * Vec3(o.cut_box_um.at(0), o.cut_box_um.at(1), o.cut_box_um.at(2));
   g.seed = o.seed;
   g.migration = o.migration == "closest" ? MigrationChoice::closest
                 : o.migration == "interior" ? MigrationChoice::interior : MigrationChoice::random;
@@ -72,6 +74,8 @@ void add_generate_command(CLI::App& app) {
   cmd->add_option("--height-um", o->height_um, "rbd: deposit until this height instead of --n monomers");
   cmd->add_option("--slice-top", o->slice_top, "rbd: remove this fraction of the height from the top");
   cmd->add_option("--cut-sphere-um", o->cut_sphere_um, "aggregates: keep a sphere of this radius about the centre of mass");
+  cmd->add_option("--cut-box-um", o->cut_box_um, "aggregates: keep a box with these edges (X Y Z, um) about the centre of mass")
+      ->expected(3);
   cmd->add_option("--seed", o->seed, "Random seed (every draw comes from it)");
   cmd->add_option("--migration", o->migration, "bam1/bam2: which valid migration to take")
       ->check(CLI::IsMember({"random", "closest", "interior"}));

@@ -35,9 +35,14 @@ void validate(const GeneratorOptions& o, const Material& mat) {
   }
   if (!(o.slice_top_fraction >= 0.0 && o.slice_top_fraction < 1.0))
     throw std::invalid_argument(fmt::format("the top slice must be a fraction in [0, 1), got {}", o.slice_top_fraction));
+  if (!o.cut_box_m.allFinite() || (o.cut_box_m.array() < 0.0).any() ||
+      (o.cut_box_m != Vec3::Zero() && (o.cut_box_m.array() <= 0.0).any()))
+    throw std::invalid_argument("the cut box needs three positive edges");
+  if (o.cut_box_m != Vec3::Zero() && o.cut_sphere_radius_m > 0.0) throw std::invalid_argument("cut a sphere or a box, not both");
   if (!std::isfinite(o.cut_sphere_radius_m) || o.cut_sphere_radius_m < 0.0)
     throw std::invalid_argument("the cut sphere radius must be a positive length");
-  if (o.kind == "rbd" && o.cut_sphere_radius_m > 0.0) throw std::invalid_argument("a cake cannot be cut to a sphere");
+  if (o.kind == "rbd" && (o.cut_sphere_radius_m > 0.0 || o.cut_box_m != Vec3::Zero()))
+    throw std::invalid_argument("a cake is cut with its base and slices, not to a sphere or box");
   if (o.kind != "rbd" && o.slice_top_fraction > 0.0) throw std::invalid_argument("only a cake (rbd) can be sliced from the top");
 }
 
@@ -92,14 +97,26 @@ void keep_largest_component(Sample& sample, const Material& mat) {
   keep_monomers(sample, keep);
 }
 
-void cut_sphere(Sample& sample, const Material& mat, double radius_m) {
+namespace {
+// Keeps the monomers whose offset from the centre of mass passes `inside`, then the largest component.
+template <class Inside>
+void cut(Sample& sample, const Material& mat, Inside inside) {
   Vec3 com = Vec3::Zero();
   for (const Vec3& p : sample.position_m) com += p;
   com /= static_cast<double>(sample.position_m.size());
   std::vector<bool> keep(sample.position_m.size());
-  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = (sample.position_m[i] - com).norm() < radius_m;
+  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = inside(sample.position_m[i] - com);
   keep_monomers(sample, keep);
   keep_largest_component(sample, mat);
+}
+}  // namespace
+
+void cut_sphere(Sample& sample, const Material& mat, double radius_m) {
+  cut(sample, mat, [radius_m](const Vec3& offset) { return offset.norm() < radius_m; });
+}
+
+void cut_box(Sample& sample, const Material& mat, const Vec3& edges_m) {
+  cut(sample, mat, [half = 0.5 * edges_m](const Vec3& offset) { return (offset.cwiseAbs().array() < half.array()).all(); });
 }
 
 Sample generate(const GeneratorOptions& o, const Material& mat) {
@@ -113,6 +130,8 @@ Sample generate(const GeneratorOptions& o, const Material& mat) {
   sample.seed = o.seed;
   remove_accidental_contacts(sample, mat);
   keep_largest_component(sample, mat);
+  // Only the top can be sliced: an RBD cake is a forest of columns that meet only at the floor, so a
+  // bottom slice would leave nothing that the wall holds together.
   if (o.slice_top_fraction > 0.0) {
     double top = *sample.floor_y_m;
     for (const Vec3& p : sample.position_m) top = std::max(top, p.y());
@@ -124,6 +143,7 @@ Sample generate(const GeneratorOptions& o, const Material& mat) {
     keep_largest_component(sample, mat);
   }
   if (o.cut_sphere_radius_m > 0.0) cut_sphere(sample, mat, o.cut_sphere_radius_m);
+  if (o.cut_box_m != Vec3::Zero()) cut_box(sample, mat, o.cut_box_m);
   if (sample.position_m.empty()) throw std::runtime_error("the generated sample is empty after filtering");
   sample.parameters = {{"n_requested", static_cast<double>(o.n)},
                        {"base_x_m", o.kind == "rbd" ? o.base_x_m : 0.0},
@@ -131,6 +151,9 @@ Sample generate(const GeneratorOptions& o, const Material& mat) {
                        {"target_height_m", o.target_height_m},
                        {"slice_top_fraction", o.slice_top_fraction},
                        {"cut_sphere_radius_m", o.cut_sphere_radius_m},
+                       {"cut_box_x_m", o.cut_box_m.x()},
+                       {"cut_box_y_m", o.cut_box_m.y()},
+                       {"cut_box_z_m", o.cut_box_m.z()},
                        {"migration", static_cast<double>(o.migration)}};
   return sample;
 }

@@ -21,8 +21,9 @@ struct GeneratorOptions {
   std::int64_t n = 0;               // number of monomers to place (bcca: a power of two)
   double base_x_m = 100e-6, base_z_m = 100e-6;  // rbd: base of the cake
   double target_height_m = 0.0;     // rbd: deposit until this height instead of n monomers
-  double slice_top_fraction = 0.0;  // rbd: remove this fraction of the height from the top
-  double cut_sphere_radius_m = 0.0; // aggregates: keep only monomers within this radius of the centre of mass
+  double slice_top_fraction = 0.0;    // rbd: remove this fraction of the height from the top
+  double cut_sphere_radius_m = 0.0;   // aggregates: keep only monomers within this radius of the centre of mass
+  Vec3 cut_box_m = Vec3::Zero();      // aggregates: keep only monomers in this box (edges) about the centre of mass
   std::uint64_t seed = 1;
   MigrationChoice migration = MigrationChoice::random;
 };
@@ -38,7 +39,9 @@ Sample generate(const GeneratorOptions& options, const Material& mat);
 // d_eq (within 1e-3 delta0), then keep the largest connected component (for cakes, walls are nodes).
 void remove_accidental_contacts(Sample& sample, const Material& mat);
 void keep_largest_component(Sample& sample, const Material& mat);
-// Keep the monomers within radius_m of the centre of mass, then the largest component.
+// Keep the monomers within radius_m of the centre of mass (or inside a box of the given edges centred
+// there), then the largest component.
 void cut_sphere(Sample& sample, const Material& mat, double radius_m);
+void cut_box(Sample& sample, const Material& mat, const Vec3& edges_m);
 
 }  // namespace dustagg
