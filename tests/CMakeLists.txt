@@ -14,6 +14,7 @@ add_executable(dustagg_tests
   test_generators.cpp
   test_structure.cpp
   test_checkpoint.cpp
+  test_ensemble.cpp
 )
 target_link_libraries(dustagg_tests PRIVATE dustagg_core dustagg_reference hdf5::hdf5 GTest::gtest_main)
 target_compile_definitions(dustagg_tests PRIVATE DUSTAGG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -70,7 +70,7 @@ Particles bombarded_cake(const Material& mat) {
   scene.generator = o;
   scene.seed = 99;
   scene.projectiles = {10, 15.0, 0.0, 1e-6};
-  return build_particles(scene);
+  return build_member(scene, 0);
 }
 
 std::vector<std::pair<int, int>> pairs_of(const std::vector<ContactSnapshot>& contacts) {

@@ -16,6 +16,7 @@
 #include "io/checkpoint.hpp"
 #include "io/h5md_writer.hpp"
 #include "io/xdmf.hpp"
+#include "physics/contact_law.hpp"
 #include "scene/scene.hpp"
 #include "version.hpp"
 
@@ -100,7 +101,8 @@ void run_scene(const RunOptions& o) {
   const fs::path trajectory = staged->staging() / "trajectory.h5", snapshot = staged->staging() / "trajectory.h5.at-checkpoint";
   const std::int64_t checkpoint_every = o.checkpoint_every > 0 ? o.checkpoint_every : std::max<std::int64_t>(1, scene.steps / 10);
 
-  const Particles particles = build_particles(scene);
+  const Ensemble ensemble = build_ensemble(scene);
+  const Particles& particles = ensemble.particles;
   EngineConfig config{scene.material, scene.effects, scene.dt_s, 12};
   std::unique_ptr<Engine> engine = factory(config, particles);
   std::optional<H5mdWriter> writer;
@@ -169,6 +171,25 @@ void run_scene(const RunOptions& o) {
   fs::remove(staged->staging() / "checkpoint.h5");
 
   const EnergyLedger final_energy = engine->energies();
+  // Per member: particles, contacts, kinetic energy (members never touch, so contacts split cleanly).
+  nlohmann::json members = nlohmann::json::array();
+  {
+    const Particles& p = engine->particles();
+    const auto member_of = [&](std::size_t i) {
+      return static_cast<int>(std::upper_bound(ensemble.first.begin(), ensemble.first.end(), i) - ensemble.first.begin()) - 1;
+    };
+    std::vector<std::size_t> contacts(scene.members, 0);
+    for (const ContactSnapshot& c : engine->contacts()) ++contacts[member_of(static_cast<std::size_t>(c.i))];
+    const Monomer mono = make_monomer(scene.material);
+    for (int m = 0; m < scene.members; ++m) {
+      double kinetic = 0.0;
+      for (std::size_t i = ensemble.first[m]; i < ensemble.first[m + 1]; ++i)
+        kinetic += 0.5 * mono.mass_kg * p.velocity_m_s[i].squaredNorm() + 0.5 * mono.inertia_kg_m2 * p.angular_velocity_rad_s[i].squaredNorm();
+      members.push_back({{"member", m}, {"first_particle", ensemble.first[m]}, {"particles", ensemble.first[m + 1] - ensemble.first[m]},
+                         {"contacts", contacts[m]}, {"kinetic_J", kinetic},
+                         {"sample_seed", scene.generator ? scene.generator->seed + m : 0}, {"projectile_seed", scene.seed + m}});
+    }
+  }
   const std::int64_t steps_here = engine->step_count() - first_step;
   const nlohmann::json summary{
       {"scene", scene.source}, {"name", scene.name}, {"backend", engine->name()},
@@ -181,7 +202,7 @@ void run_scene(const RunOptions& o) {
       {"contacts", {{"final", engine->contacts().size()}, {"max", max_contacts}}},
       {"bytes_per_particle", engine->bytes_per_particle()}, {"bytes_per_contact", engine->bytes_per_contact()},
       {"energy_J", {{"at_start_of_this_invocation", energy_json(initial)}, {"final", energy_json(final_energy)}}},
-      {"frames", frames}};
+      {"frames", frames}, {"members", members}};
   std::ofstream(staged->staging() / "summary.json") << summary.dump(2) << "\n";
   staged->commit();
   fmt::print("{}: {} steps of {} particles on {} in {:.3g} s ({:.3g} particle-steps/s); output in {}\n", scene.name,

@@ -23,7 +23,8 @@ struct SceneError : std::runtime_error {
 
 // The keys each table may hold; anything else is an error, never silently ignored.
 const std::map<std::string, std::set<std::string>> schema{
-    {"", {"name", "seed", "material", "effects", "sample", "projectiles", "run"}},
+    {"", {"name", "seed", "material", "effects", "sample", "projectiles", "ensemble", "run"}},
+    {"ensemble", {"members", "spacing_um"}},
     {"material", {"file"}},
     {"effects", {"damping", "rolling", "sliding", "twisting"}},
     {"sample", {"file", "generator", "n", "base_um", "seed", "migration"}},
@@ -206,6 +207,9 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
       s.projectiles.gap_min_m = gap[0] * 1e-6, s.projectiles.gap_max_m = gap[1] * 1e-6;
     }
 
+    s.members = static_cast<int>(r.integer("ensemble.members", 1, 1, 100000));
+    s.member_spacing_m = 1e-6 * r.number("ensemble.spacing_um", 0.0, 0.0, 1e9, "um, 0 = automatic");
+
     const CharacteristicScales scales = characteristic_scales(s.material);
     s.dt_s = r.number("run.dt_s", scales.dt_default_s, 1e-18, scales.dt_max_s, "s, at most 0.05 P_s of the material");
     s.steps = r.integer("run.steps", std::nullopt, 1, std::int64_t{1} << 40);
@@ -217,8 +221,10 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   }
 }
 
-Particles build_particles(const Scene& scene) {
-  const Sample sample = scene.generator ? generate(*scene.generator, scene.material) : read_sample(scene.sample_file);
+Particles build_member(const Scene& scene, int member) {
+  std::optional<GeneratorOptions> generator = scene.generator;
+  if (generator) generator->seed += static_cast<std::uint64_t>(member);
+  const Sample sample = generator ? generate(*generator, scene.material) : read_sample(scene.sample_file);
   Particles p;
   for (const Vec3& x : sample.position_m) p.add(x, Vec3::Zero());
   if (scene.projectiles.count == 0) return p;
@@ -227,7 +233,7 @@ Particles build_particles(const Scene& scene) {
   const double r = scene.material.radius_m;
   Vec3 lo = sample.position_m.front(), hi = lo;
   for (const Vec3& x : sample.position_m) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
-  Random rng(scene.seed);
+  Random rng(scene.seed + static_cast<std::uint64_t>(member));
   for (int added = 0, attempts = 0; added < scene.projectiles.count; ++attempts) {
     if (attempts > 1000 * scene.projectiles.count)
       throw std::runtime_error(fmt::format("scene '{}': no free place for projectile {} above the sample", scene.source, added));
@@ -245,6 +251,27 @@ Particles build_particles(const Scene& scene) {
     ++added;
   }
   return p;
+}
+
+Ensemble build_ensemble(const Scene& scene) {
+  Ensemble e;
+  double offset = 0.0, previous_right = 0.0;
+  for (int m = 0; m < scene.members; ++m) {
+    Particles member = build_member(scene, m);
+    double left = member.position_m.front().x(), right = left;
+    for (const Vec3& x : member.position_m) left = std::min(left, x.x()), right = std::max(right, x.x());
+    // Members sit side by side along x with a gap of 10 r at least (or the scene's spacing), so no
+    // contact between them can form: the hashed cell list keeps them in separate cells.
+    if (m > 0) offset = scene.member_spacing_m > 0.0 ? m * scene.member_spacing_m : previous_right + 10.0 * scene.material.radius_m - left;
+    if (m > 0 && scene.member_spacing_m > 0.0 && left + offset < previous_right + 4.0 * scene.material.radius_m)
+      throw std::runtime_error(fmt::format("scene '{}': 'ensemble.spacing_um' is too small for members this wide", scene.source));
+    e.first.push_back(e.particles.size());
+    for (std::size_t i = 0; i < member.size(); ++i)
+      e.particles.add(member.position_m[i] + Vec3(offset, 0.0, 0.0), member.velocity_m_s[i], member.angular_velocity_rad_s[i]);
+    previous_right = right + offset;
+  }
+  e.first.push_back(e.particles.size());
+  return e;
 }
 
 }  // namespace dustagg

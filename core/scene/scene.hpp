@@ -28,6 +28,8 @@ struct Scene {
   std::string sample_file;                  // either a file ...
   std::optional<GeneratorOptions> generator;  // ... or a generator
   ProjectileSpec projectiles;
+  int members = 1;           // ensemble members advanced together, without interacting
+  double member_spacing_m = 0.0;  // between members along x (0: the sample's extent plus 10 r)
   double dt_s = 0.0;
   std::int64_t steps = 0;
   int output_every = 0;
@@ -38,7 +40,16 @@ struct Scene {
 // validation (so they are checked like the file). Throws std::runtime_error("scene 'F': ...").
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 
-// The particles of the scene: the sample (centred as stored) plus the projectiles, falling along -y.
-Particles build_particles(const Scene& scene);
+// The particles of one member: the sample (as stored or generated with seed + member) plus the
+// projectiles (placed with the scene seed + member), falling along -y.
+Particles build_member(const Scene& scene, int member);
+
+// An ensemble: every member side by side along x, far enough apart never to touch, in one particle
+// set; member m holds particles [first[m], first[m + 1]). Member 0 is exactly build_member(scene, 0).
+struct Ensemble {
+  Particles particles;
+  std::vector<std::size_t> first;
+};
+Ensemble build_ensemble(const Scene& scene);
 
 }  // namespace dustagg

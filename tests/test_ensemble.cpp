@@ -1,0 +1,48 @@
+// Ensemble members advance together in one engine without interacting: member 0 of an ensemble
+// follows the lone run of the same scene bit for bit, and no contact joins two members.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "physics/characteristic.hpp"
+#include "reference/reference_engine.hpp"
+#include "scene/scene.hpp"
+
+namespace dustagg {
+namespace {
+
+TEST(Ensemble, MembersDoNotInteractAndMemberZeroIsTheLoneRun) {
+  Scene scene;
+  scene.material = silicate();
+  GeneratorOptions o;
+  o.kind = "rbd";
+  o.n = 600;
+  o.base_x_m = o.base_z_m = 10e-6;
+  o.seed = 5;
+  scene.generator = o;
+  scene.projectiles = {4, 15.0, 0.0, 0.3e-6};
+  scene.members = 3;
+  const Ensemble ensemble = build_ensemble(scene);
+  ASSERT_EQ(ensemble.first.size(), 4u);
+  const Particles lone = build_member(scene, 0);
+  ASSERT_EQ(ensemble.first[1], lone.size());
+  EXPECT_NE(build_member(scene, 1).position_m, lone.position_m);  // members differ (their seeds do)
+
+  const EngineConfig config{scene.material, {}, characteristic_scales(scene.material).dt_default_s, 12};
+  reference::ReferenceEngine together(config, ensemble.particles), alone(config, lone);
+  for (int k = 0; k < 400; ++k) together.step(), alone.step();
+  for (std::size_t i = 0; i < lone.size(); ++i) ASSERT_EQ(together.particles().position_m[i], alone.particles().position_m[i]) << i;
+  const auto member_of = [&](int i) {
+    return std::upper_bound(ensemble.first.begin(), ensemble.first.end(), static_cast<std::size_t>(i)) - ensemble.first.begin();
+  };
+  std::size_t projectile_contacts = 0;
+  for (const ContactSnapshot& c : together.contacts()) {
+    ASSERT_EQ(member_of(c.i), member_of(c.j)) << "contact " << c.i << "-" << c.j << " joins two members";
+    const std::size_t m = member_of(c.i) - 1;
+    projectile_contacts += static_cast<std::size_t>(c.j) >= ensemble.first[m + 1] - 4;
+  }
+  EXPECT_GT(projectile_contacts, 0u);  // the projectiles did hit
+}
+
+}  // namespace
+}  // namespace dustagg
