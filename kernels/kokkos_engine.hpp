@@ -94,9 +94,9 @@ class KokkosEngine final : public Engine {
   }
 
   std::vector<ContactSnapshot> contacts() const override {
-    auto ci = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ci_);
-    auto cj = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cj_);
-    auto delta = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), delta_);
+    auto ci = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.ci);
+    auto cj = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.cj);
+    auto delta = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.delta);
     std::vector<ContactSnapshot> out;
     for (int c = 0; c < n_contacts_; ++c) out.push_back({ci(c), cj(c), delta(c)});
     std::sort(out.begin(), out.end(), [](const ContactSnapshot& a, const ContactSnapshot& b) {
@@ -220,14 +220,9 @@ class KokkosEngine final : public Engine {
       a->damping_old = View<double*>("damping_old", Fx::damping_history ? cap : 0);
       a->springs_old = View<double* [3]>("springs_old", Fx::pointers || Fx::twisting ? cap : 0);
     }
-    bind_current();
     cf_ = View<double* [3]>("contact_force", cap), cti_ = View<double* [3]>("contact_torque_i", cap);
     ctj_ = View<double* [3]>("contact_torque_j", cap);
     energy_ = View<double* [n_channels]>("contact_energy", cap);
-  }
-
-  void bind_current() {
-    ci_ = cur_.ci, cj_ = cur_.cj, delta_ = cur_.delta;
   }
 
   void upload(const Particles& p) {
@@ -467,7 +462,6 @@ class KokkosEngine final : public Engine {
         },
         kept);
     std::swap(cur_, next_);
-    bind_current();
     n_contacts_ = kept;
     append_new_contacts(/*initial=*/false);
     rebuild_slots();
@@ -724,8 +718,6 @@ class KokkosEngine final : public Engine {
   View<double* [3]> x_, v_, w_, f_, t_, f_old_, t_old_, x_old_;
   View<double* [4]> q_;
   ContactArrays cur_, next_;
-  View<int*> ci_, cj_;
-  View<double*> delta_;
   View<double* [3]> cf_, cti_, ctj_;
   View<double* [n_channels]> energy_;
   View<int**> slot_, partners_;

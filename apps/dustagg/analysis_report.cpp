@@ -38,4 +38,11 @@ void print_structure(const nlohmann::json& j) {
   fmt::print("components           {} (largest {})\n", j["n_components"].get<std::size_t>(), j["largest_component"].get<std::size_t>());
 }
 
+nlohmann::json energy_report(const EnergyLedger& energy) {
+  nlohmann::json j;
+  for (const auto& [name, value] : energy.channels()) j[name] = value;
+  j["total"] = energy.total();
+  return j;
+}
+
 }  // namespace dustagg::app

@@ -5,6 +5,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "analysis_report.hpp"
 #include "commands.hpp"
 #include "io/atomic_output.hpp"
 #include "io/h5md_writer.hpp"
@@ -51,9 +52,7 @@ nlohmann::json optional_number(const std::optional<double>& value) {
 }
 
 nlohmann::json report(const PairOptions& o, const PairCollisionSetup& setup, const PairCollisionResult& r) {
-  nlohmann::json energy;
-  for (const auto& [name, value] : r.energy.channels()) energy[name] = value;
-  energy["total"] = r.energy.total();
+  nlohmann::json energy = energy_report(r.energy);
   energy["initial"] = r.initial_energy_J;
   return {{"outcome", r.stuck ? "stick" : "bounce"},
           {"restitution", optional_number(r.restitution)},

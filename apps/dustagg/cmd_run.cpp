@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "analysis_report.hpp"
 #include "commands.hpp"
 #include "io/atomic_output.hpp"
 #include "io/checkpoint.hpp"
@@ -59,13 +60,6 @@ class Progress {
   bool tty_;
   clock::time_point start_, last_;
 };
-
-nlohmann::json energy_json(const EnergyLedger& e) {
-  nlohmann::json j;
-  for (const auto& [name, value] : e.channels()) j[name] = value;
-  j["total"] = e.total();
-  return j;
-}
 
 std::string file_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -201,7 +195,7 @@ void run_scene(const RunOptions& o) {
       {"contact_updates_per_s", contact_updates / wall},
       {"contacts", {{"final", engine->contacts().size()}, {"max", max_contacts}}},
       {"bytes_per_particle", engine->bytes_per_particle()}, {"bytes_per_contact", engine->bytes_per_contact()},
-      {"energy_J", {{"at_start_of_this_invocation", energy_json(initial)}, {"final", energy_json(final_energy)}}},
+      {"energy_J", {{"at_start_of_this_invocation", energy_report(initial)}, {"final", energy_report(final_energy)}}},
       {"frames", frames}, {"members", members}};
   std::ofstream(staged->staging() / "summary.json") << summary.dump(2) << "\n";
   staged->commit();

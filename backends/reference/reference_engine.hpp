@@ -42,7 +42,6 @@ class ReferenceEngine final : public Engine {
   EngineState state() const override;
   void restore(const EngineState& state) override;
 
-  const std::vector<Contact>& contact_histories() const { return contacts_; }
 
  private:
   // Rolling, sliding and twisting of one contact at the current configuration (updates its history).

@@ -75,17 +75,17 @@ void keep_monomers(Sample& sample, const std::vector<bool>& keep) {
 
 }  // namespace
 
-void remove_accidental_contacts(Sample& sample, const Material& mat) {
+void check_force_free(const Sample& sample, const Material& mat) {
   const detail::Geometry g = detail::geometry_of(mat);
-  std::vector<bool> keep(sample.position_m.size(), true);
   for (const auto& [i, j] : find_contacts(sample, mat).pairs)
-    if (std::fabs((sample.position_m[i] - sample.position_m[j]).norm() - g.d_eq_m) > g.tolerance_m) keep[i] = keep[j] = false;
+    if (std::fabs((sample.position_m[i] - sample.position_m[j]).norm() - g.d_eq_m) > g.tolerance_m)
+      throw std::logic_error(fmt::format("generator bug: monomers {} and {} touch off the equilibrium distance", i, j));
   if (sample.floor_y_m)
     for (std::size_t i = 0; i < sample.position_m.size(); ++i) {
       const double height = sample.position_m[i].y() - *sample.floor_y_m;
-      if (height < mat.radius_m && std::fabs(height - g.floor_height_m) > g.tolerance_m) keep[i] = false;
+      if (height < mat.radius_m && std::fabs(height - g.floor_height_m) > g.tolerance_m)
+        throw std::logic_error(fmt::format("generator bug: monomer {} touches the wall off its equilibrium", i));
     }
-  keep_monomers(sample, keep);
 }
 
 void keep_largest_component(Sample& sample, const Material& mat) {
@@ -128,7 +128,7 @@ Sample generate(const GeneratorOptions& o, const Material& mat) {
                                      : detail::particle_cluster_aggregation(o, g, rng);
   sample.kind = o.kind;
   sample.seed = o.seed;
-  remove_accidental_contacts(sample, mat);
+  check_force_free(sample, mat);
   keep_largest_component(sample, mat);
   // Only the top can be sliced: an RBD cake is a forest of columns that meet only at the floor, so a
   // bottom slice would leave nothing that the wall holds together.

@@ -35,9 +35,11 @@ void validate(const GeneratorOptions& options, const Material& mat);
 
 Sample generate(const GeneratorOptions& options, const Material& mat);
 
-// Post-processing shared by the generators (physics.md §6): remove every monomer with a contact not at
-// d_eq (within 1e-3 delta0), then keep the largest connected component (for cakes, walls are nodes).
-void remove_accidental_contacts(Sample& sample, const Material& mat);
+// Post-processing shared by the generators (physics.md §6). The generators never place a monomer that
+// touches another off d_eq; check_force_free verifies it (every contact within 1e-3 delta0 of d_eq, floor
+// monomers at their wall equilibrium) and throws std::logic_error otherwise. keep_largest_component keeps
+// the largest connected component (for cakes: what the wall holds).
+void check_force_free(const Sample& sample, const Material& mat);
 void keep_largest_component(Sample& sample, const Material& mat);
 // Keep the monomers within radius_m of the centre of mass (or inside a box of the given edges centred
 // there), then the largest component.
