@@ -195,7 +195,10 @@ void run_scene(const RunOptions& o) {
       {"contact_updates_per_s", contact_updates / wall},
       {"contacts", {{"final", engine->contacts().size()}, {"max", max_contacts}}},
       {"bytes_per_particle", engine->bytes_per_particle()}, {"bytes_per_contact", engine->bytes_per_contact()},
-      {"energy_J", {{"at_start_of_this_invocation", energy_report(initial)}, {"final", energy_report(final_energy)}}},
+      // The ledger carries the dissipation since the run began (through resumes), so its total stays
+      // the run's initial energy; the residual is measured over this invocation.
+      {"energy_J", {{"at_start_of_this_invocation", energy_report(initial)}, {"final", energy_report(final_energy)},
+                    {"balance_residual", (final_energy.total() - initial.total()) / std::max(1e-300, std::fabs(initial.total()))}}},
       {"frames", frames}, {"members", members}};
   std::ofstream(staged->staging() / "summary.json") << summary.dump(2) << "\n";
   staged->commit();
