@@ -369,7 +369,7 @@ class KokkosEngine final : public Engine {
                   const int j = sorted(k);
                   if (j <= i) continue;
                   const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
-                  if (ddx * ddx + ddy * ddy + ddz * ddz >= touch2) continue;
+                  if (!(ddx * ddx + ddy * ddy + ddz * ddz < touch2)) continue;  // NaN never touches
                   if (found < slots_per_particle) {
                     int u = found;  // insertion into the sorted list
                     for (; u > 0 && partners(i, u - 1) > j; --u) partners(i, u) = partners(i, u - 1);

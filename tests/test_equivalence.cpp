@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "experiments/pair_collision.hpp"
 #include "generators/generators.hpp"
@@ -108,6 +109,36 @@ TEST_P(Equivalence, BombardedCakeHasTheSameContactsPositionsAndEnergies) {
   // The run did what it is meant to test: the projectiles hit and made contacts.
   EXPECT_GT(projectile_contacts, 0u);
   std::printf("[ compared ] %s vs reference: %zu monomers, up to %zu contacts\n", GetParam().c_str(), start.size(), most_contacts);
+}
+
+TEST_P(Equivalence, CapacityOverflowAndNonFiniteStatesAreReportedLikeTheReference) {
+  const Material mat = silicate();
+  Particles crowded;
+  crowded.add(Vec3::Zero(), Vec3::Zero());
+  for (int k = 0; k < 3; ++k) {
+    Vec3 direction = Vec3::Zero();
+    direction[k] = 1.0;
+    crowded.add(1.9 * mat.radius_m * direction, Vec3::Zero());
+  }
+  const EngineConfig tight{mat, {}, characteristic_scales(mat).dt_default_s, 2};
+  try {
+    make_kokkos_engine(GetParam(), tight, crowded);
+    FAIL() << "three contacts on particle 0 exceeded a capacity of two without an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("particle 0"), std::string::npos) << e.what();
+  }
+  PairCollisionSetup setup;
+  setup.engine = {mat, {}, characteristic_scales(mat).dt_default_s, 12};
+  Particles broken = pair_collision_particles(setup);
+  broken.velocity_m_s[1].x() = std::numeric_limits<double>::quiet_NaN();
+  const auto engine = make_kokkos_engine(GetParam(), setup.engine, broken);
+  try {
+    engine->step();
+    FAIL() << "a NaN velocity went unnoticed";
+  } catch (const NonFiniteState& e) {
+    EXPECT_EQ(e.particle, 1u);
+    EXPECT_EQ(e.step, 1);  // the state after the first step, as the reference reports it
+  }
 }
 
 std::vector<std::string> backends_under_test() {
