@@ -173,6 +173,7 @@ class KokkosEngine final : public Engine {
     Kokkos::deep_copy(cur_.damping_old, damping), Kokkos::deep_copy(cur_.springs_old, springs);
     n_contacts_ = static_cast<int>(s.contacts.size());
     rebuild_slots();
+    candidate_count_ = View<int*>();  // positions changed wholesale: the next step searches afresh
     ledger_ = s.ledger;
     step_count_ = s.step;
     host_valid_ = false;
@@ -314,16 +315,47 @@ class KokkosEngine final : public Engine {
     return {25, 5, mask};
   }
 
+  // Verlet skin: the cell search collects candidate partners within 2r + skin and is repeated only when
+  // some particle has moved more than skin/2 since (then no pair can have come from beyond 2r + skin to
+  // within 2r unseen). Every step filters the candidates down to the touching pairs.
+  static constexpr int candidates_per_particle = 32;
+  double skin_m() const { return 0.1 * monomer_.radius_m; }
+
   void find_touching_pairs() {
-    const double width = 2.0 * monomer_.radius_m, touch2 = width * width;
+    if (!candidates_valid()) search_candidates();
+    filter_candidates();
+  }
+
+  bool candidates_valid() const {
+    if (candidate_count_.extent(0) == 0) return false;
+    auto x = x_;
+    auto x0 = x_at_search_;
+    double moved2 = 0.0;
+    Kokkos::parallel_reduce(
+        "dustagg::skin_check", Kokkos::RangePolicy<Space>(0, n_),
+        KOKKOS_LAMBDA(const int p, double& largest) {
+          const double dx = x(p, 0) - x0(p, 0), dy = x(p, 1) - x0(p, 1), dz = x(p, 2) - x0(p, 2);
+          const double d2 = dx * dx + dy * dy + dz * dz;
+          if (!(d2 <= largest)) largest = d2;  // NaN propagates, forcing a new search
+        },
+        Kokkos::Max<double>(moved2));
+    const double half_skin = 0.5 * skin_m();
+    return moved2 < half_skin * half_skin;
+  }
+
+  void search_candidates() {
+    const double width = 2.0 * monomer_.radius_m + skin_m(), reach2 = width * width;
     int buckets = 128;
     while (buckets < 2 * n_) buckets *= 2;
-    if (static_cast<int>(bucket_start_.extent(0)) != buckets + 1) {
+    if (static_cast<int>(bucket_start_.extent(0)) != buckets + 1 || candidate_count_.extent(0) == 0) {
       bucket_start_ = View<int*>("bucket_start", buckets + 1);
       bucket_fill_ = View<int*>("bucket_fill", buckets);
       sorted_ = View<int*>("sorted", n_);
       pair_count_ = View<int*>("pair_count", n_ + 1);
       partners_ = View<int**>("partners", n_, slots_per_particle);
+      candidates_ = View<int**>("candidates", n_, candidates_per_particle);
+      candidate_count_ = View<int*>("candidate_count", n_);
+      x_at_search_ = View<double* [3]>("x_at_search", n_);
       cell_hash_ = make_cell_hash(buckets);
     }
     const CellHash hash = cell_hash_;
@@ -331,10 +363,11 @@ class KokkosEngine final : public Engine {
     auto start = bucket_start_;
     auto fill = bucket_fill_;
     auto sorted = sorted_;
-    auto count = pair_count_;
-    auto partners = partners_;
+    auto candidates = candidates_;
+    auto candidate_count = candidate_count_;
     Kokkos::deep_copy(start, 0);
     Kokkos::deep_copy(fill, 0);
+    Kokkos::deep_copy(x_at_search_, x_);
     const int n = n_;
     // Counting sort of particles by hashed cell.
     Kokkos::parallel_for(
@@ -353,11 +386,10 @@ class KokkosEngine final : public Engine {
           const int b = hash(cell_of(x(p, 0), width), cell_of(x(p, 1), width), cell_of(x(p, 2), width));
           sorted(start(b) + Kokkos::atomic_fetch_add(&fill(b), 1)) = p;
         });
-    // Partners j > i closer than 2r, one pass into a fixed capacity per particle (more than 12 touching
-    // partners cannot all become contacts: reported as a capacity error), each list sorted by j.
+    // Candidates j > i within 2r + skin, each list sorted by j.
     int most = 0;
     Kokkos::parallel_reduce(
-        "dustagg::touching_pairs", Kokkos::RangePolicy<Space>(0, n),
+        "dustagg::candidate_pairs", Kokkos::RangePolicy<Space>(0, n),
         KOKKOS_LAMBDA(const int i, int& largest) {
           const std::int64_t cx = cell_of(x(i, 0), width), cy = cell_of(x(i, 1), width), cz = cell_of(x(i, 2), width);
           int found = 0;
@@ -369,19 +401,50 @@ class KokkosEngine final : public Engine {
                   const int j = sorted(k);
                   if (j <= i) continue;
                   const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
-                  if (!(ddx * ddx + ddy * ddy + ddz * ddz < touch2)) continue;  // NaN never touches
-                  if (found < slots_per_particle) {
+                  if (!(ddx * ddx + ddy * ddy + ddz * ddz < reach2)) continue;  // NaN is never a candidate
+                  if (found < candidates_per_particle) {
                     int u = found;  // insertion into the sorted list
-                    for (; u > 0 && partners(i, u - 1) > j; --u) partners(i, u) = partners(i, u - 1);
-                    partners(i, u) = j;
+                    for (; u > 0 && candidates(i, u - 1) > j; --u) candidates(i, u) = candidates(i, u - 1);
+                    candidates(i, u) = j;
                   }
                   ++found;
                 }
               }
+          candidate_count(i) = found;
+          if (found > largest) largest = found;
+        },
+        Kokkos::Max<int>(most));
+    if (most > candidates_per_particle)
+      throw std::runtime_error(fmt::format("more than {} particles within 2r + skin of one particle at step {} (overlapping state?)",
+                                           int(candidates_per_particle), step_count_));
+  }
+
+  // The touching pairs (j > i, d < 2r) among the candidates, as per-particle lists sorted by j (CSR).
+  void filter_candidates() {
+    const double touch2 = 4.0 * monomer_.radius_m * monomer_.radius_m;
+    auto x = x_;
+    auto candidates = candidates_;
+    auto candidate_count = candidate_count_;
+    auto count = pair_count_;
+    auto partners = partners_;
+    const int n = n_;
+    int most = 0;
+    Kokkos::parallel_reduce(
+        "dustagg::touching_pairs", Kokkos::RangePolicy<Space>(0, n),
+        KOKKOS_LAMBDA(const int i, int& largest) {
+          int found = 0;
+          for (int c = 0; c < candidate_count(i); ++c) {
+            const int j = candidates(i, c);
+            const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
+            if (!(ddx * ddx + ddy * ddy + ddz * ddz < touch2)) continue;  // NaN never touches
+            if (found < slots_per_particle) partners(i, found) = j;     // candidates are sorted by j
+            ++found;
+          }
           count(i) = found;
           if (found > largest) largest = found;
         },
         Kokkos::Max<int>(most));
+    // More than 12 touching partners cannot all become contacts: a capacity error.
     if (most > slots_per_particle)
       throw std::runtime_error(fmt::format("contact capacity exceeded: a particle touches more than {} others at step {}",
                                            int(slots_per_particle), step_count_));
@@ -720,7 +783,9 @@ class KokkosEngine final : public Engine {
   ContactArrays cur_, next_;
   View<double* [3]> cf_, cti_, ctj_;
   View<double* [n_channels]> energy_;
-  View<int**> slot_, partners_;
+  View<int**> slot_, partners_, candidates_;
+  View<int*> candidate_count_;
+  View<double* [3]> x_at_search_;
   CellHash cell_hash_{};
   View<int*> slot_count_, bucket_start_, bucket_fill_, sorted_, pair_count_, pair_j_, pair_new_;
   int n_pairs_ = 0, n_contacts_ = 0;
