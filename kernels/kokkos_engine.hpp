@@ -48,6 +48,7 @@ class KokkosEngine final : public Engine {
     upload(initial);
     find_touching_pairs();
     adopt_initial_contacts();
+    sort_for_locality();
     compute_forces(true);
   }
 
@@ -56,6 +57,7 @@ class KokkosEngine final : public Engine {
   std::int64_t step_count() const override { return step_count_; }
 
   void step() override {
+    if (step_count_ > 0 && step_count_ % sort_interval == 0) sort_for_locality();
     Kokkos::deep_copy(f_old_, f_);
     Kokkos::deep_copy(t_old_, t_);
     Kokkos::deep_copy(x_old_, x_);
@@ -97,8 +99,9 @@ class KokkosEngine final : public Engine {
     auto ci = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.ci);
     auto cj = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.cj);
     auto delta = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.delta);
+    auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), id_);
     std::vector<ContactSnapshot> out;
-    for (int c = 0; c < n_contacts_; ++c) out.push_back({ci(c), cj(c), delta(c)});
+    for (int c = 0; c < n_contacts_; ++c) out.push_back({id(ci(c)), id(cj(c)), delta(c)});
     std::sort(out.begin(), out.end(), [](const ContactSnapshot& a, const ContactSnapshot& b) {
       return a.i != b.i ? a.i < b.i : a.j < b.j;
     });
@@ -112,9 +115,12 @@ class KokkosEngine final : public Engine {
     s.ledger = ledger_;
     auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), f_);
     auto t = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), t_);
-    for (int p = 0; p < n_; ++p) {
-      s.force_N.emplace_back(f(p, 0), f(p, 1), f(p, 2));
-      s.torque_Nm.emplace_back(t(p, 0), t(p, 1), t(p, 2));
+    auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), id_);
+    s.force_N.assign(n_, Vec3::Zero());
+    s.torque_Nm.assign(n_, Vec3::Zero());
+    for (int k = 0; k < n_; ++k) {
+      s.force_N[id(k)] = Vec3(f(k, 0), f(k, 1), f(k, 2));
+      s.torque_Nm[id(k)] = Vec3(t(k, 0), t(k, 1), t(k, 2));
     }
     const auto host = [](const auto& view) { return Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), view); };
     auto ci = host(cur_.ci), cj = host(cur_.cj);
@@ -124,7 +130,7 @@ class KokkosEngine final : public Engine {
     auto twist = host(cur_.twist), damping = host(cur_.damping_old);
     auto springs = host(cur_.springs_old);
     for (int c = 0; c < n_contacts_; ++c) {
-      ContactRecord r{ci(c), cj(c), {Vec3::Zero(), Vec3::Zero(), 0.0}, Vec3(normal(c, 0), normal(c, 1), normal(c, 2)),
+      ContactRecord r{id(ci(c)), id(cj(c)), {Vec3::Zero(), Vec3::Zero(), 0.0}, Vec3(normal(c, 0), normal(c, 1), normal(c, 2)),
                       delta(c), 0.0, {}};
       if constexpr (Fx::pointers) {
         r.tangential.pointer_i_body = Vec3(b1(c, 0), b1(c, 1), b1(c, 2));
@@ -196,6 +202,7 @@ class KokkosEngine final : public Engine {
     const int n = n_, cap = capacity_;
     x_ = View<double* [3]>("x", n), v_ = View<double* [3]>("v", n), w_ = View<double* [3]>("omega", n);
     q_ = View<double* [4]>("orientation", n);
+    id_ = View<int*>("original_id", n);
     f_ = View<double* [3]>("f", n), t_ = View<double* [3]>("tau", n);
     f_old_ = View<double* [3]>("f_old", n), t_old_ = View<double* [3]>("tau_old", n), x_old_ = View<double* [3]>("x_old", n);
     slot_ = View<int**>("slot", n, slots_per_particle), slot_count_ = View<int*>("slot_count", n);
@@ -237,6 +244,9 @@ class KokkosEngine final : public Engine {
     }
     Kokkos::deep_copy(x_, x), Kokkos::deep_copy(v_, v), Kokkos::deep_copy(w_, w), Kokkos::deep_copy(q_, q);
     Kokkos::deep_copy(x_old_, x_);
+    auto id = Kokkos::create_mirror_view(id_);
+    for (int i = 0; i < n_; ++i) id(i) = i;  // stored in the original order until the next sort
+    Kokkos::deep_copy(id_, id);
   }
 
   void download() const {
@@ -244,10 +254,15 @@ class KokkosEngine final : public Engine {
     auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v_);
     auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), w_);
     auto q = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), q_);
+    auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), id_);
     host_ = Particles();
-    for (int i = 0; i < n_; ++i) {
-      host_.add(Vec3(x(i, 0), x(i, 1), x(i, 2)), Vec3(v(i, 0), v(i, 1), v(i, 2)), Vec3(w(i, 0), w(i, 1), w(i, 2)));
-      host_.orientation.back() = Quat(q(i, 0), q(i, 1), q(i, 2), q(i, 3));
+    for (int i = 0; i < n_; ++i) host_.add(Vec3::Zero(), Vec3::Zero());
+    for (int k = 0; k < n_; ++k) {
+      const int i = id(k);  // reported in the original order
+      host_.position_m[i] = Vec3(x(k, 0), x(k, 1), x(k, 2));
+      host_.velocity_m_s[i] = Vec3(v(k, 0), v(k, 1), v(k, 2));
+      host_.angular_velocity_rad_s[i] = Vec3(w(k, 0), w(k, 1), w(k, 2));
+      host_.orientation[i] = Quat(q(k, 0), q(k, 1), q(k, 2), q(k, 3));
     }
     host_valid_ = true;
   }
@@ -365,6 +380,7 @@ class KokkosEngine final : public Engine {
     auto sorted = sorted_;
     auto candidates = candidates_;
     auto candidate_count = candidate_count_;
+    auto id = id_;
     Kokkos::deep_copy(start, 0);
     Kokkos::deep_copy(fill, 0);
     Kokkos::deep_copy(x_at_search_, x_);
@@ -399,12 +415,12 @@ class KokkosEngine final : public Engine {
                 const int b = hash(cx + dx, cy + dy, cz + dz);
                 for (int k = start(b); k < start(b + 1); ++k) {
                   const int j = sorted(k);
-                  if (j <= i) continue;
+                  if (id(j) <= id(i)) continue;  // each pair once, the lower original id first
                   const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
                   if (!(ddx * ddx + ddy * ddy + ddz * ddz < reach2)) continue;  // NaN is never a candidate
                   if (found < candidates_per_particle) {
                     int u = found;  // insertion into the sorted list
-                    for (; u > 0 && candidates(i, u - 1) > j; --u) candidates(i, u) = candidates(i, u - 1);
+                    for (; u > 0 && id(candidates(i, u - 1)) > id(j); --u) candidates(i, u) = candidates(i, u - 1);
                     candidates(i, u) = j;
                   }
                   ++found;
@@ -464,6 +480,97 @@ class KokkosEngine final : public Engine {
           for (int k = count(i); k < count(i + 1); ++k) pair_j(k) = partners(i, k - count(i));
         });
     n_pairs_ = total;
+  }
+
+  // ---- locality -----------------------------------------------------------------------------------
+  // Every sort_interval steps the particles are stored along a Morton curve of their cells, and the
+  // contacts by their first particle, so that a kernel's neighbours sit close in memory (samples come in
+  // growth order). Storage order changes no result: a contact keeps its lower original id first and
+  // every particle sums its contacts in original-id order.
+  static constexpr int sort_interval = 50;
+
+  static std::uint64_t spread_bits(std::uint64_t v) {  // 21 bits -> every third bit
+    v &= 0x1fffff;
+    v = (v | v << 32) & 0x1f00000000ffffull;
+    v = (v | v << 16) & 0x1f0000ff0000ffull;
+    v = (v | v << 8) & 0x100f00f00f00f00full;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ull;
+    v = (v | v << 2) & 0x1249249249249249ull;
+    return v;
+  }
+
+  void sort_for_locality() {
+    const double width = 2.0 * monomer_.radius_m;
+    auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), x_);
+    auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), id_);
+    std::int64_t lo[3] = {INT64_MAX, INT64_MAX, INT64_MAX};
+    for (int k = 0; k < n_; ++k)
+      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], static_cast<std::int64_t>(std::floor(x(k, a) / width)));
+    std::vector<std::pair<std::uint64_t, int>> keyed(n_);  // (Morton key, original id) per stored particle
+    for (int k = 0; k < n_; ++k) {
+      std::uint64_t key = 0;
+      for (int a = 0; a < 3; ++a) {
+        const std::int64_t c = static_cast<std::int64_t>(std::floor(x(k, a) / width)) - lo[a];
+        key |= spread_bits(static_cast<std::uint64_t>(std::max<std::int64_t>(0, std::min<std::int64_t>(c, 0x1fffff)))) << a;
+      }
+      keyed[k] = {key, id(k)};
+    }
+    std::vector<int> order(n_);  // new position -> old position
+    for (int k = 0; k < n_; ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return keyed[a] < keyed[b]; });
+    View<int*> from("particle_order", n_), to("particle_inverse", n_);
+    auto from_host = Kokkos::create_mirror_view(from);
+    auto to_host = Kokkos::create_mirror_view(to);
+    for (int k = 0; k < n_; ++k) from_host(k) = order[k], to_host(order[k]) = k;
+    Kokkos::deep_copy(from, from_host);
+    Kokkos::deep_copy(to, to_host);
+    for (View<double* [3]>* v : {&x_, &v_, &w_, &f_, &t_}) permute_rows(*v, from, n_);
+    permute_rows(q_, from, n_);
+    permute_rows(id_, from, n_);
+    // Contacts: renumbered, then ordered by their first particle's new position.
+    ContactArrays a = cur_;
+    Kokkos::parallel_for(
+        "dustagg::renumber_contacts", Kokkos::RangePolicy<Space>(0, n_contacts_), KOKKOS_LAMBDA(const int c) {
+          a.ci(c) = to(a.ci(c));
+          a.cj(c) = to(a.cj(c));
+        });
+    auto ci = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.ci);
+    std::vector<int> corder(n_contacts_);
+    for (int c = 0; c < n_contacts_; ++c) corder[c] = c;
+    std::stable_sort(corder.begin(), corder.end(), [&](int p, int q) { return ci(p) < ci(q); });
+    View<int*> cfrom("contact_order", std::max(1, n_contacts_));
+    auto cfrom_host = Kokkos::create_mirror_view(cfrom);
+    for (int c = 0; c < n_contacts_; ++c) cfrom_host(c) = corder[c];
+    Kokkos::deep_copy(cfrom, cfrom_host);
+    const int m = n_contacts_;
+    permute_rows(cur_.ci, cfrom, m), permute_rows(cur_.cj, cfrom, m), permute_rows(cur_.is_new, cfrom, m);
+    permute_rows(cur_.normal_old, cfrom, m), permute_rows(cur_.delta, cfrom, m), permute_rows(cur_.delta_old, cfrom, m);
+    if constexpr (Fx::pointers) permute_rows(cur_.b1, cfrom, m), permute_rows(cur_.b2, cfrom, m);
+    if constexpr (Fx::twisting) permute_rows(cur_.twist, cfrom, m);
+    if constexpr (Fx::damping_history) permute_rows(cur_.damping_old, cfrom, m);
+    if constexpr (Fx::pointers || Fx::twisting) permute_rows(cur_.springs_old, cfrom, m);
+    rebuild_slots();
+    candidate_count_ = View<int*>();  // candidates hold storage indices: search afresh
+  }
+
+  // view(k) = old view(from(k)) for k < count (two overloads: nvcc rejects first captures in if constexpr).
+  template <class Row>
+  void permute_rows(View<Row*>& view, const View<int*>& from, int count) {
+    View<Row*> moved(view.label(), view.extent(0));
+    auto source = view;
+    Kokkos::parallel_for(
+        "dustagg::permute", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(const int k) { moved(k) = source(from(k)); });
+    view = moved;
+  }
+  template <int Columns>
+  void permute_rows(View<double* [Columns]>& view, const View<int*>& from, int count) {
+    View<double* [Columns]> moved(view.label(), view.extent(0));
+    auto source = view;
+    Kokkos::parallel_for(
+        "dustagg::permute", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(const int k) {
+          for (int c = 0; c < Columns; ++c) moved(k, c) = source(from(k), c);
+        });
+    view = moved;
   }
 
   // ---- 3b: contact update ------------------------------------------------------------------------
@@ -617,6 +724,7 @@ class KokkosEngine final : public Engine {
     ContactArrays a = cur_;
     auto slot = slot_;
     auto slot_count = slot_count_;
+    auto id = id_;
     const int capacity = std::min(config_.max_contacts_per_particle, int(slots_per_particle));
     Kokkos::deep_copy(slot_count, 0);
     Kokkos::parallel_for(
@@ -636,14 +744,16 @@ class KokkosEngine final : public Engine {
     if (most > capacity) {
       // Name the lowest offending particle, as the reference engine does.
       auto counts = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), slot_count_);
-      int first = 0;
-      while (counts(first) <= capacity) ++first;
+      auto ids = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), id_);
+      int first = n_;
+      for (int k = 0; k < n_; ++k)
+        if (counts(k) > capacity) first = std::min(first, ids(k));
       throw std::runtime_error(fmt::format("contact capacity exceeded: particle {} has more than {} contacts at step {}",
                                            first, capacity, step_count_));
     }
     Kokkos::parallel_for(
         "dustagg::sort_slots", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int p) {
-          const auto partner = [&](int c) { return a.ci(c) == p ? a.cj(c) : a.ci(c); };
+          const auto partner = [&](int c) { return id(a.ci(c) == p ? a.cj(c) : a.ci(c)); };  // original id
           for (int s = 1; s < slot_count(p); ++s)
             for (int u = s; u > 0 && partner(slot(p, u - 1)) > partner(slot(p, u)); --u) {
               const int tmp = slot(p, u);
@@ -769,7 +879,10 @@ class KokkosEngine final : public Engine {
           if (!finite && p < lowest) lowest = p;
         },
         Kokkos::Min<int>(first_bad));
-    if (first_bad < n_) throw NonFiniteState(static_cast<std::size_t>(first_bad), step_count_);
+    if (first_bad < n_) {
+      auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), id_);
+      throw NonFiniteState(static_cast<std::size_t>(id(first_bad)), step_count_);
+    }
   }
 
  private:
@@ -780,6 +893,7 @@ class KokkosEngine final : public Engine {
   int n_, capacity_;
   View<double* [3]> x_, v_, w_, f_, t_, f_old_, t_old_, x_old_;
   View<double* [4]> q_;
+  View<int*> id_;  // original index of each stored particle
   ContactArrays cur_, next_;
   View<double* [3]> cf_, cti_, ctj_;
   View<double* [n_channels]> energy_;
