@@ -28,33 +28,57 @@ double relative_difference(const Vec3& a, const Vec3& b, double scale) { return 
 class Equivalence : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Equivalence, TwoGrainCollisionsFollowTheReferenceStepByStep) {
+  // Every instantiated effect set (kernels/effect_set.hpp), head-on at 1 m/s and off-centre at 5 m/s.
   const Material mat = silicate();
   struct Case {
     double speed, offset;
   };
-  for (const Case c : {Case{1.0, 0.0}, Case{5.0, 0.5}}) {
-    PairCollisionSetup setup;
-    setup.engine.material = mat;
-    setup.engine.dt_s = characteristic_scales(mat).dt_default_s;
-    setup.speed_m_s = c.speed;
-    setup.offset = c.offset;
-    const Particles start = pair_collision_particles(setup);
-    reference::ReferenceEngine oracle(setup.engine, start);
-    const auto engine = make_kokkos_engine(GetParam(), setup.engine, start);
-    double worst = 0.0;
-    for (int step = 0; step < 200; ++step) {
-      oracle.step();
-      engine->step();
-      const Particles &a = oracle.particles(), &b = engine->particles();
-      for (std::size_t p = 0; p < 2; ++p) {
-        worst = std::max(worst, relative_difference(a.position_m[p], b.position_m[p], mat.radius_m));
-        worst = std::max(worst, relative_difference(a.velocity_m_s[p], b.velocity_m_s[p], c.speed));
-        worst = std::max(worst, relative_difference(a.angular_velocity_rad_s[p], b.angular_velocity_rad_s[p],
-                                                    c.speed / mat.radius_m));
+  const Effects effect_sets[] = {{DampingModel::viscoelastic, true, true, true}, {DampingModel::constant, true, true, true},
+                                 {DampingModel::none, true, true, true}, {DampingModel::viscoelastic, false, false, false},
+                                 {DampingModel::none, false, false, false}};
+  for (const Effects& effects : effect_sets)
+    for (const Case c : {Case{1.0, 0.0}, Case{5.0, 0.5}}) {
+      PairCollisionSetup setup;
+      setup.engine.material = mat;
+      setup.engine.effects = effects;
+      setup.engine.dt_s = characteristic_scales(mat).dt_default_s;
+      setup.speed_m_s = c.speed;
+      setup.offset = c.offset;
+      const Particles start = pair_collision_particles(setup);
+      reference::ReferenceEngine oracle(setup.engine, start);
+      const auto engine = make_kokkos_engine(GetParam(), setup.engine, start);
+      double worst = 0.0;
+      for (int step = 0; step < 200; ++step) {
+        oracle.step();
+        engine->step();
+        const Particles &a = oracle.particles(), &b = engine->particles();
+        for (std::size_t p = 0; p < 2; ++p) {
+          worst = std::max(worst, relative_difference(a.position_m[p], b.position_m[p], mat.radius_m));
+          worst = std::max(worst, relative_difference(a.velocity_m_s[p], b.velocity_m_s[p], c.speed));
+          worst = std::max(worst, relative_difference(a.angular_velocity_rad_s[p], b.angular_velocity_rad_s[p],
+                                                      c.speed / mat.radius_m));
+        }
+        ASSERT_EQ(oracle.contacts().size(), engine->contacts().size()) << "step " << step;
       }
-      ASSERT_EQ(oracle.contacts().size(), engine->contacts().size()) << "step " << step;
+      EXPECT_LT(worst, trajectory_tolerance) << GetParam() << " at " << c.speed << " m/s, offset " << c.offset
+                                             << ", damping " << static_cast<int>(effects.damping) << ", tangential "
+                                             << effects.rolling;
     }
-    EXPECT_LT(worst, trajectory_tolerance) << GetParam() << " at " << c.speed << " m/s, offset " << c.offset;
+}
+
+TEST_P(Equivalence, UnsupportedEffectCombinationsAreRefusedWithTheList) {
+  const Material mat = silicate();
+  PairCollisionSetup setup;
+  setup.engine = {mat, {DampingModel::constant, false, false, false}, characteristic_scales(mat).dt_default_s, 12};
+  const Particles start = pair_collision_particles(setup);
+  for (const Effects fx : {Effects{DampingModel::constant, false, false, false}, Effects{DampingModel::viscoelastic, true, false, true}}) {
+    setup.engine.effects = fx;
+    try {
+      make_kokkos_engine(GetParam(), setup.engine, start);
+      FAIL() << "an effect set that is not compiled in was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("supported:"), std::string::npos) << e.what();
+    }
   }
 }
 
