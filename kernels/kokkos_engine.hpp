@@ -185,15 +185,25 @@ class KokkosEngine final : public Engine {
     host_valid_ = false;
   }
 
+  std::size_t contact_count() const override { return static_cast<std::size_t>(n_contacts_); }
   std::size_t bytes_per_particle() const override { return particle_bytes(); }
   std::size_t bytes_per_contact() const override { return contact_bytes(); }
 
-  // Bytes of state per particle and per contact that this effect set stores (run summaries).
-  static std::size_t particle_bytes() { return sizeof(double) * (8 * 3 + 4) + sizeof(int) * (slots_per_particle + 2); }
+  // Bytes the engine allocates per particle and per contact slot of its capacity (run summaries).
+  // Per particle: 9 rows of 3 doubles (x, v, omega, force, torque and their old copies, x at the last
+  // search) and the orientation; ints: contact slots, touching partners and skin candidates, 5
+  // counters and indices, and the cell buckets (2 per particle, start and fill).
+  static std::size_t particle_bytes() {
+    return sizeof(double) * (9 * 3 + 4) + sizeof(int) * (2 * slots_per_particle + candidates_per_particle + 5 + 2 * 2);
+  }
+  // Per contact: the history, double-buffered for the survivors' copy (ids and new flag, previous normal,
+  // compression and its previous value, and what the effect set needs), plus the force results and
+  // the energy terms of the step.
   static std::size_t contact_bytes() {
-    return sizeof(int) * 3 + sizeof(double) * (3 + 1 + 1 + 9) + (Fx::pointers ? sizeof(double) * 6 : 0) +
-           (Fx::twisting ? sizeof(double) : 0) + (Fx::damping_history ? sizeof(double) : 0) +
-           (Fx::rolling || Fx::sliding || Fx::twisting ? sizeof(double) * 3 : 0) + sizeof(double) * n_channels;
+    const std::size_t history = sizeof(int) * 3 + sizeof(double) * (3 + 1 + 1) + (Fx::pointers ? sizeof(double) * 6 : 0) +
+                                (Fx::twisting ? sizeof(double) : 0) + (Fx::damping_history ? sizeof(double) : 0) +
+                                (Fx::pointers || Fx::twisting ? sizeof(double) * 3 : 0);
+    return 2 * history + sizeof(double) * (9 + n_channels);
   }
 
  // The steps below launch device lambdas; nvcc requires their enclosing member functions to be public.

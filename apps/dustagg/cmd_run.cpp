@@ -127,7 +127,7 @@ void run_scene(const RunOptions& o) {
   }
   const EnergyLedger initial = engine->energies();
   Progress progress(scene.steps);
-  std::size_t max_contacts = engine->contacts().size();
+  std::size_t max_contacts = engine->contact_count();
   double contact_updates = 0.0;
   const std::int64_t first_step = engine->step_count();
   const auto start = std::chrono::steady_clock::now();
@@ -138,7 +138,7 @@ void run_scene(const RunOptions& o) {
       throw std::runtime_error(fmt::format("{}; the last good checkpoint is in {} (step {})", e.what(),
                                            staged->staging().string(), (engine->step_count() / checkpoint_every) * checkpoint_every));
     }
-    const std::size_t contacts = engine->contacts().size();
+    const std::size_t contacts = engine->contact_count();
     contact_updates += static_cast<double>(contacts);
     max_contacts = std::max(max_contacts, contacts);
     const std::int64_t step = engine->step_count();
@@ -193,7 +193,7 @@ void run_scene(const RunOptions& o) {
       {"dt_s", scene.dt_s}, {"simulated_time_s", engine->time_s()}, {"wall_time_s", wall},
       {"particle_steps_per_s", particles.size() * static_cast<double>(steps_here) / wall},
       {"contact_updates_per_s", contact_updates / wall},
-      {"contacts", {{"final", engine->contacts().size()}, {"max", max_contacts}}},
+      {"contacts", {{"final", engine->contact_count()}, {"max", max_contacts}}},
       {"bytes_per_particle", engine->bytes_per_particle()}, {"bytes_per_contact", engine->bytes_per_contact()},
       // The ledger carries the dissipation since the run began (through resumes), so its total stays
       // the run's initial energy; the residual is measured over this invocation.

@@ -53,6 +53,8 @@ class Engine {
   virtual const Particles& particles() const = 0;
   virtual EnergyLedger energies() const = 0;
   virtual std::vector<ContactSnapshot> contacts() const = 0;
+  // The number of contacts, without building the snapshot (cheap, for every-step statistics).
+  virtual std::size_t contact_count() const = 0;
   virtual double time_s() const = 0;
   virtual std::int64_t step_count() const = 0;
   // Bytes of state the engine keeps per particle and per contact (depends on the effects simulated).
