@@ -221,10 +221,18 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   }
 }
 
-Particles build_member(const Scene& scene, int member) {
-  std::optional<GeneratorOptions> generator = scene.generator;
-  if (generator) generator->seed += static_cast<std::uint64_t>(member);
-  const Sample sample = generator ? generate(*generator, scene.material) : read_sample(scene.sample_file);
+namespace {
+
+// The sample of one member: generated with the generator's seed + member, or the scene's file.
+Sample member_sample(const Scene& scene, int member) {
+  if (!scene.generator) return read_sample(scene.sample_file);
+  GeneratorOptions generator = *scene.generator;
+  generator.seed += static_cast<std::uint64_t>(member);
+  return generate(generator, scene.material);
+}
+
+// The sample's monomers at rest plus the member's projectiles.
+Particles with_projectiles(const Scene& scene, const Sample& sample, int member) {
   Particles p;
   for (const Vec3& x : sample.position_m) p.add(x, Vec3::Zero());
   if (scene.projectiles.count == 0) return p;
@@ -253,11 +261,17 @@ Particles build_member(const Scene& scene, int member) {
   return p;
 }
 
+}  // namespace
+
+Particles build_member(const Scene& scene, int member) { return with_projectiles(scene, member_sample(scene, member), member); }
+
 Ensemble build_ensemble(const Scene& scene) {
+  // A sample file is the same for every member: read it once.
+  const std::optional<Sample> shared = scene.generator ? std::nullopt : std::optional<Sample>(read_sample(scene.sample_file));
   Ensemble e;
   double offset = 0.0, previous_right = 0.0;
   for (int m = 0; m < scene.members; ++m) {
-    Particles member = build_member(scene, m);
+    Particles member = with_projectiles(scene, shared ? *shared : member_sample(scene, m), m);
     double left = member.position_m.front().x(), right = left;
     for (const Vec3& x : member.position_m) left = std::min(left, x.x()), right = std::max(right, x.x());
     // Members sit side by side along x with a gap of 10 r at least (or the scene's spacing), so no
