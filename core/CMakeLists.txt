@@ -8,6 +8,7 @@ add_library(dustagg_core STATIC
   generators/rbd.cpp
   generators/spatial_hash.cpp
   engine/engine.cpp
+  experiments/cake_walls.cpp
   experiments/pair_collision.cpp
   io/atomic_output.cpp
   io/checkpoint.cpp

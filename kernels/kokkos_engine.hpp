@@ -33,13 +33,16 @@ class KokkosEngine final : public Engine {
   using View = Kokkos::View<T, memory_space>;
   static constexpr int slots_per_particle = 12;  // kissing number of equal spheres
   enum Channel { e_normal, e_rolling, e_sliding, e_twisting, d_damping, d_rolling, d_sliding, d_twisting, n_channels };
+  static constexpr int d_contact = n_channels, n_wall_channels = n_channels + 1;  // walls book creation and breaking here
 
   KokkosEngine(const EngineConfig& config, const Particles& initial, std::string name)
       : config_(config),
         name_(std::move(name)),
         law_(sphere_sphere_law(config.material)),
+        wall_law_(sphere_wall_law(config.material)),
         monomer_(make_monomer(config.material)),
         n_(static_cast<int>(initial.size())),
+        n_walls_(static_cast<int>(config.walls.size())),
         capacity_(std::max(1, n_ * slots_per_particle / 2)) {
     validate(config_);
     if (config_.max_contacts_per_particle > slots_per_particle)
@@ -113,6 +116,8 @@ class KokkosEngine final : public Engine {
     s.step = step_count_;
     s.particles = particles();
     s.ledger = ledger_;
+    auto wc = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), wall_contact_);
+    s.wall_contacts.assign(static_cast<std::size_t>(n_) * n_walls_, WallContact());
     auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), f_);
     auto t = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), t_);
     auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), id_);
@@ -121,6 +126,7 @@ class KokkosEngine final : public Engine {
     for (int k = 0; k < n_; ++k) {
       s.force_N[id(k)] = Vec3(f(k, 0), f(k, 1), f(k, 2));
       s.torque_Nm[id(k)] = Vec3(t(k, 0), t(k, 1), t(k, 2));
+      for (int w = 0; w < n_walls_; ++w) s.wall_contacts[static_cast<std::size_t>(id(k)) * n_walls_ + w] = wc(k * n_walls_ + w);
     }
     const auto host = [](const auto& view) { return Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), view); };
     auto ci = host(cur_.ci), cj = host(cur_.cj);
@@ -147,7 +153,12 @@ class KokkosEngine final : public Engine {
   void restore(const EngineState& s) override {
     if (static_cast<int>(s.particles.size()) != n_) throw std::invalid_argument("state has a different number of particles");
     if (static_cast<int>(s.contacts.size()) > capacity_) throw std::runtime_error("contact capacity exceeded by the restored state");
-    upload(s.particles);
+    if (s.wall_contacts.size() != static_cast<std::size_t>(n_) * n_walls_)
+      throw std::invalid_argument("state has a different number of monomer-wall pairs");
+    upload(s.particles);  // stored in the original order: wall contacts go in as they are
+    auto wc = Kokkos::create_mirror_view(wall_contact_);
+    for (std::size_t k = 0; k < s.wall_contacts.size(); ++k) wc(k) = s.wall_contacts[k];
+    Kokkos::deep_copy(wall_contact_, wc);
     auto f = Kokkos::create_mirror_view(f_);
     auto t = Kokkos::create_mirror_view(t_);
     for (int p = 0; p < n_; ++p)
@@ -186,12 +197,14 @@ class KokkosEngine final : public Engine {
   }
 
   std::size_t contact_count() const override { return static_cast<std::size_t>(n_contacts_); }
-  std::size_t bytes_per_particle() const override { return particle_bytes(); }
+  std::size_t bytes_per_particle() const override {
+    return particle_bytes() + n_walls_ * sizeof(WallContact) + (n_walls_ > 0 ? sizeof(double) * n_wall_channels : 0);
+  }
   std::size_t bytes_per_contact() const override { return contact_bytes(); }
 
   // Bytes the engine allocates per particle and per contact slot of its capacity (run summaries).
   // Per particle: 9 rows of 3 doubles (x, v, omega, force, torque and their old copies, x at the last
-  // search) and the orientation; ints: contact slots, touching partners and skin candidates, 5
+  // search) and the orientation (walls add their contacts and energy terms); ints: contact slots, touching partners and skin candidates, 5
   // counters and indices, and the cell buckets (2 per particle, start and fill).
   static std::size_t particle_bytes() {
     return sizeof(double) * (9 * 3 + 4) + sizeof(int) * (2 * slots_per_particle + candidates_per_particle + 5 + 2 * 2);
@@ -217,6 +230,13 @@ class KokkosEngine final : public Engine {
     f_old_ = View<double* [3]>("f_old", n), t_old_ = View<double* [3]>("tau_old", n), x_old_ = View<double* [3]>("x_old", n);
     slot_ = View<int**>("slot", n, slots_per_particle), slot_count_ = View<int*>("slot_count", n);
     allocate_contacts(cap);
+    // Walls: nothing is allocated or launched without them.
+    walls_ = View<Wall*>("walls", n_walls_);
+    auto walls = Kokkos::create_mirror_view(walls_);
+    for (int w = 0; w < n_walls_; ++w) walls(w) = config_.walls[w];
+    Kokkos::deep_copy(walls_, walls);
+    wall_contact_ = View<WallContact*>("wall_contacts", static_cast<std::size_t>(n) * n_walls_);
+    wall_energy_ = View<double* [n_wall_channels]>("wall_energy", n_walls_ > 0 ? n : 0);
   }
 
   struct ContactArrays {
@@ -537,6 +557,7 @@ class KokkosEngine final : public Engine {
     for (View<double* [3]>* v : {&x_, &v_, &w_, &f_, &t_}) permute_rows(*v, from, n_);
     permute_rows(q_, from, n_);
     permute_rows(id_, from, n_);
+    permute_wall_contacts(from);
     // Contacts: renumbered, then ordered by their first particle's new position.
     ContactArrays a = cur_;
     Kokkos::parallel_for(
@@ -561,6 +582,19 @@ class KokkosEngine final : public Engine {
     if constexpr (Fx::pointers || Fx::twisting) permute_rows(cur_.springs_old, cfrom, m);
     rebuild_slots();
     candidate_count_ = View<int*>();  // candidates hold storage indices: search afresh
+  }
+
+  // A particle's wall contacts move with it.
+  void permute_wall_contacts(const View<int*>& from) {
+    if (n_walls_ == 0) return;
+    View<WallContact*> moved(wall_contact_.label(), wall_contact_.extent(0));
+    auto source = wall_contact_;
+    const int walls = n_walls_;
+    Kokkos::parallel_for(
+        "dustagg::permute_walls", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int k) {
+          for (int w = 0; w < walls; ++w) moved(k * walls + w) = source(from(k) * walls + w);
+        });
+    wall_contact_ = moved;
   }
 
   // view(k) = old view(from(k)) for k < count (two overloads: nvcc rejects first captures in if constexpr).
@@ -822,21 +856,75 @@ class KokkosEngine final : public Engine {
           if (Fx::damping_history) a.damping_old(c) = nrm.damping_N;
         });
     gather();
-    double sums[n_channels];
-    for (int ch = 0; ch < n_channels; ++ch) {
+    double sums[n_wall_channels];
+    sum_channels(energy_, n_contacts_, n_channels, sums);
+    ledger_.elastic_normal_J = ledger_.elastic_rolling_J = ledger_.elastic_sliding_J = ledger_.elastic_twisting_J = 0.0;
+    book(sums, 0.0);
+    compute_wall_forces(first_evaluation);
+  }
+
+  // sums[ch] = sum over rows of terms(row, ch), for the first `channels` channels.
+  template <int Columns>
+  static void sum_channels(const View<double* [Columns]>& terms, int rows, int channels, double* sums) {
+    for (int ch = 0; ch < channels; ++ch) {
       sums[ch] = 0.0;
       Kokkos::parallel_reduce(
-          "dustagg::energy_channel", Kokkos::RangePolicy<Space>(0, n_contacts_),
-          KOKKOS_LAMBDA(const int c, double& sum) { sum += energy(c, ch); }, sums[ch]);
+          "dustagg::energy_channel", Kokkos::RangePolicy<Space>(0, rows),
+          KOKKOS_LAMBDA(const int c, double& sum) { sum += terms(c, ch); }, sums[ch]);
     }
-    ledger_.elastic_normal_J = sums[e_normal];
-    ledger_.elastic_rolling_J = sums[e_rolling];
-    ledger_.elastic_sliding_J = sums[e_sliding];
-    ledger_.elastic_twisting_J = sums[e_twisting];
+  }
+
+  // Adds one evaluation's energy terms to the ledger: elastic ones describe the state, dissipated ones accumulate.
+  void book(const double* sums, double contact_J) {
+    ledger_.elastic_normal_J += sums[e_normal];
+    ledger_.elastic_rolling_J += sums[e_rolling];
+    ledger_.elastic_sliding_J += sums[e_sliding];
+    ledger_.elastic_twisting_J += sums[e_twisting];
     ledger_.dissipated_damping_J += sums[d_damping];
     ledger_.dissipated_rolling_J += sums[d_rolling];
     ledger_.dissipated_sliding_J += sums[d_sliding];
     ledger_.dissipated_twisting_J += sums[d_twisting];
+    ledger_.dissipated_contact_J += contact_J;
+  }
+
+  // Monomer-wall contacts, particle-parallel (each particle owns its wall contacts): added to the
+  // particle's force after its pair contributions, wall by wall, as the reference engine does.
+  void compute_wall_forces(bool first_evaluation) {
+    if (n_walls_ == 0) return;
+    const double r = monomer_.radius_m, dt = config_.dt_s, inertia = monomer_.inertia_kg_m2;
+    const ContactLaw law = wall_law_;
+    const TangentialSwitches fx{Fx::rolling, Fx::sliding, Fx::twisting};
+    const int walls = n_walls_;
+    auto wall = walls_;
+    auto wc = wall_contact_;
+    auto energy = wall_energy_;
+    auto x = x_;
+    auto x_old = x_old_;
+    auto q = q_;
+    auto w = w_;
+    auto t_old = t_old_;
+    auto f = f_;
+    auto t = t_;
+    Kokkos::parallel_for(
+        "dustagg::wall_forces", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int p) {
+          const WallMotion motion{row(x, p), row(x_old, p), quat(q, p), row(w, p), row(t_old, p)};
+          Vec3 force = row(f, p), torque = row(t, p);
+          for (int ch = 0; ch < n_wall_channels; ++ch) energy(p, ch) = 0.0;
+          for (int k = 0; k < walls; ++k) {
+            const WallStepResult res = wall_contact_step(law, Fx::damping, fx, r, inertia, dt, wall(k), motion,
+                                                         first_evaluation, wc(p * walls + k));
+            force += res.force_N, torque += res.torque_Nm;
+            energy(p, e_normal) += res.potential_J;
+            energy(p, e_rolling) += res.elastic.rolling_J, energy(p, e_sliding) += res.elastic.sliding_J;
+            energy(p, e_twisting) += res.elastic.twisting_J, energy(p, d_damping) += res.damping_work_J;
+            energy(p, d_rolling) += res.dissipated.rolling_J, energy(p, d_sliding) += res.dissipated.sliding_J;
+            energy(p, d_twisting) += res.dissipated.twisting_J, energy(p, d_contact) += res.contact_J;
+          }
+          set_row(f, p, force), set_row(t, p, torque);
+        });
+    double sums[n_wall_channels];
+    sum_channels(wall_energy_, n_, n_wall_channels, sums);
+    book(sums, sums[d_contact]);
   }
 
   // Each particle sums its contacts' contributions in partner order (deterministic, no atomics).
@@ -898,9 +986,12 @@ class KokkosEngine final : public Engine {
  private:
   EngineConfig config_;
   std::string name_;
-  ContactLaw law_;
+  ContactLaw law_, wall_law_;
   Monomer monomer_;
-  int n_, capacity_;
+  int n_, n_walls_, capacity_;
+  View<Wall*> walls_;
+  View<WallContact*> wall_contact_;  // [stored particle * walls + wall]
+  View<double* [n_wall_channels]> wall_energy_;
   View<double* [3]> x_, v_, w_, f_, t_, f_old_, t_old_, x_old_;
   View<double* [4]> q_;
   View<int*> id_;  // original index of each stored particle

@@ -66,10 +66,34 @@ TEST_P(Equivalence, TwoGrainCollisionsFollowTheReferenceStepByStep) {
     }
 }
 
+TEST_P(Equivalence, WallImpactsFollowTheReferenceStepByStep) {
+  // A spinning monomer hitting a floor at 45 degrees, 2 m/s: wall rolling, sliding and twisting.
+  const Material mat = silicate();
+  const Effects effect_sets[] = {{DampingModel::viscoelastic, true, true, true}, {DampingModel::none, false, false, false}};
+  for (const Effects& effects : effect_sets) {
+    const EngineConfig config{mat, effects, characteristic_scales(mat).dt_default_s, 12,
+                              {Wall{Vec3::Zero(), Vec3::UnitY(), 1e300}}};
+    Particles start;
+    start.add(Vec3(0, mat.radius_m, 0), Vec3(std::sqrt(2.0), -std::sqrt(2.0), 0), Vec3(0, 2.0, 1.0) / mat.radius_m);
+    reference::ReferenceEngine oracle(config, start);
+    const auto engine = make_kokkos_engine(GetParam(), config, start);
+    double worst = 0.0;
+    for (int step = 0; step < 400; ++step) {
+      oracle.step();
+      engine->step();
+      const Particles &a = oracle.particles(), &b = engine->particles();
+      worst = std::max(worst, relative_difference(a.position_m[0], b.position_m[0], mat.radius_m));
+      worst = std::max(worst, relative_difference(a.velocity_m_s[0], b.velocity_m_s[0], 2.0));
+      worst = std::max(worst, relative_difference(a.angular_velocity_rad_s[0], b.angular_velocity_rad_s[0], 2.0 / mat.radius_m));
+    }
+    EXPECT_LT(worst, trajectory_tolerance) << GetParam() << ", tangential " << effects.rolling;
+  }
+}
+
 TEST_P(Equivalence, UnsupportedEffectCombinationsAreRefusedWithTheList) {
   const Material mat = silicate();
   PairCollisionSetup setup;
-  setup.engine = {mat, {DampingModel::constant, false, false, false}, characteristic_scales(mat).dt_default_s, 12};
+  setup.engine = {mat, {DampingModel::constant, false, false, false}, characteristic_scales(mat).dt_default_s, 12, {}};
   const Particles start = pair_collision_particles(setup);
   for (const Effects fx : {Effects{DampingModel::constant, false, false, false}, Effects{DampingModel::viscoelastic, true, false, true}}) {
     setup.engine.effects = fx;
@@ -82,9 +106,9 @@ TEST_P(Equivalence, UnsupportedEffectCombinationsAreRefusedWithTheList) {
   }
 }
 
-// A small RBD cake (about 2000 monomers) with 10 monomers falling on it at 15 m/s, placed as a scene
-// places them (examples/cake_bombardment.toml).
-Particles bombarded_cake(const Material& mat) {
+// A small RBD cake (about 2000 monomers) in its box of walls with 10 monomers falling on it at 15 m/s,
+// placed as a scene places them (examples/cake_bombardment.toml).
+Ensemble bombarded_cake(const Material& mat) {
   Scene scene;
   scene.material = mat;
   GeneratorOptions o;
@@ -95,7 +119,7 @@ Particles bombarded_cake(const Material& mat) {
   scene.generator = o;
   scene.seed = 99;
   scene.projectiles = {10, 15.0, 0.0, 1e-6};
-  return build_member(scene, 0);
+  return build_ensemble(scene);
 }
 
 std::vector<std::pair<int, int>> pairs_of(const std::vector<ContactSnapshot>& contacts) {
@@ -106,8 +130,10 @@ std::vector<std::pair<int, int>> pairs_of(const std::vector<ContactSnapshot>& co
 
 TEST_P(Equivalence, BombardedCakeHasTheSameContactsPositionsAndEnergies) {
   const Material mat = silicate();
-  EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12};
-  const Particles start = bombarded_cake(mat);
+  const Ensemble cake = bombarded_cake(mat);
+  ASSERT_EQ(cake.walls.size(), 5u);  // floor and four sides
+  EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, cake.walls};
+  const Particles& start = cake.particles;
   reference::ReferenceEngine oracle(config, start);
   const auto engine = make_kokkos_engine(GetParam(), config, start);
   const int first_projectile = static_cast<int>(start.size()) - 10;
@@ -144,7 +170,7 @@ TEST_P(Equivalence, CapacityOverflowAndNonFiniteStatesAreReportedLikeTheReferenc
     direction[k] = 1.0;
     crowded.add(1.9 * mat.radius_m * direction, Vec3::Zero());
   }
-  const EngineConfig tight{mat, {}, characteristic_scales(mat).dt_default_s, 2};
+  const EngineConfig tight{mat, {}, characteristic_scales(mat).dt_default_s, 2, {}};
   try {
     make_kokkos_engine(GetParam(), tight, crowded);
     FAIL() << "three contacts on particle 0 exceeded a capacity of two without an error";
@@ -152,7 +178,7 @@ TEST_P(Equivalence, CapacityOverflowAndNonFiniteStatesAreReportedLikeTheReferenc
     EXPECT_NE(std::string(e.what()).find("particle 0"), std::string::npos) << e.what();
   }
   PairCollisionSetup setup;
-  setup.engine = {mat, {}, characteristic_scales(mat).dt_default_s, 12};
+  setup.engine = {mat, {}, characteristic_scales(mat).dt_default_s, 12, {}};
   Particles broken = pair_collision_particles(setup);
   broken.velocity_m_s[1].x() = std::numeric_limits<double>::quiet_NaN();
   const auto engine = make_kokkos_engine(GetParam(), setup.engine, broken);

@@ -97,7 +97,7 @@ void run_scene(const RunOptions& o) {
 
   const Ensemble ensemble = build_ensemble(scene);
   const Particles& particles = ensemble.particles;
-  EngineConfig config{scene.material, scene.effects, scene.dt_s, 12};
+  EngineConfig config{scene.material, scene.effects, scene.dt_s, 12, ensemble.walls};
   std::unique_ptr<Engine> engine = factory(config, particles);
   std::optional<H5mdWriter> writer;
   if (restored) {
@@ -194,7 +194,7 @@ void run_scene(const RunOptions& o) {
       {"particle_steps_per_s", particles.size() * static_cast<double>(steps_here) / wall},
       {"contact_updates_per_s", contact_updates / wall},
       {"contacts", {{"final", engine->contact_count()}, {"max", max_contacts}}},
-      {"bytes_per_particle", engine->bytes_per_particle()}, {"bytes_per_contact", engine->bytes_per_contact()},
+      {"walls", config.walls.size()}, {"bytes_per_particle", engine->bytes_per_particle()}, {"bytes_per_contact", engine->bytes_per_contact()},
       // The ledger carries the dissipation since the run began (through resumes), so its total stays
       // the run's initial energy; the residual is measured over this invocation.
       {"energy_J", {{"at_start_of_this_invocation", energy_report(initial)}, {"final", energy_report(final_energy)},

@@ -20,8 +20,11 @@ ReferenceEngine::ReferenceEngine(const EngineConfig& config, Particles initial)
     : config_(config),
       law_(sphere_sphere_law(config.material)),
       monomer_(make_monomer(config.material)),
-      particles_(std::move(initial)) {
+      particles_(std::move(initial)),
+      wall_law_(sphere_wall_law(config.material)) {
   validate(config_);
+  wall_contacts_.assign(particles_.size() * config_.walls.size(), WallContact());
+  position_old_m_ = particles_.position_m;
   const std::size_t n = particles_.size();
   force_N_.assign(n, Vec3::Zero());
   torque_Nm_.assign(n, Vec3::Zero());
@@ -176,6 +179,23 @@ void ReferenceEngine::compute_forces(bool first_evaluation) {
     c.damping_force_old_N = nrm.damping_N;
     c.springs_old = t.elastic;
   }
+  compute_wall_forces(first_evaluation);
+}
+
+void ReferenceEngine::compute_wall_forces(bool first_evaluation) {
+  const Effects& fx = config_.effects;
+  const std::size_t walls = config_.walls.size();
+  for (std::size_t p = 0; p < particles_.size(); ++p)
+    for (std::size_t w = 0; w < walls; ++w) {
+      const WallMotion motion{particles_.position_m[p], position_old_m_[p], particles_.orientation[p],
+                              particles_.angular_velocity_rad_s[p], torque_old_Nm_[p]};
+      const WallStepResult r = wall_contact_step(wall_law_, fx.damping, {fx.rolling, fx.sliding, fx.twisting},
+                                                 monomer_.radius_m, monomer_.inertia_kg_m2, config_.dt_s,
+                                                 config_.walls[w], motion, first_evaluation, wall_contacts_[p * walls + w]);
+      force_N_[p] += r.force_N;
+      torque_Nm_[p] += r.torque_Nm;
+      book_wall_step(ledger_, r);
+    }
 }
 
 EnergyLedger ReferenceEngine::energies() const {
@@ -202,6 +222,7 @@ EngineState ReferenceEngine::state() const {
   s.force_N = force_N_;
   s.torque_Nm = torque_Nm_;
   s.ledger = ledger_;
+  s.wall_contacts = wall_contacts_;
   for (const Contact& c : contacts_)
     s.contacts.push_back({c.i, c.j, c.tangential, c.normal_old, c.compression_old_m, c.damping_force_old_N, c.springs_old});
   return s;
@@ -209,6 +230,9 @@ EngineState ReferenceEngine::state() const {
 
 void ReferenceEngine::restore(const EngineState& s) {
   if (s.particles.size() != particles_.size()) throw std::invalid_argument("state has a different number of particles");
+  if (s.wall_contacts.size() != wall_contacts_.size())
+    throw std::invalid_argument("state has a different number of monomer-wall pairs");
+  wall_contacts_ = s.wall_contacts;
   step_count_ = s.step;
   particles_ = s.particles;
   force_N_ = s.force_N;

@@ -37,7 +37,9 @@ class ReferenceEngine final : public Engine {
   double time_s() const override { return static_cast<double>(step_count_) * config_.dt_s; }
   std::int64_t step_count() const override { return step_count_; }
   // Position, velocity, spin, orientation, new and old force and torque, old position.
-  std::size_t bytes_per_particle() const override { return 8 * sizeof(Vec3) + sizeof(Quat); }
+  std::size_t bytes_per_particle() const override {
+    return 8 * sizeof(Vec3) + sizeof(Quat) + config_.walls.size() * sizeof(WallContact);
+  }
   std::size_t bytes_per_contact() const override { return sizeof(Contact) + sizeof(double); }
 
   EngineState state() const override;
@@ -50,6 +52,7 @@ class ReferenceEngine final : public Engine {
   void update_contacts();
   void book_broken_contact(const Contact& c);
   void compute_forces(bool first_evaluation);
+  void compute_wall_forces(bool first_evaluation);
   Contact make_contact(int i, int j, double compression_old_m) const;
   void check_capacity() const;
   void check_finite() const;
@@ -59,6 +62,8 @@ class ReferenceEngine final : public Engine {
   Monomer monomer_;
   Particles particles_;
   std::vector<Contact> contacts_;
+  ContactLaw wall_law_;
+  std::vector<WallContact> wall_contacts_;         // [particle * walls + wall]
   std::vector<double> compression_m_;              // per contact, at the last force evaluation
   std::vector<Vec3> force_N_, torque_Nm_;          // at the current positions
   std::vector<Vec3> force_old_N_, torque_old_Nm_;  // at the previous positions

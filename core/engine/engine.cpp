@@ -17,6 +17,24 @@ void validate(const EngineConfig& config) {
         scales.dt_max_s));
   if (config.max_contacts_per_particle < 1)
     throw std::invalid_argument("max_contacts_per_particle must be at least 1");
+  for (std::size_t w = 0; w < config.walls.size(); ++w) {
+    const Wall& wall = config.walls[w];
+    if (!wall.point_m.allFinite() || !wall.normal.allFinite() || std::fabs(wall.normal.norm() - 1.0) > 1e-12 ||
+        std::isnan(wall.top_y_m))
+      throw std::invalid_argument(fmt::format("wall {} needs a finite point and a unit normal", w));
+  }
+}
+
+void book_wall_step(EnergyLedger& ledger, const WallStepResult& r) {
+  ledger.elastic_normal_J += r.potential_J;
+  ledger.elastic_rolling_J += r.elastic.rolling_J;
+  ledger.elastic_sliding_J += r.elastic.sliding_J;
+  ledger.elastic_twisting_J += r.elastic.twisting_J;
+  ledger.dissipated_damping_J += r.damping_work_J;
+  ledger.dissipated_rolling_J += r.dissipated.rolling_J;
+  ledger.dissipated_sliding_J += r.dissipated.sliding_J;
+  ledger.dissipated_twisting_J += r.dissipated.twisting_J;
+  ledger.dissipated_contact_J += r.contact_J;
 }
 
 NonFiniteState::NonFiniteState(std::size_t particle_index, std::int64_t step_index)

@@ -9,6 +9,7 @@
 #include "engine/engine_state.hpp"
 #include "physics/damping.hpp"
 #include "physics/material.hpp"
+#include "physics/wall_interaction.hpp"
 #include "state/energy.hpp"
 #include "state/particles.hpp"
 
@@ -27,9 +28,14 @@ struct EngineConfig {
   Effects effects;
   double dt_s = 0.0;
   int max_contacts_per_particle = 12;  // kissing number of equal spheres
+  std::vector<Wall> walls;             // adhesive JKR walls (physics.md §7.2); none: the cost is nil
 };
 
-// Throws std::invalid_argument naming the first impossible setting (dt above 0.05 P_s, ...).
+// What wall contacts add to the energy channels (both engines book them the same way).
+void book_wall_step(EnergyLedger& ledger, const WallStepResult& result);
+
+// Throws std::invalid_argument naming the first impossible setting (dt above 0.05 P_s, a wall normal
+// that is not a unit vector, ...).
 void validate(const EngineConfig& config);
 
 // Raised when a position or velocity stops being finite: names the particle and the step.

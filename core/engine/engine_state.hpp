@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "physics/contact_interaction.hpp"
+#include "physics/wall_interaction.hpp"
 #include "state/energy.hpp"
 #include "state/particles.hpp"
 
@@ -25,6 +26,7 @@ struct EngineState {
   Particles particles;
   std::vector<Vec3> force_N, torque_Nm;  // at the current positions (the next step's "old" ones)
   std::vector<ContactRecord> contacts;   // in the engine's storage order
+  std::vector<WallContact> wall_contacts;  // particle-major: [particle * walls + wall], original order
   EnergyLedger ledger;                   // dissipated channels accumulated so far
 };
 

@@ -70,6 +70,7 @@ Vec3 vec(const std::vector<double>& a, std::size_t row, std::size_t columns, std
 
 constexpr hsize_t particle_columns = 3 + 3 + 3 + 4 + 3 + 3;      // x v omega q f tau
 constexpr hsize_t contact_columns = 2 + 3 + 3 + 1 + 3 + 1 + 1 + 3;  // i j, n1, n2, phi, normal, delta, F_d, springs
+constexpr hsize_t wall_columns = 1 + 3 + 3 + 1 + 1 + 1 + 3;  // active, n1, anchor, phi, delta, F_d, springs
 
 }  // namespace
 
@@ -78,7 +79,7 @@ void write_checkpoint(const std::string& path, const EngineState& s, const Check
   {
     const hid_t file = H5Fcreate(staged.staging().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (file < 0) throw std::runtime_error(fmt::format("cannot create checkpoint '{}'", path));
-    write_text(file, "format", "dustagg-checkpoint-1");
+    write_text(file, "format", "dustagg-checkpoint-2");
     write_text(file, "version", version_string);
     write_text(file, "step", std::to_string(s.step));
     write_text(file, "scene_path", info.scene_path);
@@ -110,6 +111,15 @@ void write_checkpoint(const std::string& path, const EngineState& s, const Check
                                        c.springs_old.sliding_J, c.springs_old.twisting_J});
     }
     write_table(file, "contacts", contacts, contact_columns);
+    std::vector<double> walls;
+    for (const WallContact& w : s.wall_contacts) {
+      walls.push_back(w.active);
+      put(walls, w.pointer_body);
+      put(walls, w.anchor_m);
+      walls.insert(walls.end(), {w.twist_rad, w.compression_m, w.damping_force_old_N, w.springs_old.rolling_J,
+                                 w.springs_old.sliding_J, w.springs_old.twisting_J});
+    }
+    write_table(file, "wall_contacts", walls, wall_columns);
     std::vector<double> ledger;
     for (const auto& [name, value] : s.ledger.channels()) ledger.push_back(value);
     write_table(file, "ledger", ledger, ledger.size());
@@ -126,7 +136,7 @@ EngineState read_checkpoint(const std::string& path, CheckpointInfo& info) {
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file < 0) throw fail("cannot be opened (corrupt?)");
   try {
-    if (H5Aexists(file, "format") <= 0 || read_text(file, "format", path) != "dustagg-checkpoint-1")
+    if (H5Aexists(file, "format") <= 0 || read_text(file, "format", path) != "dustagg-checkpoint-2")
       throw fail("not a dustagg checkpoint");
     EngineState s;
     s.step = std::stoll(read_text(file, "step", path));
@@ -166,6 +176,19 @@ EngineState read_checkpoint(const std::string& path, CheckpointInfo& info) {
       if (!(i >= 0 && i < j && static_cast<hsize_t>(j) < n)) throw fail(fmt::format("contact {} has invalid particles", k));
       s.contacts.push_back({i, j, {vec(c, k, contact_columns, 2), vec(c, k, contact_columns, 5), row[8]},
                             vec(c, k, contact_columns, 9), row[12], row[13], {row[14], row[15], row[16]}});
+    }
+    const hsize_t wall_rows = rows_of("wall_contacts");
+    if (n > 0 ? wall_rows % n != 0 : wall_rows != 0) throw fail("wall_contacts does not match the particles");
+    const std::vector<double> w = read_table(file, "wall_contacts", wall_columns, wall_rows, path);
+    for (hsize_t k = 0; k < wall_rows; ++k) {
+      const double* row = &w[k * wall_columns];
+      WallContact wc;
+      wc.active = row[0] != 0.0;
+      wc.pointer_body = vec(w, k, wall_columns, 1);
+      wc.anchor_m = vec(w, k, wall_columns, 4);
+      wc.twist_rad = row[7], wc.compression_m = row[8], wc.damping_force_old_N = row[9];
+      wc.springs_old = {row[10], row[11], row[12]};
+      s.wall_contacts.push_back(wc);
     }
     const std::vector<double> ledger = read_table(file, "ledger", 11, 1, path);
     double* channel[] = {&s.ledger.kinetic_translational_J, &s.ledger.kinetic_rotational_J, &s.ledger.elastic_normal_J,

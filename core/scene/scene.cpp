@@ -1,5 +1,7 @@
 #include "scene/scene.hpp"
 
+#include "experiments/cake_walls.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +11,7 @@
 #include <stdexcept>
 #include <toml++/toml.h>
 
+#include "experiments/cake_walls.hpp"
 #include "generators/random.hpp"
 #include "io/sample_io.hpp"
 #include "material/material_file.hpp"
@@ -172,6 +175,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     s.effects.rolling = r.boolean("effects.rolling", true);
     s.effects.sliding = r.boolean("effects.sliding", true);
     s.effects.twisting = r.boolean("effects.twisting", true);
+    s.walls = r.choice("effects.walls", "auto", {"auto", "none", "floor", "box"});
 
     const bool from_file = r.find("sample.file") != nullptr, from_generator = r.find("sample.generator") != nullptr;
     if (from_file == from_generator) throw SceneError("[sample] needs exactly one of 'sample.file' and 'sample.generator'");
@@ -209,6 +213,8 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 
     s.members = static_cast<int>(r.integer("ensemble.members", 1, 1, 100000));
     s.member_spacing_m = 1e-6 * r.number("ensemble.spacing_um", 0.0, 0.0, 1e9, "um, 0 = automatic");
+    if (s.walls == "box" && s.members > 1)
+      throw SceneError("'effects.walls' = 'box' cannot hold several members: side walls are infinite planes (use 'floor')");
 
     const CharacteristicScales scales = characteristic_scales(s.material);
     s.dt_s = r.number("run.dt_s", scales.dt_default_s, 1e-18, scales.dt_max_s, "s, at most 0.05 P_s of the material");
@@ -263,6 +269,17 @@ Particles with_projectiles(const Scene& scene, const Sample& sample, int member)
 
 }  // namespace
 
+std::vector<Wall> scene_walls(const Scene& scene, const Sample& sample) {
+  const bool cake = sample.floor_y_m.has_value();
+  const std::string kind = scene.walls != "auto" ? scene.walls : !cake ? "none" : scene.members > 1 ? "floor" : "box";
+  if (kind == "none") return {};
+  if (!cake) throw std::runtime_error(fmt::format("scene '{}': 'effects.walls' = '{}' needs a cake (a sample with a floor)",
+                                                  scene.source, kind));
+  CakeWallOptions options;
+  options.sides = kind == "box";
+  return cake_walls(sample.position_m, *sample.floor_y_m, scene.material.radius_m, options).walls;
+}
+
 Particles build_member(const Scene& scene, int member) { return with_projectiles(scene, member_sample(scene, member), member); }
 
 Ensemble build_ensemble(const Scene& scene) {
@@ -285,6 +302,7 @@ Ensemble build_ensemble(const Scene& scene) {
     previous_right = right + offset;
   }
   e.first.push_back(e.particles.size());
+  e.walls = scene_walls(scene, shared ? *shared : member_sample(scene, 0));
   return e;
 }
 

@@ -25,6 +25,7 @@ struct Scene {
   std::uint64_t seed = 1;    // projectile placement (the generator has its own seed)
   Material material;
   Effects effects;
+  std::string walls = "auto";  // none | floor | box | auto (box for a cake, floor for a cake ensemble)
   std::string sample_file;                  // either a file ...
   std::optional<GeneratorOptions> generator;  // ... or a generator
   ProjectileSpec projectiles;
@@ -44,11 +45,15 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 // projectiles (placed with the scene seed + member), falling along -y.
 Particles build_member(const Scene& scene, int member);
 
+// The walls the scene asks for around a member's sample (physics.md §7.2, §10.11).
+std::vector<Wall> scene_walls(const Scene& scene, const Sample& sample);
+
 // An ensemble: every member side by side along x, far enough apart never to touch, in one particle
 // set; member m holds particles [first[m], first[m + 1]). Member 0 is exactly build_member(scene, 0).
 struct Ensemble {
   Particles particles;
   std::vector<std::size_t> first;
+  std::vector<Wall> walls;  // shared by every member: only a floor when there are several
 };
 Ensemble build_ensemble(const Scene& scene);
 
