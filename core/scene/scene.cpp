@@ -1,7 +1,5 @@
 #include "scene/scene.hpp"
 
-#include "experiments/cake_walls.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -9,157 +7,68 @@
 #include <map>
 #include <set>
 #include <stdexcept>
-#include <toml++/toml.h>
 
 #include "experiments/cake_walls.hpp"
 #include "generators/random.hpp"
 #include "io/sample_io.hpp"
 #include "material/material_file.hpp"
 #include "physics/characteristic.hpp"
+#include "scene/toml_reader.hpp"
 
 namespace dustagg {
 namespace {
 
-struct SceneError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 // The keys each table may hold; anything else is an error, never silently ignored.
-const std::map<std::string, std::set<std::string>> schema{
+const TomlSchema schema{
     {"", {"name", "seed", "material", "effects", "sample", "projectiles", "ensemble", "run"}},
     {"ensemble", {"members", "spacing_um"}},
     {"material", {"file"}},
-    {"effects", {"damping", "rolling", "sliding", "twisting"}},
+    {"effects", {"damping", "rolling", "sliding", "twisting", "walls"}},
     {"sample", {"file", "generator", "n", "base_um", "seed", "migration"}},
     {"projectiles", {"count", "speed_m_s", "gap_um"}},
     {"run", {"dt_s", "steps", "output_every", "backend"}},
 };
 
-std::string joined(const std::set<std::string>& keys) {
-  std::string out;
-  for (const std::string& k : keys) out += (out.empty() ? "" : ", ") + k;
-  return out;
-}
+}  // namespace
 
-void check_keys(const toml::table& table, const std::string& section) {
-  const auto& allowed = schema.at(section);
-  for (const auto& [key, node] : table) {
-    const std::string name(key.str());
-    const std::string full = section.empty() ? name : section + "." + name;
-    if (!allowed.count(name)) throw SceneError(fmt::format("unknown key '{}' (allowed here: {})", full, joined(allowed)));
-    if (section.empty() && schema.count(name) && !node.is_table())
-      throw SceneError(fmt::format("'{}' must be a table ([{}])", name, name));
-    if (section.empty() && schema.count(name)) check_keys(*node.as_table(), name);
-  }
-}
-
-class Reader {
- public:
-  explicit Reader(const toml::table& root) : root_(root) {}
-
-  const toml::node* find(const std::string& path) const { return root_.at_path(path).node(); }
-
-  double number(const std::string& path, std::optional<double> fallback, double lo, double hi, const char* unit) const {
-    const toml::node* node = find(path);
-    if (!node) {
-      if (fallback) return *fallback;
-      throw SceneError(fmt::format("missing key '{}' ({})", path, unit));
-    }
-    const auto value = node->value<double>();
-    if (!value || !(node->is_floating_point() || node->is_integer()))
-      throw SceneError(fmt::format("'{}' must be a number ({})", path, unit));
-    if (!std::isfinite(*value) || *value < lo || *value > hi)
-      throw SceneError(fmt::format("'{}' = {} is outside [{}, {}] ({})", path, *value, lo, hi, unit));
-    return *value;
-  }
-
-  std::int64_t integer(const std::string& path, std::optional<std::int64_t> fallback, std::int64_t lo, std::int64_t hi) const {
-    const toml::node* node = find(path);
-    if (!node) {
-      if (fallback) return *fallback;
-      throw SceneError(fmt::format("missing key '{}' (an integer)", path));
-    }
-    if (!node->is_integer()) throw SceneError(fmt::format("'{}' must be an integer", path));
-    const std::int64_t value = *node->value<std::int64_t>();
-    if (value < lo || value > hi) throw SceneError(fmt::format("'{}' = {} is outside [{}, {}]", path, value, lo, hi));
-    return value;
-  }
-
-  bool boolean(const std::string& path, bool fallback) const {
-    const toml::node* node = find(path);
-    if (!node) return fallback;
-    if (!node->is_boolean()) throw SceneError(fmt::format("'{}' must be true or false", path));
-    return *node->value<bool>();
-  }
-
-  std::string choice(const std::string& path, std::optional<std::string> fallback, const std::set<std::string>& allowed) const {
-    const toml::node* node = find(path);
-    if (!node) {
-      if (fallback) return *fallback;
-      throw SceneError(fmt::format("missing key '{}' (one of: {})", path, joined(allowed)));
-    }
-    if (!node->is_string()) throw SceneError(fmt::format("'{}' must be a string (one of: {})", path, joined(allowed)));
-    const std::string value = *node->value<std::string>();
-    if (!allowed.empty() && !allowed.count(value))
-      throw SceneError(fmt::format("'{}' = '{}' is not allowed (one of: {})", path, value, joined(allowed)));
-    return value;
-  }
-
-  std::vector<double> pair(const std::string& path, std::vector<double> fallback, double lo, double hi, const char* unit) const {
-    const toml::node* node = find(path);
-    if (!node) return fallback;
-    const toml::array* array = node->as_array();
-    if (!array || array->size() != 2) throw SceneError(fmt::format("'{}' must be a list of two numbers ({})", path, unit));
-    std::vector<double> out;
-    for (const toml::node& item : *array) {
-      const auto v = item.value<double>();
-      if (!v || !std::isfinite(*v) || *v < lo || *v > hi)
-        throw SceneError(fmt::format("'{}' must hold two numbers in [{}, {}] ({})", path, lo, hi, unit));
-      out.push_back(*v);
-    }
+SampleSpec read_sample_spec(const Reader& r, const std::string& prefix, const Material& mat, const std::filesystem::path& dir) {
+  const auto key = [&](const char* name) { return prefix + name; };
+  SampleSpec out;
+  const bool from_file = r.find(key("file")) != nullptr, from_generator = r.find(key("generator")) != nullptr;
+  if (from_file == from_generator)
+    throw SceneError(fmt::format("give exactly one of '{}' and '{}'", r.label(key("file")), r.label(key("generator"))));
+  if (from_file) {
+    for (const char* name : {"n", "base_um", "seed", "migration"})
+      if (r.find(key(name))) throw SceneError(fmt::format("'{}' belongs to a generator, not to a sample file", r.label(key(name))));
+    const std::string file = r.choice(key("file"), std::nullopt, {});
+    out.file = std::filesystem::path(file).is_absolute() ? file : (dir / file).string();
+    if (!std::filesystem::exists(out.file)) throw SceneError(fmt::format("'{}' = '{}': no such file", r.label(key("file")), out.file));
     return out;
   }
-
- private:
-  const toml::table& root_;
-};
-
-void apply_override(toml::table& root, const std::string& assignment) {
-  const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw SceneError(fmt::format("--set '{}' is not KEY=VALUE (e.g. run.steps=100)", assignment));
-  const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
-  toml::table parsed;
+  const auto& kinds = generator_kinds();
+  GeneratorOptions g;
+  g.kind = r.choice(key("generator"), std::nullopt, std::set<std::string>(kinds.begin(), kinds.end()));
+  g.n = r.integer(key("n"), std::nullopt, 1, 100'000'000);
+  const std::vector<double> base = r.pair(key("base_um"), {100.0, 100.0}, 1e-3, 1e6, "um");
+  g.base_x_m = base[0] * 1e-6, g.base_z_m = base[1] * 1e-6;
+  g.seed = static_cast<std::uint64_t>(r.integer(key("seed"), 1, 0, std::numeric_limits<std::int64_t>::max()));
+  const std::string migration = r.choice(key("migration"), "random", {"random", "closest", "interior"});
+  g.migration = migration == "closest" ? MigrationChoice::closest : migration == "interior" ? MigrationChoice::interior : MigrationChoice::random;
   try {
-    parsed = toml::parse("value = " + text);
-  } catch (const toml::parse_error&) {
-    // A bare word is taken as a string (--set run.backend=reference).
-    parsed = toml::parse("value = \"" + text + "\"");
+    validate(g, mat);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(fmt::format("'{}': {}", r.label(prefix), e.what()));
   }
-  toml::table* table = &root;
-  std::size_t from = 0;
-  for (std::size_t dot; (dot = path.find('.', from)) != std::string::npos; from = dot + 1) {
-    const std::string part = path.substr(from, dot - from);
-    if (!table->contains(part)) table->insert(part, toml::table{});
-    table = (*table)[part].as_table();
-    if (!table) throw SceneError(fmt::format("--set '{}': '{}' is not a table", assignment, part));
-  }
-  table->insert_or_assign(path.substr(from), *parsed["value"].node());
+  out.generator = g;
+  return out;
 }
-
-}  // namespace
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   try {
     if (!std::filesystem::exists(path)) throw SceneError("no such file");
-    toml::table root;
-    try {
-      root = toml::parse_file(path);
-    } catch (const toml::parse_error& e) {
-      throw SceneError(fmt::format("not valid TOML at line {}: {}", e.source().begin.line, std::string(e.description())));
-    }
+    toml::table root = parse_toml_file(path);
     for (const std::string& o : overrides) apply_override(root, o);
-    check_keys(root, "");
+    check_keys(root, "", schema);
     const Reader r(root);
     const std::filesystem::path dir = std::filesystem::path(path).parent_path();
     const auto relative = [&](const std::string& file) { return std::filesystem::path(file).is_absolute() ? file : (dir / file).string(); };
@@ -177,31 +86,9 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     s.effects.twisting = r.boolean("effects.twisting", true);
     s.walls = r.choice("effects.walls", "auto", {"auto", "none", "floor", "box"});
 
-    const bool from_file = r.find("sample.file") != nullptr, from_generator = r.find("sample.generator") != nullptr;
-    if (from_file == from_generator) throw SceneError("[sample] needs exactly one of 'sample.file' and 'sample.generator'");
-    if (from_file) {
-      for (const char* key : {"sample.n", "sample.base_um", "sample.seed", "sample.migration"})
-        if (r.find(key)) throw SceneError(fmt::format("'{}' belongs to a generator, not to 'sample.file'", key));
-      s.sample_file = relative(r.choice("sample.file", std::nullopt, {}));
-      if (!std::filesystem::exists(s.sample_file))
-        throw SceneError(fmt::format("'sample.file' = '{}': no such file", s.sample_file));
-    } else {
-      const auto& kinds = generator_kinds();
-      GeneratorOptions g;
-      g.kind = r.choice("sample.generator", std::nullopt, std::set<std::string>(kinds.begin(), kinds.end()));
-      g.n = r.integer("sample.n", std::nullopt, 1, 100'000'000);
-      const std::vector<double> base = r.pair("sample.base_um", {100.0, 100.0}, 1e-3, 1e6, "um");
-      g.base_x_m = base[0] * 1e-6, g.base_z_m = base[1] * 1e-6;
-      g.seed = static_cast<std::uint64_t>(r.integer("sample.seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
-      const std::string migration = r.choice("sample.migration", "random", {"random", "closest", "interior"});
-      g.migration = migration == "closest" ? MigrationChoice::closest : migration == "interior" ? MigrationChoice::interior : MigrationChoice::random;
-      try {
-        validate(g, s.material);
-      } catch (const std::invalid_argument& e) {
-        throw SceneError(fmt::format("[sample]: {}", e.what()));
-      }
-      s.generator = g;
-    }
+    const SampleSpec sample = read_sample_spec(r, "sample.", s.material, dir);
+    s.sample_file = sample.file;
+    s.generator = sample.generator;
 
     s.projectiles.count = static_cast<int>(r.integer("projectiles.count", 0, 0, 1'000'000));
     if (s.projectiles.count > 0) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +37,15 @@ struct Scene {
   int output_every = 0;
   std::string backend = "reference";
 };
+
+class Reader;
+// A sample named by a file or by generator options: the keys file | generator, n, base_um, seed,
+// migration under `prefix` ("sample." in scenes); a relative file is relative to `dir`.
+struct SampleSpec {
+  std::string file;
+  std::optional<GeneratorOptions> generator;
+};
+SampleSpec read_sample_spec(const Reader& r, const std::string& prefix, const Material& mat, const std::filesystem::path& dir);
 
 // Reads and validates a scene; overrides are "section.key=value" with a TOML value, applied before
 // validation (so they are checked like the file). Throws std::runtime_error("scene 'F': ...").
