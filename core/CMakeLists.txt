@@ -8,6 +8,13 @@ add_library(dustagg_core STATIC
   generators/rbd.cpp
   generators/spatial_hash.cpp
   engine/engine.cpp
+  erosion/counting.cpp
+  erosion/erosion_run.cpp
+  erosion/experiment.cpp
+  erosion/fits.cpp
+  erosion/results.cpp
+  erosion/placement.cpp
+  erosion/sweep.cpp
   experiments/cake_walls.cpp
   experiments/pair_collision.cpp
   io/atomic_output.cpp
@@ -16,8 +23,9 @@ add_library(dustagg_core STATIC
   io/sample_io.cpp
   io/xdmf.cpp
   material/material_file.cpp
+  render/plot.cpp
   render/sphere_renderer.cpp
   scene/scene.cpp
 )
 target_include_directories(dustagg_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(dustagg_core PUBLIC Eigen3::Eigen fmt::fmt PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5 PNG::PNG)
+target_link_libraries(dustagg_core PUBLIC Eigen3::Eigen fmt::fmt PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5 PNG::PNG nlohmann_json::nlohmann_json)

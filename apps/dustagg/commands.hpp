@@ -17,6 +17,8 @@ void add_analyze_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_run_command(CLI::App& app);
+void add_erode_command(CLI::App& app);
+void add_plot_command(CLI::App& app);
 
 // Engines this build can run, fastest last; and a factory for one of them by name.
 std::vector<std::string> available_backends();

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   dustagg::app::add_render_command(app);
   dustagg::app::add_export_command(app);
   dustagg::app::add_run_command(app);
+  dustagg::app::add_erode_command(app);
+  dustagg::app::add_plot_command(app);
   try {
     // CLI11 reports a mistyped command only as "a subcommand is required"; name it instead.
     if (argc > 1 && argv[1][0] != '-') {

@@ -1,0 +1,136 @@
+// `dustagg erode SWEEP.toml [--backend B] [--output DIR]`: every run of an erosion sweep, one result
+// file per finished run (so `--resume DIR` redoes nothing that finished), then the results table
+// (CSV, HDF5) and the fits. The directory appears under its name only when the sweep is complete.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.hpp"
+#include "erosion/results.hpp"
+#include "io/atomic_output.hpp"
+#include "io/sample_io.hpp"
+#include "version.hpp"
+
+namespace dustagg::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ErodeOptions {
+  std::string sweep, backend, output, resume;
+  bool overwrite = false;
+  int stop_after_runs = 0;
+};
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(fmt::format("cannot read '{}'", path.string()));
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  StagedFile staged(path, /*overwrite=*/true);
+  std::ofstream(staged.staging()) << text;
+  staged.commit();
+}
+
+// The body left after the last barrage (before/after pictures, the paper's Fig. 4).
+Sample body_after(const ExperimentResult& r) {
+  Sample s;
+  s.kind = "eroded";
+  s.floor_y_m = r.after.floor_y_m;
+  for (std::size_t p = 0; p < r.after.position_m.size(); ++p)
+    if (r.after_in_body[p]) s.position_m.push_back(r.after.position_m[p]);
+  return s;
+}
+
+void run_sweep(const ErodeOptions& o) {
+  const bool resuming = !o.resume.empty();
+  if (resuming && (!o.sweep.empty() || !o.output.empty() || !o.backend.empty()))
+    throw std::invalid_argument("--resume DIR takes no sweep file, --backend or --output: they come from DIR");
+  if (!resuming && o.sweep.empty()) throw std::invalid_argument("give a sweep file, or --resume DIR");
+  std::optional<StagedDirectory> staged;
+  Sweep sweep;
+  std::string backend;
+  if (resuming) {
+    staged.emplace(StagedDirectory::resume(o.resume));
+    const nlohmann::json info = nlohmann::json::parse(read_text(staged->staging() / "sweep_info.json"));
+    sweep = load_sweep((staged->staging() / "sweep.toml").string(), info.at("base_dir").get<std::string>());
+    backend = info.at("backend").get<std::string>();
+  } else {
+    sweep = load_sweep(o.sweep);  // every problem of the file is reported here, before any run
+    const std::vector<std::string> available = available_backends();
+    backend = !o.backend.empty() ? o.backend : !sweep.backend.empty() ? sweep.backend : available.back();
+    engine_factory(backend);  // refuses an unknown backend now
+    staged.emplace(StagedDirectory::resumable(o.output.empty() ? sweep.name + "-erosion" : o.output, o.overwrite));
+    fs::copy_file(o.sweep, staged->staging() / "sweep.toml", fs::copy_options::overwrite_existing);
+    write_text(staged->staging() / "sweep_info.json",
+               nlohmann::json{{"source", fs::absolute(o.sweep).string()},
+                              {"base_dir", fs::absolute(o.sweep).parent_path().string()},
+                              {"backend", backend},
+                              {"version", version_string}}
+                   .dump(2));
+  }
+  const EngineFactory factory = engine_factory(backend);
+  const fs::path runs_dir = staged->staging() / "runs";
+  fs::create_directories(runs_dir);
+  const std::vector<SweepRun> runs = sweep_runs(sweep);
+  std::vector<ResultRow> rows;
+  int done_now = 0;
+  const auto started = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const SweepRun& run = runs[k];
+    const fs::path result_file = runs_dir / (run.id + ".json");
+    if (fs::exists(result_file)) {  // finished before an interruption
+      for (const ResultRow& row : read_run_file(result_file.string())) rows.push_back(row);
+      continue;
+    }
+    std::fprintf(stderr, "dustagg erode: run %zu/%zu %s on %s\n", k + 1, runs.size(), run.id.c_str(), backend.c_str());
+    const ExperimentResult result =
+        run_experiment(sweep, run, factory, [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); });
+    if (run.seed == 1) {  // pictures of the first seed of each point
+      const Material& mat = sweep.variants[run.variant].material;
+      write_sample((runs_dir / (run.id + ".before.h5")).string(), result.before, mat);
+      write_sample((runs_dir / (run.id + ".after.h5")).string(), body_after(result), mat);
+    }
+    const std::vector<ResultRow> new_rows = result_rows(sweep, run, result, backend);
+    write_run_file(result_file.string(), new_rows);  // last: a run counts as finished only with its file
+    rows.insert(rows.end(), new_rows.begin(), new_rows.end());
+    if (o.stop_after_runs > 0 && ++done_now >= o.stop_after_runs && k + 1 < runs.size()) {
+      std::fprintf(stderr, "dustagg erode: stopped after %d runs as asked; continue with --resume %s\n", done_now,
+                   staged->target().string().c_str());
+      std::exit(3);
+    }
+  }
+  write_results_csv((staged->staging() / "results.csv").string(), rows);
+  write_results_h5((staged->staging() / "results.h5").string(), rows);
+  write_fits((staged->staging() / "fits.json").string(), (staged->staging() / "fits.csv").string(), fit_sweep(rows));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  staged->commit();
+  fmt::print("{}: {} runs ({} rows) on {}, {:.3g} s in this invocation; results in {}\n", sweep.name, runs.size(), rows.size(),
+             backend, wall, staged->target().string());
+}
+
+}  // namespace
+
+void add_erode_command(CLI::App& app) {
+  auto o = std::make_shared<ErodeOptions>();
+  CLI::App* cmd = app.add_subcommand("erode", "Run an erosion sweep (TOML): results table, fits, pictures");
+  cmd->add_option("sweep", o->sweep, "Sweep file (see examples/erosion/)");
+  cmd->add_option("--backend", o->backend, "Engine (default: the sweep's run.backend, else the fastest available)");
+  cmd->add_option("--output", o->output, "Output directory to create (default: <sweep name>-erosion)");
+  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing output directory (or interrupted sweep)");
+  cmd->add_option("--resume", o->resume, "Continue the interrupted sweep whose output directory this was");
+  cmd->add_option("--stop-after-runs", o->stop_after_runs, "Stop after this many runs as if interrupted (for testing resume)")
+      ->check(CLI::PositiveNumber);
+  cmd->callback([o] { run_sweep(*o); });
+}
+
+}  // namespace dustagg::app

@@ -1,0 +1,42 @@
+// Erosion efficiency (physics.md §7.5) from the particle-particle contact graph: for cakes what is no
+// longer bound to the wall-held body, for aggregates what is not in a fragment of at least `threshold`
+// monomers; accreted, eroded and bounced monomers reported separately.
+#pragma once
+
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+namespace dustagg {
+
+struct ErosionGraph {
+  std::size_t n_monomers = 0;           // target monomers [0, n_target), then projectile monomers
+  std::size_t n_target = 0;
+  std::vector<std::pair<int, int>> contacts;  // particle-particle contacts
+  std::vector<int> wall_held;           // monomers in contact with a wall that holds the cake (cakes only)
+  bool cake = false;
+};
+
+struct ErosionCount {
+  double epsilon = 0.0;           // (N_target - N_body) / N_p
+  double epsilon_max = 0.0;       // aggregates: (N_target - N_largest) / N_p; cakes: the same as epsilon
+  std::size_t n_body = 0;         // cakes: monomers bound to the walls; aggregates: in fragments >= threshold
+  std::size_t n_largest = 0;      // the largest fragment (cakes: the wall-held one)
+  std::size_t fragments = 0;      // connected components apart from the body
+  std::size_t eroded_target = 0;       // target monomers outside the body
+  std::size_t accreted_projectile = 0; // projectile monomers in the body
+  std::size_t bounced_projectile = 0;  // projectile monomers in fragments without any target monomer
+};
+
+// Component label per monomer (union-find over the contacts), and for cakes the label of the walls
+// (-1 when nothing touches them), which are one node of the graph.
+struct Components {
+  std::vector<int> label;
+  std::vector<std::size_t> size;
+  int wall_label = -1;
+};
+Components connected_components(const ErosionGraph& graph);
+
+ErosionCount count_erosion(const ErosionGraph& graph, int size_threshold);
+
+}  // namespace dustagg

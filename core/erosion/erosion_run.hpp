@@ -1,0 +1,54 @@
+// One barrage of an erosion experiment run to its end (physics.md §7, §10.8): the engine advances
+// until a physical stopping rule holds, with the protocol's fixed duration as the fallback, and
+// fragments that have left for good are frozen out of the integration (their monomers still count).
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/engine.hpp"
+#include "erosion/counting.hpp"
+#include "erosion/placement.hpp"
+#include "experiments/pair_collision.hpp"
+
+namespace dustagg {
+
+struct StoppingRule {
+  double max_duration_s = 1.2e-4;  // fallback: the original program's fixed run time
+  double quiet_time_s = 5e-6;      // no contact created or broken for this long ...
+  double check_every_s = 1e-7;     // ... judged every this often
+};
+
+struct ErosionRunInput {
+  EngineConfig config;                    // with the walls
+  int holding_walls = 0;                  // walls [0, holding_walls) hold the cake
+  bool cake = false;
+  Particles particles;                    // target monomers [0, n_target), then the projectiles
+  std::optional<EngineState> state;       // continue from this state (passivation), else start fresh
+  std::size_t n_target = 0;
+  std::vector<std::size_t> projectile_first;  // projectile k: [first[k], first[k + 1])
+  double speed_m_s = 0.0;
+  int size_threshold = 10;
+};
+
+struct ErosionRunResult {
+  ErosionCount count;
+  bool stopped_by_rule = false;           // false: the maximum duration ended the run
+  std::int64_t steps = 0;
+  double simulated_time_s = 0.0, wall_time_s = 0.0;
+  std::size_t frozen_monomers = 0;
+  EngineState final_state;                // every monomer in input order; frozen ones moved on ballistically
+  std::vector<char> in_body;              // per monomer: part of the target body at the end
+};
+
+using ProgressReport = std::function<void(const std::string&)>;
+
+ErosionRunResult run_erosion(const ErosionRunInput& input, const EngineFactory& make_engine, const StoppingRule& rule,
+                             const ProgressReport& progress = {});
+
+// The part of a state that `keep` selects, renumbered in order (contacts between kept particles only).
+EngineState select_particles(const EngineState& state, const std::vector<char>& keep, std::size_t walls);
+
+}  // namespace dustagg
