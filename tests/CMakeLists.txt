@@ -7,6 +7,7 @@ add_executable(dustagg_tests
   test_tangential.cpp
   test_wall.cpp
   test_wall_contacts.cpp
+  test_erosion.cpp
   test_material_file.cpp
   test_cell_list.cpp
   test_pair_collisions.cpp

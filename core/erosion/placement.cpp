@@ -1,5 +1,6 @@
 #include "erosion/placement.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <stdexcept>
@@ -64,7 +65,6 @@ class Occupancy {
   void add(const std::vector<Vec3>& monomers) {
     for (const Vec3& x : monomers) hash_.insert(count_++, x);
   }
-  const SpatialHash& hash() const { return hash_; }
 
  private:
   SpatialHash hash_;
@@ -96,6 +96,8 @@ Projectiles place_projectiles(const TargetBody& target, const Material& mat, con
   const double d_eq = 2.0 * r - sphere_sphere_law(mat).delta0_m;
   Random rng(o.seed);
   Occupancy occupied(target.position_m, r);
+  SpatialHash target_only(4.1 * r);  // the hit test looks at the target alone, not at earlier projectiles
+  for (std::size_t k = 0; k < target.position_m.size(); ++k) target_only.insert(static_cast<int>(k), target.position_m[k]);
   Projectiles out;
   const Extent extent = extent_of(target.position_m);
   const CakeBounds bounds = cake_bounds(target, r);
@@ -141,7 +143,7 @@ Projectiles place_projectiles(const TargetBody& target, const Material& mat, con
         const Vec3 offset = extent.centre_m + b * extent.outer_radius_m * n;
         // The line of flight must meet some target monomer's sphere of radius d_eq.
         const double reach = extent.outer_radius_m + 4.0 * r;
-        if (!occupied.hash().first_hit(offset + reach * d, -d, d_eq, 2.0 * reach)) continue;
+        if (!target_only.first_hit(offset + reach * d, -d, d_eq, 2.0 * reach)) continue;
         const double inner = extent.outer_radius_m + projectile_radius + 2.02 * r, outer = inner + o.injection_m;
         const double s = std::cbrt(rng.uniform() * (outer * outer * outer - inner * inner * inner) + inner * inner * inner);
         centre = offset + s * d;
@@ -172,7 +174,9 @@ ErosionWalls erosion_walls(const TargetBody& target, const Material& mat, const 
   const bool normal = o.protocol == ErosionProtocol::cake_normal;
   CakeWallOptions options;
   options.side_height_factor = normal ? 1.0 : 10.0;
-  options.top_wall_y_m = normal ? floor + height + 10.0 * o.injection_m : floor + 10.0 * height;
+  // Never lower than the highest start (injection region + 2r): a projectile must start out of contact.
+  const double highest_start = floor + height + o.injection_m + 2.0 * mat.radius_m;
+  options.top_wall_y_m = std::max(highest_start, normal ? floor + height + 10.0 * o.injection_m : floor + 10.0 * height);
   const CakeWalls box = cake_walls(target.position_m, floor, mat.radius_m, options);
   out.walls = box.walls;
   out.holding_walls = box.holding_walls;

@@ -105,7 +105,7 @@ std::vector<double> ticks(double lo, double hi) {
 }
 
 Colour series_colour(std::size_t k) {
-  const auto c = label_colour(static_cast<int>(k));
+  const auto c = label_colour(static_cast<int>(k) + 1);  // label 0 is the grey of the largest fragment
   return {static_cast<std::uint8_t>(255 * c[0] * 0.8), static_cast<std::uint8_t>(255 * c[1] * 0.8),
           static_cast<std::uint8_t>(255 * c[2] * 0.8)};
 }

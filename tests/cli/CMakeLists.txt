@@ -60,3 +60,16 @@ dustagg_cli_error(scene_missing_sample_file "sample.file" run ${examples}/cake_b
 dustagg_cli_error(scene_bad_set "KEY=VALUE" run ${examples}/cake_bombardment.toml --set runsteps --output ${out}/scene_bad_set)
 add_test(NAME cli.run_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_run.sh $<TARGET_FILE:dustagg> ${out}/run_outputs ${examples})
 add_test(NAME cli.resume_is_bit_identical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.sh $<TARGET_FILE:dustagg> ${out}/resume ${examples}/cake_bombardment.toml)
+
+# Erosion sweeps: a sweep interrupted and resumed gives the same table as an uninterrupted one; the
+# figures are made; bad sweeps are refused before any run starts.
+set(sweeps ${CMAKE_CURRENT_SOURCE_DIR}/../data/sweeps)
+add_test(NAME cli.erode_resume_gives_the_same_table
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_erode.sh $<TARGET_FILE:dustagg> ${out}/erode ${sweeps}/tiny.toml)
+dustagg_cli_error(erode_missing_target "no such file" erode ${sweeps}/missing_target.toml --output ${out}/erode_missing_target)
+dustagg_cli_error(erode_empty_velocities "'velocities_m_s' is empty" erode ${sweeps}/empty_velocities.toml --output ${out}/erode_empty_velocities)
+dustagg_cli_error(erode_projectile_too_large "larger than 10 %" erode ${sweeps}/large_projectile.toml --output ${out}/erode_projectile_too_large)
+dustagg_cli_error(erode_zero_speed "'velocities_m_s' holds 0" erode ${sweeps}/zero_speed.toml --output ${out}/erode_zero_speed)
+dustagg_cli_error(erode_unknown_key "unknown key 'targets[0].size'" erode ${sweeps}/unknown_target_key.toml --output ${out}/erode_unknown_key)
+dustagg_cli_error(erode_cake_protocol_on_aggregate "needs a cake" erode ${sweeps}/cake_protocol_on_aggregate.toml --output ${out}/erode_cake_protocol_on_aggregate)
+dustagg_cli_error(plot_not_a_sweep "not the output of dustagg erode" plot ${out}/nothing-here)

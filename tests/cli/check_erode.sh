@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# An erosion sweep stopped after its first run and resumed gives the same results table as an
+# uninterrupted sweep (every column but the wall time), redoes no finished run, and leaves no
+# complete-looking output while interrupted; dustagg plot then draws the figures.
+set -eu
+dustagg=$1; work=$2; sweep=$3
+rm -rf "$work"; mkdir -p "$work"; cd "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+without_wall_time() {  # the CSV without its wall_time_s column
+  python3 -c 'import csv,sys
+rows=list(csv.reader(open(sys.argv[1])))
+k=rows[0].index("wall_time_s")
+for r in rows: print(",".join(r[:k]+r[k+1:]))' "$1"
+}
+"$dustagg" erode "$sweep" --backend reference --output whole > /dev/null 2>&1 || fail "the uninterrupted sweep failed"
+set +e
+"$dustagg" erode "$sweep" --backend reference --output cut --stop-after-runs 1 > /dev/null 2> err
+status=$?
+set -e
+[ "$status" -eq 3 ] || fail "the interrupted sweep exited with $status: $(cat err)"
+[ -e cut ] && fail "an interrupted sweep left a complete-looking output"
+finished=$(ls .cut.partial/runs/*.json | wc -l)
+[ "$finished" -eq 1 ] || fail "expected one finished run after the interruption, found $finished"
+stamp=$(stat -c %Y .cut.partial/runs/*.json)
+sleep 1
+"$dustagg" erode --resume cut > /dev/null 2> err || fail "resume failed: $(cat err)"
+grep -q "run 1/2" err && fail "the resumed sweep redid the finished first run"
+[ "$(stat -c %Y cut/runs/$(basename "$(ls cut/runs/*-s1.json)"))" -eq "$stamp" ] || fail "the finished run's file was rewritten"
+cmp -s <(without_wall_time whole/results.csv) <(without_wall_time cut/results.csv) || fail "resumed table differs from the uninterrupted one"
+[ "$(wc -l < whole/results.csv)" -eq 3 ] || fail "expected a header and two rows"
+for f in results.h5 fits.json fits.csv; do [ -s "whole/$f" ] || fail "missing $f"; done
+"$dustagg" plot whole > /dev/null || fail "plot failed"
+[ -s whole/figures/epsilon_vs_velocity.png ] || fail "no epsilon figure"
+ls whole/figures/*before.png > /dev/null 2>&1 || fail "no before/after renders"
+echo ok

@@ -1,0 +1,196 @@
+// Erosion bookkeeping and projectile placement (physics.md §7): epsilon on constructed contact graphs,
+// placement statistics, and a real impact in which a slow monomer sticks to a cake (epsilon = -1).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "erosion/counting.hpp"
+#include "erosion/erosion_run.hpp"
+#include "erosion/placement.hpp"
+#include "generators/generators.hpp"
+#include "physics/characteristic.hpp"
+#include "physics/contact_law.hpp"
+#include "reference/reference_engine.hpp"
+
+namespace dustagg {
+namespace {
+
+ErosionGraph chain_graph(std::size_t n_target, std::size_t n_projectile, bool cake) {
+  ErosionGraph g;
+  g.n_monomers = n_target + n_projectile;
+  g.n_target = n_target;
+  g.cake = cake;
+  return g;
+}
+
+TEST(ErosionCount, ProjectileThatSticksToACakeGivesMinusOne) {
+  ErosionGraph g = chain_graph(3, 1, true);
+  g.wall_held = {0};
+  g.contacts = {{0, 1}, {1, 2}, {2, 3}};  // monomer 3 (the projectile) stuck on top of the column
+  const ErosionCount c = count_erosion(g, 10);
+  EXPECT_DOUBLE_EQ(c.epsilon, -1.0);
+  EXPECT_EQ(c.accreted_projectile, 1u);
+  EXPECT_EQ(c.eroded_target, 0u);
+}
+
+TEST(ErosionCount, ProjectileThatKnocksOutAFreeMonomerGivesPlusOne) {
+  ErosionGraph g = chain_graph(4, 1, true);
+  g.wall_held = {0};
+  g.contacts = {{0, 1}, {1, 2}};  // monomer 3 knocked loose, the projectile (4) bounced off
+  const ErosionCount c = count_erosion(g, 10);
+  EXPECT_DOUBLE_EQ(c.epsilon, 1.0);
+  EXPECT_EQ(c.eroded_target, 1u);
+  EXPECT_EQ(c.bounced_projectile, 1u);
+  EXPECT_EQ(c.accreted_projectile, 0u);
+}
+
+TEST(ErosionCount, AggregateFragmentsOfNineAndTenSitOnEachSideOfTheThreshold) {
+  // Target: a fragment of 10 monomers (0-9) and one of 9 (10-18); the projectile (19) stuck to the 10.
+  ErosionGraph g = chain_graph(19, 1, false);
+  for (int k = 0; k < 9; ++k) g.contacts.emplace_back(k, k + 1);
+  for (int k = 10; k < 18; ++k) g.contacts.emplace_back(k, k + 1);
+  g.contacts.emplace_back(9, 19);
+  const ErosionCount at_ten = count_erosion(g, 10);
+  EXPECT_DOUBLE_EQ(at_ten.epsilon, 19.0 - 11.0);      // the 9 count as eroded
+  EXPECT_DOUBLE_EQ(at_ten.epsilon_max, 19.0 - 11.0);  // the largest fragment has 11
+  const ErosionCount at_nine = count_erosion(g, 9);
+  EXPECT_DOUBLE_EQ(at_nine.epsilon, 19.0 - 20.0);     // both kept: the projectile is accreted
+  const ErosionCount at_twelve = count_erosion(g, 12);
+  EXPECT_DOUBLE_EQ(at_twelve.epsilon, 19.0);          // nothing big enough is left
+}
+
+const Material mat = silicate();
+
+TargetBody compact_aggregate() {
+  GeneratorOptions g;
+  g.kind = "bam2";
+  g.n = 400;
+  g.seed = 5;
+  const Sample s = generate(g, mat);
+  return {s.position_m, std::nullopt};
+}
+
+TEST(ErosionPlacement, AggregateDirectionsAreIsotropicAndImpactParametersFollowTheRule) {
+  const TargetBody target = compact_aggregate();
+  const Extent extent = extent_of(target.position_m);
+  const double d_eq = 2.0 * mat.radius_m - sphere_sphere_law(mat).delta0_m;
+  for (const ImpactRule rule : {ImpactRule::sqrt_u, ImpactRule::cbrt_u}) {
+    ProjectileOptions o;
+    o.protocol = ErosionProtocol::aggregate;
+    o.count = 100;
+    o.speed_m_s = 3.0;
+    o.injection_m = 20e-6;  // room for 100 monomers in the shell
+    o.impact_rule = rule;
+    Vec3 mean_direction = Vec3::Zero();
+    double mean_z2 = 0.0;
+    int inner = 0, middle = 0, total = 0;
+    for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+      o.seed = seed;
+      const Projectiles p = place_projectiles(target, mat, o);
+      for (std::size_t k = 0; k < p.direction.size(); ++k) {
+        const Vec3& d = p.direction[k];
+        mean_direction += d, mean_z2 += d.z() * d.z(), ++total;
+        inner += p.impact_parameter[k] < 0.3, middle += p.impact_parameter[k] < 0.6;
+        // Every line of flight meets a target monomer's sphere of radius d_eq.
+        const Vec3 x0 = p.particles.position_m[p.first[k]];
+        double closest = 1e300;
+        for (const Vec3& m : target.position_m) {
+          const Vec3 r = m - x0;
+          closest = std::min(closest, (r - r.dot(d) * d).norm());
+        }
+        ASSERT_LT(closest, d_eq) << "projectile " << k << " of seed " << seed << " misses the target";
+        // And it starts out of contact with the target, outside R_out, moving inwards.
+        EXPECT_GT((x0 - extent.centre_m).norm(), extent.outer_radius_m + 2.0 * mat.radius_m);
+        EXPECT_LT((x0 - extent.centre_m).dot(d), 0.0);
+      }
+    }
+    // Isotropy: each component of the mean direction within 4 standard errors (1/sqrt(3 n)) of 0;
+    // <d_z^2> = 1/3 with standard error sqrt(4/45 / n).
+    const double n = total;
+    for (int a = 0; a < 3; ++a) EXPECT_LT(std::fabs(mean_direction[a] / n), 4.0 / std::sqrt(3.0 * n));
+    EXPECT_NEAR(mean_z2 / n, 1.0 / 3.0, 4.0 * std::sqrt(4.0 / 45.0 / n));
+    // P(b < 0.3) / P(b < 0.6) is 1/4 for b = sqrt(u) and 1/8 for b = u^(1/3); rays this central always
+    // hit a compact aggregate, so the hit test does not bias it. Binomial error on ~1000 draws: 0.014.
+    const double ratio = static_cast<double>(inner) / middle;
+    EXPECT_NEAR(ratio, rule == ImpactRule::sqrt_u ? 0.25 : 0.125, 0.05) << "inner " << inner << " middle " << middle;
+  }
+}
+
+TEST(ErosionPlacement, CakeProjectilesStartAboveTheFootprintOutOfContact) {
+  GeneratorOptions g;
+  g.kind = "rbd";
+  g.n = 600;
+  g.base_x_m = g.base_z_m = 12e-6;
+  const Sample s = generate(g, mat);
+  const TargetBody cake{s.position_m, s.floor_y_m};
+  double top = -1e300;
+  Vec3 lo = s.position_m.front(), hi = lo;
+  for (const Vec3& x : s.position_m) top = std::max(top, x.y()), lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  for (const ErosionProtocol protocol : {ErosionProtocol::cake_normal, ErosionProtocol::cake_random}) {
+    ProjectileOptions o;
+    o.protocol = protocol;
+    o.count = 20;
+    o.edge_margin_m = 2e-6;
+    const Projectiles p = place_projectiles(cake, mat, o);
+    ASSERT_EQ(p.particles.size(), 20u);
+    for (std::size_t k = 0; k < p.particles.size(); ++k) {
+      const Vec3& x = p.particles.position_m[k];
+      for (const Vec3& m : s.position_m) ASSERT_GT((x - m).norm(), 2.0 * mat.radius_m);
+      EXPECT_LT(p.particles.velocity_m_s[k].y(), 0.0);
+      // Inside the lateral box of the walls.
+      EXPECT_GE(x.x(), lo.x() - 1e-12);
+      EXPECT_LE(x.x(), hi.x() + 1e-12);
+      if (protocol == ErosionProtocol::cake_normal) {
+        EXPECT_GE(x.x(), lo.x() + o.edge_margin_m);
+        EXPECT_GT(x.y(), top + mat.radius_m);
+        EXPECT_LT(x.y(), top + mat.radius_m + o.injection_m);
+      } else {
+        EXPECT_GT(std::fabs(p.direction[k].y()), o.min_vertical);
+      }
+    }
+  }
+}
+
+TEST(ErosionRun, SlowMonomerSticksToACakeAndTheStoppingRuleEndsTheRun) {
+  GeneratorOptions g;
+  g.kind = "rbd";
+  g.n = 200;
+  g.base_x_m = g.base_z_m = 6e-6;
+  const Sample s = generate(g, mat);
+  const TargetBody cake{s.position_m, s.floor_y_m};
+  ProjectileOptions o;
+  o.protocol = ErosionProtocol::cake_normal;
+  o.count = 1;
+  o.speed_m_s = 0.5;  // far below the accretion-erosion crossover: it sticks
+  o.edge_margin_m = 1e-6;
+  o.injection_m = 0.05e-6;
+  // Aimed straight down at the highest monomer (a random fall line may pass through a pore).
+  Vec3 highest = cake.position_m.front();
+  for (const Vec3& x : cake.position_m)
+    if (x.y() > highest.y()) highest = x;
+  const Vec3 start = highest + Vec3(0.1 * mat.radius_m, 2.05 * mat.radius_m, 0.0);
+  const ErosionWalls walls = erosion_walls(cake, mat, o);
+  ErosionRunInput in;
+  in.config = {mat, {}, characteristic_scales(mat).dt_default_s, 12, walls.walls};
+  in.holding_walls = walls.holding_walls;
+  in.cake = true;
+  for (const Vec3& x : cake.position_m) in.particles.add(x, Vec3::Zero());
+  in.particles.add(start, Vec3(0.0, -o.speed_m_s, 0.0));
+  in.n_target = cake.position_m.size();
+  in.projectile_first = {in.n_target, in.n_target + 1};
+  in.speed_m_s = o.speed_m_s;
+  StoppingRule rule;
+  rule.max_duration_s = 2e-6;
+  rule.quiet_time_s = 2e-7;
+  rule.check_every_s = 2e-8;
+  const auto reference = [](const EngineConfig& c, Particles x) { return std::make_unique<reference::ReferenceEngine>(c, std::move(x)); };
+  const ErosionRunResult r = run_erosion(in, reference, rule);
+  EXPECT_DOUBLE_EQ(r.count.epsilon, -1.0) << "eroded " << r.count.eroded_target << ", bounced " << r.count.bounced_projectile
+                                          << ", fragments " << r.count.fragments;
+  EXPECT_EQ(r.count.accreted_projectile, 1u);
+  EXPECT_TRUE(r.stopped_by_rule) << "ran " << r.simulated_time_s << " s";
+  EXPECT_LT(r.simulated_time_s, rule.max_duration_s);
+}
+
+}  // namespace
+}  // namespace dustagg
