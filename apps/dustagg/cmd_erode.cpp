@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 
 struct ErodeOptions {
   std::string sweep, backend, output, resume;
-  bool overwrite = false;
+  bool overwrite = false, dry_run = false;
   int stop_after_runs = 0;
 };
 
@@ -66,6 +66,13 @@ void run_sweep(const ErodeOptions& o) {
     backend = info.at("backend").get<std::string>();
   } else {
     sweep = load_sweep(o.sweep);  // every problem of the file is reported here, before any run
+    if (o.dry_run) {
+      const std::vector<SweepRun> runs = sweep_runs(sweep);
+      fmt::print("{}: {} runs ({} barrage{} each), protocol {}\n", sweep.name, runs.size(), sweep.barrages,
+                 sweep.barrages == 1 ? "" : "s", protocol_name(sweep.protocol));
+      for (const SweepRun& run : runs) fmt::print("  {}\n", run.id);
+      return;
+    }
     const std::vector<std::string> available = available_backends();
     backend = !o.backend.empty() ? o.backend : !sweep.backend.empty() ? sweep.backend : available.back();
     engine_factory(backend);  // refuses an unknown backend now
@@ -128,6 +135,7 @@ void add_erode_command(CLI::App& app) {
   cmd->add_option("--output", o->output, "Output directory to create (default: <sweep name>-erosion)");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing output directory (or interrupted sweep)");
   cmd->add_option("--resume", o->resume, "Continue the interrupted sweep whose output directory this was");
+  cmd->add_flag("--dry-run", o->dry_run, "Check the sweep file and list its runs without running them");
   cmd->add_option("--stop-after-runs", o->stop_after_runs, "Stop after this many runs as if interrupted (for testing resume)")
       ->check(CLI::PositiveNumber);
   cmd->callback([o] { run_sweep(*o); });

@@ -66,6 +66,12 @@ add_test(NAME cli.resume_is_bit_identical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ch
 set(sweeps ${CMAKE_CURRENT_SOURCE_DIR}/../data/sweeps)
 add_test(NAME cli.erode_resume_gives_the_same_table
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_erode.sh $<TARGET_FILE:dustagg> ${out}/erode ${sweeps}/tiny.toml)
+file(GLOB erosion_examples ${examples}/erosion/*.toml)
+foreach(sweep ${erosion_examples})
+  get_filename_component(sweep_name ${sweep} NAME_WE)
+  add_test(NAME cli.erode_example_${sweep_name} COMMAND dustagg erode ${sweep} --dry-run)
+  set_tests_properties(cli.erode_example_${sweep_name} PROPERTIES PASS_REGULAR_EXPRESSION " runs \\(")
+endforeach()
 dustagg_cli_error(erode_missing_target "no such file" erode ${sweeps}/missing_target.toml --output ${out}/erode_missing_target)
 dustagg_cli_error(erode_empty_velocities "'velocities_m_s' is empty" erode ${sweeps}/empty_velocities.toml --output ${out}/erode_empty_velocities)
 dustagg_cli_error(erode_projectile_too_large "larger than 10 %" erode ${sweeps}/large_projectile.toml --output ${out}/erode_projectile_too_large)
