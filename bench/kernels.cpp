@@ -29,7 +29,7 @@ const Particles& sample(const std::string& kind, std::int64_t n) {
   return p;
 }
 
-EngineConfig full_model() { return {silicate(), {}, characteristic_scales(silicate()).dt_default_s, 12, {}}; }
+EngineConfig full_model() { return {silicate(), {}, characteristic_scales(silicate()).dt_default_s, 12, {}, {}}; }
 
 void set_counters(benchmark::State& state, std::size_t particles, std::size_t contacts) {
   state.counters["particles"] = static_cast<double>(particles);

@@ -38,8 +38,8 @@ class KokkosEngine final : public Engine {
   KokkosEngine(const EngineConfig& config, const Particles& initial, std::string name)
       : config_(config),
         name_(std::move(name)),
-        law_(sphere_sphere_law(config.material)),
-        wall_law_(sphere_wall_law(config.material)),
+        law_(engine_sphere_law(config)),
+        wall_law_(engine_wall_law(config)),
         monomer_(make_monomer(config.material)),
         n_(static_cast<int>(initial.size())),
         n_walls_(static_cast<int>(config.walls.size())),
@@ -364,7 +364,7 @@ class KokkosEngine final : public Engine {
   // some particle has moved more than skin/2 since (then no pair can have come from beyond 2r + skin to
   // within 2r unseen). Every step filters the candidates down to the touching pairs.
   static constexpr int candidates_per_particle = 32;
-  double skin_m() const { return 0.1 * monomer_.radius_m; }
+  double skin_m() const { return config_.numerics.skin_radii * monomer_.radius_m; }
 
   void find_touching_pairs() {
     if (!candidates_valid()) search_candidates();

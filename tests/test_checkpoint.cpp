@@ -21,7 +21,7 @@ EngineState some_state() {
   p.add(Vec3(0, 0, 0), Vec3(0.1, 0, 0), Vec3(1e5, 0, 0));
   p.add(Vec3(d, 0, 0), Vec3(-0.1, 0.02, 0), Vec3(0, 2e4, 0));
   p.add(Vec3(2 * d, 0, 0), Vec3(0, 0, 0.03));
-  reference::ReferenceEngine engine({mat, {}, characteristic_scales(mat).dt_default_s, 12, {}}, p);
+  reference::ReferenceEngine engine({mat, {}, characteristic_scales(mat).dt_default_s, 12, {}, {}}, p);
   for (int k = 0; k < 30; ++k) engine.step();
   return engine.state();
 }
@@ -43,7 +43,7 @@ TEST(Checkpoint, RoundTripIsExactAndTheEngineContinuesIdentically) {
   EXPECT_EQ(back.ledger.dissipated_damping_J, state.ledger.dissipated_damping_J);
   // Two engines, one restored from the file, take the same next steps to the bit.
   const Material mat = silicate();
-  const EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, {}};
+  const EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, {}, {}};
   reference::ReferenceEngine a(config, state.particles), b(config, state.particles);
   a.restore(state);
   b.restore(back);

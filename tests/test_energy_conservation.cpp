@@ -28,7 +28,7 @@ EnergyTrace oscillate(double dt_fraction, double duration_s) {
   // speed 5 cm/s, spins for rolling (about z) and twisting (about x, the contact normal).
   p.add(Vec3(0.5 * d_eq, 0, 0), Vec3(0.01, 0.025, 0), Vec3(1e5, 0, 5e4));
   p.add(Vec3(-0.5 * d_eq, 0, 0), Vec3(-0.01, -0.025, 0), Vec3(-1e5, 0, -3e4));
-  EngineConfig config{mat, {DampingModel::none, true, true, true}, scales.dt_default_s * dt_fraction, 12, {}};
+  EngineConfig config{mat, {DampingModel::none, true, true, true}, scales.dt_default_s * dt_fraction, 12, {}, {}};
   reference::ReferenceEngine engine(config, p);
   const double e0 = engine.energies().total();
   const auto steps = static_cast<std::int64_t>(std::llround(duration_s / config.dt_s));

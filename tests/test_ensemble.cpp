@@ -28,7 +28,7 @@ TEST(Ensemble, MembersDoNotInteractAndMemberZeroIsTheLoneRun) {
   ASSERT_EQ(ensemble.first[1], lone.size());
   EXPECT_NE(build_member(scene, 1).position_m, lone.position_m);  // members differ (their seeds do)
 
-  const EngineConfig config{scene.material, {}, characteristic_scales(scene.material).dt_default_s, 12, {}};
+  const EngineConfig config{scene.material, {}, characteristic_scales(scene.material).dt_default_s, 12, {}, {}};
   reference::ReferenceEngine together(config, ensemble.particles), alone(config, lone);
   for (int k = 0; k < 400; ++k) together.step(), alone.step();
   for (std::size_t i = 0; i < lone.size(); ++i) ASSERT_EQ(together.particles().position_m[i], alone.particles().position_m[i]) << i;

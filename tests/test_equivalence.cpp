@@ -72,7 +72,7 @@ TEST_P(Equivalence, WallImpactsFollowTheReferenceStepByStep) {
   const Effects effect_sets[] = {{DampingModel::viscoelastic, true, true, true}, {DampingModel::none, false, false, false}};
   for (const Effects& effects : effect_sets) {
     const EngineConfig config{mat, effects, characteristic_scales(mat).dt_default_s, 12,
-                              {Wall{Vec3::Zero(), Vec3::UnitY(), 1e300}}};
+                              {Wall{Vec3::Zero(), Vec3::UnitY(), 1e300}}, {}};
     Particles start;
     start.add(Vec3(0, mat.radius_m, 0), Vec3(std::sqrt(2.0), -std::sqrt(2.0), 0), Vec3(0, 2.0, 1.0) / mat.radius_m);
     reference::ReferenceEngine oracle(config, start);
@@ -93,7 +93,7 @@ TEST_P(Equivalence, WallImpactsFollowTheReferenceStepByStep) {
 TEST_P(Equivalence, UnsupportedEffectCombinationsAreRefusedWithTheList) {
   const Material mat = silicate();
   PairCollisionSetup setup;
-  setup.engine = {mat, {DampingModel::constant, false, false, false}, characteristic_scales(mat).dt_default_s, 12, {}};
+  setup.engine = {mat, {DampingModel::constant, false, false, false}, characteristic_scales(mat).dt_default_s, 12, {}, {}};
   const Particles start = pair_collision_particles(setup);
   for (const Effects fx : {Effects{DampingModel::constant, false, false, false}, Effects{DampingModel::viscoelastic, true, false, true}}) {
     setup.engine.effects = fx;
@@ -132,7 +132,7 @@ TEST_P(Equivalence, BombardedCakeHasTheSameContactsPositionsAndEnergies) {
   const Material mat = silicate();
   const Ensemble cake = bombarded_cake(mat);
   ASSERT_EQ(cake.walls.size(), 5u);  // floor and four sides
-  EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, cake.walls};
+  EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, cake.walls, {}};
   const Particles& start = cake.particles;
   reference::ReferenceEngine oracle(config, start);
   const auto engine = make_kokkos_engine(GetParam(), config, start);
@@ -170,7 +170,7 @@ TEST_P(Equivalence, CapacityOverflowAndNonFiniteStatesAreReportedLikeTheReferenc
     direction[k] = 1.0;
     crowded.add(1.9 * mat.radius_m * direction, Vec3::Zero());
   }
-  const EngineConfig tight{mat, {}, characteristic_scales(mat).dt_default_s, 2, {}};
+  const EngineConfig tight{mat, {}, characteristic_scales(mat).dt_default_s, 2, {}, {}};
   try {
     make_kokkos_engine(GetParam(), tight, crowded);
     FAIL() << "three contacts on particle 0 exceeded a capacity of two without an error";
@@ -178,7 +178,7 @@ TEST_P(Equivalence, CapacityOverflowAndNonFiniteStatesAreReportedLikeTheReferenc
     EXPECT_NE(std::string(e.what()).find("particle 0"), std::string::npos) << e.what();
   }
   PairCollisionSetup setup;
-  setup.engine = {mat, {}, characteristic_scales(mat).dt_default_s, 12, {}};
+  setup.engine = {mat, {}, characteristic_scales(mat).dt_default_s, 12, {}, {}};
   Particles broken = pair_collision_particles(setup);
   broken.velocity_m_s[1].x() = std::numeric_limits<double>::quiet_NaN();
   const auto engine = make_kokkos_engine(GetParam(), setup.engine, broken);

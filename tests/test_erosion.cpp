@@ -171,7 +171,7 @@ TEST(ErosionRun, SlowMonomerSticksToACakeAndTheStoppingRuleEndsTheRun) {
   const Vec3 start = highest + Vec3(0.1 * mat.radius_m, 2.05 * mat.radius_m, 0.0);
   const ErosionWalls walls = erosion_walls(cake, mat, o);
   ErosionRunInput in;
-  in.config = {mat, {}, characteristic_scales(mat).dt_default_s, 12, walls.walls};
+  in.config = {mat, {}, characteristic_scales(mat).dt_default_s, 12, walls.walls, {}};
   in.holding_walls = walls.holding_walls;
   in.cake = true;
   for (const Vec3& x : cake.position_m) in.particles.add(x, Vec3::Zero());

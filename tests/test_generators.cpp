@@ -137,7 +137,7 @@ TEST(Generators, EverySampleIsForceFree) {
     const Sample s = make(kind, kind == "bcca" ? 1024 : 1500, 5);
     Particles p;
     for (const Vec3& x : s.position_m) p.add(x, Vec3::Zero());
-    EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, {}};
+    EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, {}, {}};
     reference::ReferenceEngine engine(config, p);
     ASSERT_FALSE(engine.contacts().empty()) << kind;
     engine.step();

@@ -115,7 +115,7 @@ TEST(PairCollision, AContactPulledApartBreaksAtMinusDeltaC) {
   p.add(Vec3(-0.5 * d_eq, 0, 0), Vec3(-0.15, 0, 0));
   // dt = P_s/4000: the grains move apart by < 0.5 % of delta_c per step, so a break rule off by 1 %
   // would show.
-  EngineConfig config{mat, {DampingModel::none, true, true, true}, characteristic_scales(mat).dt_default_s / 100, 12, {}};
+  EngineConfig config{mat, {DampingModel::none, true, true, true}, characteristic_scales(mat).dt_default_s / 100, 12, {}, {}};
   reference::ReferenceEngine engine(config, p);
   ASSERT_EQ(engine.contacts().size(), 1u);
   double last_compression = 0.0;
@@ -146,7 +146,7 @@ TEST(PairCollision, ContactCapacityOverflowIsAnError) {
     direction[k] = 1.0;
     p.add(1.9 * mat.radius_m * direction, Vec3::Zero());
   }
-  EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 2, {}};
+  EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 2, {}, {}};
   try {
     reference::ReferenceEngine engine(config, p);
     FAIL() << "three contacts on particle 0 exceeded a capacity of two without an error";

@@ -19,7 +19,7 @@ const ContactLaw wall_law = sphere_wall_law(mat);
 const Wall floor_wall{Vec3::Zero(), Vec3::UnitY(), 1e300};
 
 EngineConfig config_with(DampingModel damping, std::vector<Wall> walls) {
-  return {mat, {damping, true, true, true}, characteristic_scales(mat).dt_default_s, 12, std::move(walls)};
+  return {mat, {damping, true, true, true}, characteristic_scales(mat).dt_default_s, 12, std::move(walls), {}};
 }
 
 Particles one_monomer(const Vec3& x, const Vec3& v) {

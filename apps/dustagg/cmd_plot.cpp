@@ -98,7 +98,7 @@ void run_plot(const PlotCommandOptions& o) {
     }
     series.push_back(s);
   }
-  save(out / "epsilon_vs_velocity.png", plot(series, {"Erosion efficiency (first barrage)", "Impact velocity (m/s)", "Epsilon", false, o.width_px, 560}));
+  save(out / "epsilon_vs_velocity.png", plot(series, {"Erosion efficiency (first barrage)", "Impact velocity (m/s)", "Epsilon", false, false, o.width_px, 560}));
   written.push_back("epsilon_vs_velocity.png");
 
   // Passivation: eps against the cumulative projectile mass (monomers), per series and velocity.
@@ -109,7 +109,7 @@ void run_plot(const PlotCommandOptions& o) {
           row.number("cumulative_projectile_monomers"), row.number("epsilon"));
     series.clear();
     for (const auto& [label, xy] : eps_mass) series.push_back(grouped(label, xy));
-    save(out / "passivation.png", plot(series, {"Passivation", "Cumulative projectile mass (monomers)", "Epsilon", false, o.width_px, 560}));
+    save(out / "passivation.png", plot(series, {"Passivation", "Cumulative projectile mass (monomers)", "Epsilon", false, false, o.width_px, 560}));
     written.push_back("passivation.png");
   }
 
@@ -127,7 +127,7 @@ void run_plot(const PlotCommandOptions& o) {
     series.push_back(s);
   }
   if (!series.empty()) {
-    save(out / "crossover_vs_size.png", plot(series, {"Accretion to erosion velocity", "Projectile size N (monomers)", "v_AE (m/s)", true, o.width_px, 560}));
+    save(out / "crossover_vs_size.png", plot(series, {"Accretion to erosion velocity", "Projectile size N (monomers)", "v_AE (m/s)", true, false, o.width_px, 560}));
     written.push_back("crossover_vs_size.png");
   }
 

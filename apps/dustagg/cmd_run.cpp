@@ -97,7 +97,7 @@ void run_scene(const RunOptions& o) {
 
   const Ensemble ensemble = build_ensemble(scene);
   const Particles& particles = ensemble.particles;
-  EngineConfig config{scene.material, scene.effects, scene.dt_s, 12, ensemble.walls};
+  EngineConfig config{scene.material, scene.effects, scene.dt_s, 12, ensemble.walls, {}};
   std::unique_ptr<Engine> engine = factory(config, particles);
   std::optional<H5mdWriter> writer;
   if (restored) {

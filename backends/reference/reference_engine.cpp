@@ -18,10 +18,10 @@ void add(EnergyLedger& ledger, const SpringEnergies& dissipated) {
 
 ReferenceEngine::ReferenceEngine(const EngineConfig& config, Particles initial)
     : config_(config),
-      law_(sphere_sphere_law(config.material)),
+      law_(engine_sphere_law(config)),
       monomer_(make_monomer(config.material)),
       particles_(std::move(initial)),
-      wall_law_(sphere_wall_law(config.material)) {
+      wall_law_(engine_wall_law(config)) {
   validate(config_);
   wall_contacts_.assign(particles_.size() * config_.walls.size(), WallContact());
   position_old_m_ = particles_.position_m;

@@ -11,10 +11,12 @@ void validate(const EngineConfig& config) {
   const CharacteristicScales scales = characteristic_scales(config.material);
   if (!std::isfinite(config.dt_s) || config.dt_s <= 0.0)
     throw std::invalid_argument(fmt::format("dt must be a positive number of seconds, got {}", config.dt_s));
-  if (config.dt_s > scales.dt_max_s)
+  if (config.dt_s > scales.dt_max_s && !config.numerics.allow_dt_above_limit)
     throw std::invalid_argument(fmt::format(
         "dt = {:.4g} s is above the stability limit 0.05 P_s = {:.4g} s of this material", config.dt_s,
         scales.dt_max_s));
+  if (config.numerics.jkr_newton_iterations < 0 || !(config.numerics.skin_radii >= 0.0 && config.numerics.skin_radii <= 1.0))
+    throw std::invalid_argument("numerics: Newton iterations must be >= 0 and the skin within [0, 1] radii");
   if (config.max_contacts_per_particle < 1)
     throw std::invalid_argument("max_contacts_per_particle must be at least 1");
   for (std::size_t w = 0; w < config.walls.size(); ++w) {
@@ -23,6 +25,18 @@ void validate(const EngineConfig& config) {
         std::isnan(wall.top_y_m))
       throw std::invalid_argument(fmt::format("wall {} needs a finite point and a unit normal", w));
   }
+}
+
+ContactLaw engine_sphere_law(const EngineConfig& config) {
+  ContactLaw law = sphere_sphere_law(config.material);
+  law.newton_iterations = config.numerics.jkr_newton_iterations;
+  return law;
+}
+
+ContactLaw engine_wall_law(const EngineConfig& config) {
+  ContactLaw law = sphere_wall_law(config.material);
+  law.newton_iterations = config.numerics.jkr_newton_iterations;
+  return law;
 }
 
 void book_wall_step(EnergyLedger& ledger, const WallStepResult& r) {

@@ -23,13 +23,26 @@ struct Effects {
   bool twisting = true;
 };
 
+// Numerical knobs that trade accuracy for time (bench/accuracy, docs/accuracy.md); the defaults are
+// exact to round-off.
+struct Numerics {
+  int jkr_newton_iterations = 0;  // 0: solve the contact radius to round-off; n > 0: exactly n Newton steps
+  double skin_radii = 0.1;        // Kokkos engine: Verlet skin in monomer radii (any value is exact)
+  bool allow_dt_above_limit = false;  // studies of the limit only (bench/accuracy); never set by scenes
+};
+
 struct EngineConfig {
   Material material;
   Effects effects;
   double dt_s = 0.0;
   int max_contacts_per_particle = 12;  // kissing number of equal spheres
   std::vector<Wall> walls;             // adhesive JKR walls (physics.md §7.2); none: the cost is nil
+  Numerics numerics;
 };
+
+// The two contact laws of an engine, with its numerical settings applied.
+ContactLaw engine_sphere_law(const EngineConfig& config);
+ContactLaw engine_wall_law(const EngineConfig& config);
 
 // What wall contacts add to the energy channels (both engines book them the same way).
 void book_wall_step(EnergyLedger& ledger, const WallStepResult& result);

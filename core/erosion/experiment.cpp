@@ -37,7 +37,7 @@ ExperimentResult run_experiment(const Sweep& sweep, const SweepRun& run, const E
     options.seed = run.projectile_seed + static_cast<std::uint64_t>(b - 1);
     const Projectiles projectiles = place_projectiles(body, mat, options);
     ErosionRunInput in;
-    in.config = {mat, variant.effects, sweep.dt_s, 12, walls.walls};
+    in.config = {mat, variant.effects, sweep.dt_s, 12, walls.walls, {}};
     in.holding_walls = walls.holding_walls;
     in.cake = cake;
     in.n_target = body.position_m.size();

@@ -26,6 +26,7 @@ struct ContactLaw {
   double phi_twist_crit_rad;   // 1 / (16 pi)
   double viscoelastic_C_kg_m_s;  // C_vis = 2 T_vis E* / nu^2 (paper Eq. 1)
   double constant_damping_kg_s;  // kappa (Seizinger et al. 2012)
+  int newton_iterations = 0;     // numerics: 0 = iterate the contact radius to round-off, else exactly this many
 };
 
 // E* = E / (2 (1 - nu^2)), the effective modulus of two equal spheres.

@@ -15,10 +15,11 @@ DUSTAGG_HD double jkr_compression(const ContactLaw& law, double a) {
 // Contact radius on the stable JKR branch for a compression delta >= -delta_c (clamped there).
 // Solves x^4 - (2/3) a0^(3/2) x - R delta = 0 for x = sqrt(a) by Newton's method. The start value
 // x0 = sqrt(a_break + c2 sqrt(delta + delta_c)) follows the square-root shape of a(delta) near
-// breaking, where d(delta)/da -> 0 and a plain start converges only linearly.
+// breaking, where d(delta)/da -> 0 and a plain start converges only linearly. With
+// law.newton_iterations > 0 exactly that many steps are taken (bench/accuracy measures the trade).
 DUSTAGG_HD double jkr_contact_radius(const ContactLaw& law, double delta) {
-  constexpr int max_iterations = 20;
-  constexpr double relative_tolerance = 1e-14;
+  const int max_iterations = law.newton_iterations > 0 ? law.newton_iterations : 20;
+  const double relative_tolerance = law.newton_iterations > 0 ? 0.0 : 1e-14;
   const double d = math::fmax(delta, -law.delta_c_m);
   const double a0_32 = law.a0_m * math::sqrt(law.a0_m);
   const double r_delta = law.reduced_radius_m * d;

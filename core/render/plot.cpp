@@ -104,6 +104,14 @@ std::vector<double> ticks(double lo, double hi) {
   return out;
 }
 
+// Log axes tick at whole decades (when the range spans two or more).
+std::vector<double> axis_ticks(double lo, double hi, bool log) {
+  if (!log || hi - lo < 2.0) return ticks(lo, hi);
+  std::vector<double> out;
+  for (double t = std::ceil(lo); t <= hi; t += 1.0) out.push_back(t);
+  return out;
+}
+
 Colour series_colour(std::size_t k) {
   const auto c = label_colour(static_cast<int>(k) + 1);  // label 0 is the grey of the largest fragment
   return {static_cast<std::uint8_t>(255 * c[0] * 0.8), static_cast<std::uint8_t>(255 * c[1] * 0.8),
@@ -114,13 +122,15 @@ Colour series_colour(std::size_t k) {
 
 Image plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
   const auto tx = [&](double x) { return o.log_x ? std::log10(x) : x; };
+  const auto ty = [&](double y) { return o.log_y ? std::log10(y) : y; };
+  const auto shown = [&](double x, double y) { return std::isfinite(y) && (!o.log_x || x > 0) && (!o.log_y || y > 0); };
   double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
   for (const PlotSeries& s : series)
     for (std::size_t k = 0; k < s.x.size(); ++k) {
-      if (!std::isfinite(s.y[k]) || (o.log_x && !(s.x[k] > 0))) continue;
-      const double e = s.y_error.empty() || !std::isfinite(s.y_error[k]) ? 0.0 : s.y_error[k];
+      if (!shown(s.x[k], s.y[k])) continue;
+      const double e = s.y_error.empty() || !std::isfinite(s.y_error[k]) || o.log_y ? 0.0 : s.y_error[k];
       x_lo = std::min(x_lo, tx(s.x[k])), x_hi = std::max(x_hi, tx(s.x[k]));
-      y_lo = std::min(y_lo, s.y[k] - e), y_hi = std::max(y_hi, s.y[k] + e);
+      y_lo = std::min(y_lo, ty(s.y[k]) - e), y_hi = std::max(y_hi, ty(s.y[k]) + e);
     }
   if (x_lo > x_hi) x_lo = 0, x_hi = 1, y_lo = 0, y_hi = 1;  // nothing to show: empty axes
   const double x_pad = x_hi > x_lo ? 0.08 * (x_hi - x_lo) : 1.0, y_pad = y_hi > y_lo ? 0.1 * (y_hi - y_lo) : 1.0;
@@ -129,20 +139,21 @@ Image plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
   Canvas canvas(o.width_px, o.height_px);
   const int left = 110, right = o.width_px - 30, top = 50, bottom = o.height_px - 80;
   const auto px = [&](double x) { return left + (tx(x) - x_lo) / (x_hi - x_lo) * (right - left); };
-  const auto py = [&](double y) { return bottom - (y - y_lo) / (y_hi - y_lo) * (bottom - top); };
+  const auto py = [&](double y) { return bottom - (ty(y) - y_lo) / (y_hi - y_lo) * (bottom - top); };
+  const auto py_axis = [&](double t) { return bottom - (t - y_lo) / (y_hi - y_lo) * (bottom - top); };
   const Colour black{0, 0, 0}, grey{200, 200, 200};
-  for (double t : ticks(x_lo, x_hi)) {
+  for (double t : axis_ticks(x_lo, x_hi, o.log_x)) {
     const double x = left + (t - x_lo) / (x_hi - x_lo) * (right - left);
     canvas.line(x, top, x, bottom, grey);
     const std::string label = o.log_x ? fmt::format("{:g}", std::pow(10.0, t)) : fmt::format("{:g}", t);
     canvas.text(static_cast<int>(x) - Canvas::text_width(label) / 2, bottom + 8, label, black);
   }
-  for (double t : ticks(y_lo, y_hi)) {
-    canvas.line(left, py(t), right, py(t), grey);
-    const std::string label = fmt::format("{:g}", t);
-    canvas.text(left - 8 - Canvas::text_width(label), static_cast<int>(py(t)) - 7, label, black);
+  for (double t : axis_ticks(y_lo, y_hi, o.log_y)) {
+    canvas.line(left, py_axis(t), right, py_axis(t), grey);
+    const std::string label = o.log_y ? fmt::format("{:g}", std::pow(10.0, t)) : fmt::format("{:g}", t);
+    canvas.text(left - 8 - Canvas::text_width(label), static_cast<int>(py_axis(t)) - 7, label, black);
   }
-  if (y_lo < 0 && y_hi > 0) canvas.line(left, py(0), right, py(0), black);
+  if (!o.log_y && y_lo < 0 && y_hi > 0) canvas.line(left, py(0), right, py(0), black);
   canvas.line(left, top, left, bottom, black, 2);
   canvas.line(left, bottom, right, bottom, black, 2);
   canvas.text((left + right - Canvas::text_width(o.title)) / 2, 14, o.title, black);
@@ -162,8 +173,8 @@ Image plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
         if (std::isfinite(a) && std::isfinite(b) && a > top && a < bottom && b > top && b < bottom) canvas.line(u, a, u + 1, b, c, 2);
       }
     for (std::size_t p = 0; p < s.x.size(); ++p) {
-      if (!std::isfinite(s.y[p]) || (o.log_x && !(s.x[p] > 0))) continue;
-      if (!s.y_error.empty() && std::isfinite(s.y_error[p]) && s.y_error[p] > 0) {
+      if (!shown(s.x[p], s.y[p])) continue;
+      if (!o.log_y && !s.y_error.empty() && std::isfinite(s.y_error[p]) && s.y_error[p] > 0) {
         canvas.line(px(s.x[p]), py(s.y[p] - s.y_error[p]), px(s.x[p]), py(s.y[p] + s.y_error[p]), c, 2);
         canvas.line(px(s.x[p]) - 5, py(s.y[p] - s.y_error[p]), px(s.x[p]) + 5, py(s.y[p] - s.y_error[p]), c, 2);
         canvas.line(px(s.x[p]) - 5, py(s.y[p] + s.y_error[p]), px(s.x[p]) + 5, py(s.y[p] + s.y_error[p]), c, 2);

@@ -19,7 +19,7 @@ struct PlotSeries {
 
 struct PlotOptions {
   std::string title, x_label, y_label;
-  bool log_x = false;
+  bool log_x = false, log_y = false;
   int width_px = 800, height_px = 560;
 };
 
