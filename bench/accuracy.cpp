@@ -132,7 +132,7 @@ std::vector<double> cake_epsilon(const EngineConfig& c) {
   s.variants = {{"variant", c.effects, c.material}};
   s.velocities_m_s = {15.0};
   s.projectile_sizes = {1};
-  s.seeds = quick ? 2 : 4;
+  s.seeds = quick ? std::vector<int>{1, 2} : std::vector<int>{1, 2, 3, 4};
   s.projectiles = 3;
   s.placement.protocol = s.protocol;
   s.placement.edge_margin_m = 2e-6;

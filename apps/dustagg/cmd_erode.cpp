@@ -102,7 +102,7 @@ void run_sweep(const ErodeOptions& o) {
     std::fprintf(stderr, "dustagg erode: run %zu/%zu %s on %s\n", k + 1, runs.size(), run.id.c_str(), backend.c_str());
     const ExperimentResult result =
         run_experiment(sweep, run, factory, [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); });
-    if (run.seed == 1) {  // pictures of the first seed of each point
+    if (run.seed == sweep.seeds.front()) {  // pictures of the first seed of each point
       const Material& mat = sweep.variants[run.variant].material;
       write_sample((runs_dir / (run.id + ".before.h5")).string(), result.before, mat);
       write_sample((runs_dir / (run.id + ".after.h5")).string(), body_after(result), mat);

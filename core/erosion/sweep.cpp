@@ -139,7 +139,12 @@ Sweep load_sweep(const std::string& path, const std::string& base_dir) {
     if (cake)
       for (int n : s.projectile_sizes)
         if (n != 1) throw SceneError(fmt::format("'projectile_sizes' holds {}: cake protocols shoot single monomers", n));
-    s.seeds = static_cast<int>(r.integer("seeds", 1, 1, 100000));
+    if (r.find("seeds") && r.find("seeds")->is_array()) {
+      s.seeds = number_list<int>(r, "seeds", 1, 1e9, "seed numbers, each >= 1");
+    } else {
+      s.seeds.clear();
+      for (int k = 1; k <= r.integer("seeds", 1, 1, 100000); ++k) s.seeds.push_back(k);
+    }
     s.projectiles = static_cast<int>(r.integer("projectiles", 100, 1, 1000000));
     s.barrages = static_cast<int>(r.integer("barrages", 1, 1, 100000));
     s.size_threshold = static_cast<int>(r.integer("size_threshold", 10, 1, 1000000000));
@@ -177,7 +182,7 @@ std::vector<SweepRun> sweep_runs(const Sweep& s) {
     for (std::size_t v = 0; v < s.variants.size(); ++v)
       for (double speed : s.velocities_m_s)
         for (int size : s.projectile_sizes)
-          for (int seed = 1; seed <= s.seeds; ++seed) {
+          for (int seed : s.seeds) {
             SweepRun run;
             run.target = static_cast<int>(t), run.variant = static_cast<int>(v), run.seed = seed;
             run.speed_m_s = speed, run.projectile_size = size;

@@ -32,7 +32,7 @@ struct Sweep {
   std::vector<SweepVariant> variants;
   std::vector<double> velocities_m_s;
   std::vector<int> projectile_sizes;
-  int seeds = 1;
+  std::vector<int> seeds{1};  // "seeds = K" means 1 .. K; a list picks seeds (e.g. to split a sweep across machines)
   int projectiles = 100;      // per barrage
   int barrages = 1;           // > 1: a passivation series on the same target
   int size_threshold = 10;
