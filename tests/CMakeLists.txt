@@ -8,6 +8,7 @@ add_executable(dustagg_tests
   test_wall.cpp
   test_wall_contacts.cpp
   test_erosion.cpp
+  test_stability.cpp
   test_material_file.cpp
   test_cell_list.cpp
   test_pair_collisions.cpp
@@ -25,9 +26,12 @@ target_compile_definitions(dustagg_tests PRIVATE DUSTAGG_TEST_DATA_DIR="${CMAKE_
 gtest_discover_tests(dustagg_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 # The physics headers compiled as Kokkos kernels, and every Kokkos backend against the reference.
-add_executable(dustagg_kokkos_tests test_physics_in_kokkos.cpp test_equivalence.cpp)
+add_executable(dustagg_kokkos_tests test_physics_in_kokkos.cpp test_equivalence.cpp test_stability_kokkos.cpp)
 target_link_libraries(dustagg_kokkos_tests PRIVATE dustagg_kernels dustagg_kokkos dustagg_reference GTest::gtest)
 gtest_discover_tests(dustagg_kokkos_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+# The long versions of the hard cases (1e5 steps at rest, the whole 256-monomer impact): minutes.
+add_test(NAME stability.long COMMAND dustagg_kokkos_tests --gtest_filter=StabilityKokkos.*)
+set_tests_properties(stability.long PROPERTIES ENVIRONMENT DUSTAGG_LONG_STABILITY=1 LABELS slow)
 
 # The command line: bad input gives a one-line error, a non-zero exit and no output left behind.
 add_subdirectory(cli)

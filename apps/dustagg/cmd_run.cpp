@@ -2,6 +2,7 @@
 // and summary.json into a new output directory, which appears only when the run has finished.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
 #include <filesystem>
@@ -32,6 +33,7 @@ struct RunOptions {
   std::string resume;
   std::int64_t checkpoint_every = 0;  // 0: every tenth of the run
   std::int64_t stop_after = 0;        // testing: stop after this many steps as if killed
+  std::vector<std::int64_t> inject_nan;  // testing: {step, particle}: the velocity becomes NaN after that step
   bool overwrite = false;
 };
 
@@ -134,6 +136,11 @@ void run_scene(const RunOptions& o) {
   while (engine->step_count() < scene.steps) {
     try {
       engine->step();
+      if (o.inject_nan.size() == 2 && engine->step_count() == o.inject_nan[0]) {
+        EngineState s = engine->state();
+        s.particles.velocity_m_s.at(static_cast<std::size_t>(o.inject_nan[1])).x() = std::nan("");
+        engine->restore(s);
+      }
     } catch (const NonFiniteState& e) {
       throw std::runtime_error(fmt::format("{}; the last good checkpoint is in {} (step {})", e.what(),
                                            staged->staging().string(), (engine->step_count() / checkpoint_every) * checkpoint_every));
@@ -222,6 +229,8 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--stop-after", o->stop_after, "Stop after this many steps as if interrupted (for testing resume)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--inject-nan", o->inject_nan, "Testing: make PARTICLE's velocity NaN after STEP (STEP PARTICLE)")
+      ->expected(2);
   cmd->callback([o] { run_scene(*o); });
 }
 

@@ -79,3 +79,5 @@ dustagg_cli_error(erode_zero_speed "'velocities_m_s' holds 0" erode ${sweeps}/ze
 dustagg_cli_error(erode_unknown_key "unknown key 'targets[0].size'" erode ${sweeps}/unknown_target_key.toml --output ${out}/erode_unknown_key)
 dustagg_cli_error(erode_cake_protocol_on_aggregate "needs a cake" erode ${sweeps}/cake_protocol_on_aggregate.toml --output ${out}/erode_cake_protocol_on_aggregate)
 dustagg_cli_error(plot_not_a_sweep "not the output of dustagg erode" plot ${out}/nothing-here)
+add_test(NAME cli.nan_stops_the_run_and_keeps_the_checkpoint
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_nan.sh $<TARGET_FILE:dustagg> ${out}/nan ${examples}/cake_bombardment.toml)
