@@ -9,6 +9,7 @@ add_executable(dustagg_tests
   test_wall_contacts.cpp
   test_erosion.cpp
   test_stability.cpp
+  test_input_fuzz.cpp
   test_material_file.cpp
   test_cell_list.cpp
   test_pair_collisions.cpp
@@ -19,7 +20,7 @@ add_executable(dustagg_tests
   test_checkpoint.cpp
   test_ensemble.cpp
 )
-target_link_libraries(dustagg_tests PRIVATE dustagg_core dustagg_reference hdf5::hdf5 GTest::gtest_main)
+target_link_libraries(dustagg_tests PRIVATE dustagg_core dustagg_reference hdf5::hdf5 tomlplusplus::tomlplusplus GTest::gtest_main)
 target_compile_definitions(dustagg_tests PRIVATE DUSTAGG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                  DUSTAGG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 # PRE_TEST: list the tests when ctest runs, not at build time (a CUDA build may lack a GPU to run on).

@@ -6,11 +6,9 @@ set -eu
 dustagg=$1; work=$2; sweep=$3
 rm -rf "$work"; mkdir -p "$work"; cd "$work"
 fail() { echo "FAIL: $*"; exit 1; }
-without_wall_time() {  # the CSV without its wall_time_s column
-  python3 -c 'import csv,sys
-rows=list(csv.reader(open(sys.argv[1])))
-k=rows[0].index("wall_time_s")
-for r in rows: print(",".join(r[:k]+r[k+1:]))' "$1"
+without_wall_time() {  # the CSV without its wall_time_s column (no field of these tables holds a comma)
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "wall_time_s") k = i }
+           { out = ""; for (i = 1; i <= NF; i++) if (i != k) out = out (out == "" ? "" : ",") $i; print out }' "$1"
 }
 "$dustagg" erode "$sweep" --backend reference --output whole > /dev/null 2>&1 || fail "the uninterrupted sweep failed"
 set +e
