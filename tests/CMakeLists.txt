@@ -10,6 +10,7 @@ add_executable(dustagg_tests
   test_erosion.cpp
   test_stability.cpp
   test_input_fuzz.cpp
+  test_atomic_output.cpp
   test_material_file.cpp
   test_cell_list.cpp
   test_pair_collisions.cpp

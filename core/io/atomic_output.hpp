@@ -13,7 +13,8 @@ class StagedDirectory {
   // be written.
   StagedDirectory(std::filesystem::path target, bool overwrite);
   // A resumable run stages into .NAME.partial (no process id), which survives a failure or a kill with
-  // its last checkpoint; `resume` reopens it.
+  // its last checkpoint; `resume` reopens it. Both hold an exclusive lock while the object lives, so a
+  // second process working on the same directory is refused.
   static StagedDirectory resumable(std::filesystem::path target, bool overwrite);
   static StagedDirectory resume(std::filesystem::path target);
   StagedDirectory(StagedDirectory&& other) noexcept;
@@ -31,6 +32,7 @@ class StagedDirectory {
   bool overwrite_ = false;
   bool committed_ = false;
   bool keep_on_failure_ = false;
+  int lock_fd_ = -1;  // resumable directories: the lock on .lock inside the staging directory
 };
 
 // The same for a single file: written as a hidden file beside the target, renamed by commit().
