@@ -351,17 +351,22 @@ int main(int argc, char** argv) {
     const Sample cake = generated("rbd", quick ? 1000 : 5000, 2, quick ? 12 : 25);
     Particles p;
     for (const Vec3& x : cake.position_m) p.add(x, Vec3::Zero());
-    for (int k = 0; k < 200; ++k) p.add(Vec3(1e-6 + k % 20 * 1.1e-6, 80e-6 + k / 20 * 1.5e-6, 5e-6), Vec3(0, -15, 0));
-    for (double skin : {0.0, 0.02, 0.05, 0.1, 0.2, 0.4}) {
+    double top = 0.0;
+    for (const Vec3& x : cake.position_m) top = std::max(top, x.y());
+    // 200 monomers at 15 m/s starting 2 to 16 um above the surface: they hit within the measurement.
+    for (int k = 0; k < 200; ++k)
+      p.add(Vec3(1e-6 + k % 20 * 1.1e-6, top + 2e-6 + k / 20 * 1.5e-6, 5e-6 + (k % 7) * 2e-6), Vec3(0, -15, 0));
+    for (double skin : {0.0, 0.05, 0.1, 0.2, 0.3, 0.4}) {
       Numerics numerics;
       numerics.skin_radii = skin;
       const auto engine = fast_factory()(config(default_fraction, {}, numerics), p);
-      const int steps = quick ? 20 : 200;
+      for (int k = 0; k < 20; ++k) engine->step();  // past the first search
+      const int steps = quick ? 50 : 1500;
       const auto t0 = Clock::now();
       for (int k = 0; k < steps; ++k) engine->step();
       const double ms = 1e3 * seconds_since(t0) / steps;
-      fmt::print("{:>12.2f} {:>12.3f}{}\n", skin, ms, skin == 0.1 ? "   (default)" : "");
-      out["skin"].push_back({{"skin_radii", skin}, {"ms_per_step", ms}, {"default", skin == 0.1}});
+      fmt::print("{:>12.2f} {:>12.3f}{}\n", skin, ms, skin == Numerics().skin_radii ? "   (default)" : "");
+      out["skin"].push_back({{"skin_radii", skin}, {"ms_per_step", ms}, {"default", skin == Numerics().skin_radii}});
     }
   }
   // 5. The contact-radius solver alone.

@@ -27,7 +27,7 @@ struct Effects {
 // exact to round-off.
 struct Numerics {
   int jkr_newton_iterations = 0;  // 0: solve the contact radius to round-off; n > 0: exactly n Newton steps
-  double skin_radii = 0.1;        // Kokkos engine: Verlet skin in monomer radii (any value is exact)
+  double skin_radii = 0.3;        // Kokkos engine: Verlet skin in monomer radii (any value is exact; docs/accuracy.md)
   bool allow_dt_above_limit = false;  // studies of the limit only (bench/accuracy); never set by scenes
 };
 
