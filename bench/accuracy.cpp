@@ -401,6 +401,14 @@ int main(int argc, char** argv) {
   std::vector<PlotSeries> dt_series;
   for (const char* column : {"error_restitution_1", "error_restitution_10", "error_restitution_60", "error_sticking_velocity", "energy_residual"})
     dt_series.push_back(series_of("dt", column));
+  // The defaults, drawn once more in their own colour.
+  PlotSeries defaults;
+  defaults.label = "default (P_s/40)";
+  for (const auto& p : out["points"])
+    if (p["knob"] == "dt" && p["default"].get<bool>())
+      for (const char* column : {"error_restitution_1", "error_restitution_10", "error_restitution_60", "error_sticking_velocity", "energy_residual"})
+        defaults.x.push_back(p["cost_s_per_simulated_us"].get<double>()), defaults.y.push_back(p[column].get<double>());
+  dt_series.push_back(defaults);
   save_plot(dir / "accuracy_dt.png", dt_series,
             {"Time step: error against cost (P_s/10 ... P_s/320)", "s per simulated us (BAM2 1e4)", "relative error", true, true, 900, 600});
   std::vector<PlotSeries> newton_series;

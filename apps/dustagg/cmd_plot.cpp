@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <map>
+#include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "erosion/results.hpp"
@@ -131,7 +133,11 @@ void run_plot(const PlotCommandOptions& o) {
     written.push_back("crossover_vs_size.png");
   }
 
-  // Before and after pictures, coloured by height.
+  // Before and after pictures, coloured by height, with the sweep's monomer radius.
+  const Material mat = load_sweep((dir / "sweep.toml").string(),
+                                  nlohmann::json::parse(std::ifstream(dir / "sweep_info.json")).at("base_dir").get<std::string>())
+                           .variants.front()
+                           .material;
   for (const auto& entry : fs::directory_iterator(runs)) {
     if (entry.path().extension() != ".h5") continue;
     const Sample s = read_sample(entry.path().string());
@@ -140,7 +146,6 @@ void run_plot(const PlotCommandOptions& o) {
     for (const Vec3& x : s.position_m) lo = std::min(lo, x.y()), hi = std::max(hi, x.y());
     std::vector<std::array<double, 3>> colours;
     for (const Vec3& x : s.position_m) colours.push_back(ramp_colour(hi > lo ? (x.y() - lo) / (hi - lo) : 0.5));
-    const Material mat = silicate();
     save(out / (entry.path().stem().string() + ".png"), render_spheres(s.position_m, mat.radius_m, colours, View::iso, o.width_px));
     written.push_back(entry.path().stem().string() + ".png");
   }

@@ -36,7 +36,7 @@ Components connected_components(const ErosionGraph& g) {
   return out;
 }
 
-ErosionCount count_erosion(const ErosionGraph& g, int size_threshold) {
+ErosionCount count_erosion(const ErosionGraph& g, int size_threshold, std::vector<char>* in_body_out) {
   const Components c = connected_components(g);
   const std::size_t n_projectile = g.n_monomers - g.n_target;
   if (n_projectile == 0) throw std::invalid_argument("erosion efficiency needs at least one projectile monomer");
@@ -56,6 +56,10 @@ ErosionCount count_erosion(const ErosionGraph& g, int size_threshold) {
     if (p < g.n_target) out.eroded_target += !body;
     else if (body) ++out.accreted_projectile;
     else out.bounced_projectile += !has_target[c.label[p]];
+  }
+  if (in_body_out) {
+    in_body_out->assign(g.n_monomers, 0);
+    for (std::size_t p = 0; p < g.n_monomers; ++p) (*in_body_out)[p] = in_body[c.label[p]];
   }
   const double n_target = static_cast<double>(g.n_target), n_p = static_cast<double>(n_projectile);
   out.epsilon = (n_target - static_cast<double>(out.n_body)) / n_p;

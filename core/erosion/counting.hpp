@@ -37,6 +37,7 @@ struct Components {
 };
 Components connected_components(const ErosionGraph& graph);
 
-ErosionCount count_erosion(const ErosionGraph& graph, int size_threshold);
+// in_body, if given, receives per monomer whether it belongs to the body.
+ErosionCount count_erosion(const ErosionGraph& graph, int size_threshold, std::vector<char>* in_body = nullptr);
 
 }  // namespace dustagg

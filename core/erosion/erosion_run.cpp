@@ -54,7 +54,6 @@ class ErosionDriver {
     if (in_.state) engine_->restore(*in_.state);
     const std::size_t n = in_.particles.size();
     for (std::size_t p = 0; p < n; ++p) global_.push_back(p);
-    frozen_.assign(n, 0);
     initial_velocity_ = in_.particles.velocity_m_s;
     projectile_of_.assign(n, -1);
     for (std::size_t k = 0; k + 1 < in_.projectile_first.size(); ++k)
@@ -216,7 +215,6 @@ class ErosionDriver {
     for (std::size_t p = 0; p < s.particles.size(); ++p) {
       if (keep[p]) continue;
       const std::size_t g = global_[p];
-      frozen_[g] = 1;
       ++frozen_count_;
       frozen_index[p] = static_cast<int>(g);
       FrozenMonomer f{g, s.particles.position_m[p], s.particles.velocity_m_s[p], s.particles.angular_velocity_rad_s[p],
@@ -280,12 +278,7 @@ class ErosionDriver {
           g.wall_held.push_back(static_cast<int>(p));
           break;
         }
-    result.count = count_erosion(g, in_.size_threshold);
-    const Components comp = connected_components(g);
-    result.in_body.assign(n, 0);
-    for (std::size_t p = 0; p < n; ++p)
-      result.in_body[p] = in_.cake ? comp.label[p] == comp.wall_label
-                                   : comp.size[comp.label[p]] >= static_cast<std::size_t>(in_.size_threshold);
+    result.count = count_erosion(g, in_.size_threshold, &result.in_body);
   }
 
   struct FrozenMonomer {
@@ -301,7 +294,6 @@ class ErosionDriver {
   std::size_t walls_;
   std::unique_ptr<Engine> engine_;
   std::vector<std::size_t> global_;  // input index of each integrated particle
-  std::vector<char> frozen_;
   std::size_t frozen_count_ = 0;
   std::vector<FrozenMonomer> frozen_monomers_;
   std::vector<std::pair<int, int>> frozen_contacts_;

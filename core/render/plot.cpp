@@ -104,9 +104,9 @@ std::vector<double> ticks(double lo, double hi) {
   return out;
 }
 
-// Log axes tick at whole decades (when the range spans two or more).
+// Log axes tick at whole decades (when the range spans one or more).
 std::vector<double> axis_ticks(double lo, double hi, bool log) {
-  if (!log || hi - lo < 2.0) return ticks(lo, hi);
+  if (!log || hi - lo < 1.0) return ticks(lo, hi);
   std::vector<double> out;
   for (double t = std::ceil(lo); t <= hi; t += 1.0) out.push_back(t);
   return out;
