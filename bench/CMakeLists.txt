@@ -9,7 +9,7 @@ target_link_libraries(dustagg_bench_kernels PRIVATE dustagg_kernels dustagg_refe
 # A smoke run at the smallest size keeps the benchmark from rotting (label: bench, not in the default run).
 add_test(NAME bench.kernels_smoke COMMAND dustagg_bench_kernels --benchmark_filter=/10000 --benchmark_min_time=0.01)
 set_tests_properties(bench.kernels_smoke PROPERTIES LABELS "bench;slow")
-# What accuracy costs in time (docs/accuracy.md): dustagg_bench_accuracy --output DIR (about 10 min).
+# What accuracy costs in time (docs/accuracy.md): dustagg_bench_accuracy --output DIR (about 15 min).
 add_executable(dustagg_bench_accuracy accuracy.cpp)
 target_link_libraries(dustagg_bench_accuracy PRIVATE dustagg_core dustagg_reference dustagg_kokkos nlohmann_json::nlohmann_json)
 add_test(NAME bench.accuracy_quick COMMAND dustagg_bench_accuracy --quick --output ${CMAKE_CURRENT_BINARY_DIR}/accuracy_quick)
