@@ -55,8 +55,10 @@ void kokkos_step(benchmark::State& state, const std::string& kind) {
 }
 
 template <class Space>
-void kokkos_forces(benchmark::State& state, const std::string& kind) {
-  KokkosEngine<Space, FullViscoelastic> engine(full_model(), sample(kind, state.range(0)), "bench");
+void kokkos_forces(benchmark::State& state, const std::string& kind, bool atomics) {
+  EngineConfig config = full_model();
+  config.numerics.atomic_accumulation = atomics;
+  KokkosEngine<Space, FullViscoelastic> engine(config, sample(kind, state.range(0)), "bench");
   engine.step();
   for (auto _ : state) {
     engine.compute_forces(false);
@@ -82,7 +84,9 @@ void register_space(const std::string& space) {
   for (const std::string kind : {"pca", "bam2"}) {
     const std::string suffix = "/" + space + "/full_viscoelastic/" + kind;
     benchmark::RegisterBenchmark(("step" + suffix).c_str(), kokkos_step<Space>, kind)->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("forces" + suffix).c_str(), kokkos_forces<Space>, kind)->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("forces" + suffix).c_str(), kokkos_forces<Space>, kind, false)->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond);
+    // The same with atomic adds into the particles instead of the ordered gather (measure and choose).
+    benchmark::RegisterBenchmark(("forces_atomics" + suffix).c_str(), kokkos_forces<Space>, kind, true)->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("rebuild" + suffix).c_str(), kokkos_rebuild<Space>, kind)->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond);
   }
 }

@@ -820,6 +820,10 @@ class KokkosEngine final : public Engine {
     auto cti = cti_;
     auto ctj = ctj_;
     auto energy = energy_;
+    const bool atomics = config_.numerics.atomic_accumulation;
+    auto f = f_;
+    auto t = t_;
+    if (atomics) Kokkos::deep_copy(f_, 0.0), Kokkos::deep_copy(t_, 0.0);
     Kokkos::parallel_for(
         "dustagg::contact_forces", Kokkos::RangePolicy<Space>(0, n_contacts_), KOKKOS_LAMBDA(const int c) {
           const int i = a.ci(c), j = a.cj(c);
@@ -844,7 +848,14 @@ class KokkosEngine final : public Engine {
             elastic = t.elastic, dissipated = t.dissipated;
             a.springs_old(c, 0) = elastic.rolling_J, a.springs_old(c, 1) = elastic.sliding_J, a.springs_old(c, 2) = elastic.twisting_J;
           }
-          set_row(cf, c, force), set_row(cti, c, torque_i), set_row(ctj, c, torque_j);
+          if (atomics) {
+            for (int k = 0; k < 3; ++k) {
+              Kokkos::atomic_add(&f(i, k), force[k]), Kokkos::atomic_add(&f(j, k), -force[k]);
+              Kokkos::atomic_add(&t(i, k), torque_i[k]), Kokkos::atomic_add(&t(j, k), torque_j[k]);
+            }
+          } else {
+            set_row(cf, c, force), set_row(cti, c, torque_i), set_row(ctj, c, torque_j);
+          }
           energy(c, e_normal) = nrm.potential_J;
           energy(c, e_rolling) = elastic.rolling_J, energy(c, e_sliding) = elastic.sliding_J, energy(c, e_twisting) = elastic.twisting_J;
           energy(c, d_damping) = nrm.damping_work_J;
@@ -855,7 +866,7 @@ class KokkosEngine final : public Engine {
           a.is_new(c) = 0;
           if (Fx::damping_history) a.damping_old(c) = nrm.damping_N;
         });
-    gather();
+    if (!atomics) gather();
     double sums[n_wall_channels];
     sum_channels(energy_, n_contacts_, n_channels, sums);
     ledger_.elastic_normal_J = ledger_.elastic_rolling_J = ledger_.elastic_sliding_J = ledger_.elastic_twisting_J = 0.0;

@@ -161,6 +161,23 @@ TEST_P(Equivalence, BombardedCakeHasTheSameContactsPositionsAndEnergies) {
   std::printf("[ compared ] %s vs reference: %zu monomers, up to %zu contacts\n", GetParam().c_str(), start.size(), most_contacts);
 }
 
+TEST_P(Equivalence, AtomicAccumulationAgreesWithTheReferenceToRoundOff) {
+  // bench/kernels compares atomics with the ordered gather; the atomics change only the order of the
+  // sums, so the bombarded cake stays within the cake tolerances for 500 steps.
+  const Material mat = silicate();
+  const Ensemble cake = bombarded_cake(mat);
+  EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, cake.walls, {}};
+  reference::ReferenceEngine oracle(config, cake.particles);
+  config.numerics.atomic_accumulation = true;
+  const auto engine = make_kokkos_engine(GetParam(), config, cake.particles);
+  for (int step = 0; step < 500; ++step) oracle.step(), engine->step();
+  ASSERT_EQ(pairs_of(oracle.contacts()), pairs_of(engine->contacts()));
+  double worst = 0.0;
+  for (std::size_t p = 0; p < cake.particles.size(); ++p)
+    worst = std::max(worst, (oracle.particles().position_m[p] - engine->particles().position_m[p]).norm());
+  EXPECT_LT(worst, position_tolerance_r * mat.radius_m);
+}
+
 TEST_P(Equivalence, CapacityOverflowAndNonFiniteStatesAreReportedLikeTheReference) {
   const Material mat = silicate();
   Particles crowded;

@@ -29,6 +29,8 @@ struct Numerics {
   int jkr_newton_iterations = 0;  // 0: solve the contact radius to round-off; n > 0: exactly n Newton steps
   double skin_radii = 0.3;        // Kokkos engine: Verlet skin in monomer radii (any value is exact; docs/accuracy.md)
   bool allow_dt_above_limit = false;  // studies of the limit only (bench/accuracy); never set by scenes
+  bool atomic_accumulation = false;   // Kokkos engine: add contact forces with atomics instead of the
+                                      // ordered gather (bench/kernels; the sum order then differs)
 };
 
 struct EngineConfig {
