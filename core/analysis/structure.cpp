@@ -61,12 +61,6 @@ Fragments find_fragments(std::size_t n, const ContactGraph& graph, bool with_wal
 
 namespace {
 
-Vec3 centre_of_mass(const std::vector<Vec3>& x) {
-  Vec3 sum = Vec3::Zero();
-  for (const Vec3& p : x) sum += p;
-  return x.empty() ? sum : Vec3(sum / static_cast<double>(x.size()));
-}
-
 // Fractal dimension from the mean number of monomers within R of a monomer, N(R) ~ R^D: the least-
 // squares slope of log N against log R for R from 2 d_eq to R_g / 2, averaged over up to 400 centres
 // spread evenly through the sample (the centre of mass of a fractal may lie in a void, so N(<R) about

@@ -101,8 +101,8 @@ class ErosionDriver {
     std::size_t resolved = 0, free_fragments = 0;
   };
 
-  // The local contact graph of the integrated particles, with the holding walls as one node.
-  ErosionGraph local_graph(const EngineState& s) const {
+  // The contact graph of a state's particles, with the holding walls as one node.
+  ErosionGraph graph_of(const EngineState& s) const {
     ErosionGraph g;
     g.n_monomers = s.particles.size();
     g.cake = in_.cake;
@@ -130,7 +130,7 @@ class ErosionDriver {
     out.contacts_changed = signature != signature_;
     signature_ = std::move(signature);
 
-    const ErosionGraph graph = local_graph(s);
+    const ErosionGraph graph = graph_of(s);
     const Components comp = connected_components(graph);
     int body = in_.cake ? comp.wall_label : 0;  // labels follow first appearance; aggregates: the largest
     if (!in_.cake)
@@ -266,18 +266,9 @@ class ErosionDriver {
       if (c.i > c.j) std::swap(c.i, c.j);
       out.contacts.push_back(c);
     }
-    ErosionGraph g;
-    g.n_monomers = n;
+    ErosionGraph g = graph_of(out);  // frozen fragments keep their internal contacts
     g.n_target = in_.n_target;
-    g.cake = in_.cake;
-    for (const ContactRecord& c : out.contacts) g.contacts.emplace_back(c.i, c.j);
-    for (const auto& pair : frozen_contacts_) g.contacts.push_back(pair);
-    for (std::size_t p = 0; p < n; ++p)
-      for (int w = 0; w < in_.holding_walls; ++w)
-        if (out.wall_contacts[p * walls_ + w].active) {
-          g.wall_held.push_back(static_cast<int>(p));
-          break;
-        }
+    g.contacts.insert(g.contacts.end(), frozen_contacts_.begin(), frozen_contacts_.end());
     result.count = count_erosion(g, in_.size_threshold, &result.in_body);
   }
 

@@ -25,9 +25,7 @@ const char* protocol_name(ErosionProtocol p) {
 }
 
 Extent extent_of(const std::vector<Vec3>& positions_m) {
-  Extent e{Vec3::Zero(), 0.0};
-  for (const Vec3& x : positions_m) e.centre_m += x;
-  e.centre_m /= static_cast<double>(positions_m.size());
+  Extent e{centre_of_mass(positions_m), 0.0};
   for (const Vec3& x : positions_m) e.outer_radius_m = std::max(e.outer_radius_m, (x - e.centre_m).norm());
   return e;
 }

@@ -9,11 +9,6 @@
 namespace dustagg::detail {
 namespace {
 
-Vec3 centre_of(const std::vector<Vec3>& x) {
-  Vec3 sum = Vec3::Zero();
-  for (const Vec3& p : x) sum += p;
-  return sum / static_cast<double>(x.size());
-}
 
 double outer_radius(const std::vector<Vec3>& x) {
   double r = 0.0;
@@ -61,7 +56,7 @@ Sample cluster_cluster_aggregation(const GeneratorOptions& o, const Geometry& g,
       for (const Vec3& q : copy) cluster.push_back(start + q + first->t * d);
       break;
     }
-    const Vec3 com = centre_of(cluster);
+    const Vec3 com = centre_of_mass(cluster);
     for (Vec3& p : cluster) p -= com;
   }
   Sample sample;

@@ -101,9 +101,7 @@ namespace {
 // Keeps the monomers whose offset from the centre of mass passes `inside`, then the largest component.
 template <class Inside>
 void cut(Sample& sample, const Material& mat, Inside inside) {
-  Vec3 com = Vec3::Zero();
-  for (const Vec3& p : sample.position_m) com += p;
-  com /= static_cast<double>(sample.position_m.size());
+  const Vec3 com = centre_of_mass(sample.position_m);
   std::vector<bool> keep(sample.position_m.size());
   for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = inside(sample.position_m[i] - com);
   keep_monomers(sample, keep);

@@ -11,6 +11,13 @@
 
 namespace dustagg {
 
+// The mean of a set of monomer centres (equal masses); the origin for an empty set.
+inline Vec3 centre_of_mass(const std::vector<Vec3>& positions_m) {
+  Vec3 sum = Vec3::Zero();
+  for (const Vec3& x : positions_m) sum += x;
+  return positions_m.empty() ? sum : Vec3(sum / static_cast<double>(positions_m.size()));
+}
+
 struct Sample {
   std::string kind;            // generator name ("rbd", "pca", ...) or "loaded"
   std::uint64_t seed = 0;
