@@ -8,7 +8,6 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "commands.hpp"
 #include "erosion/results.hpp"
@@ -26,14 +25,6 @@ struct ErodeOptions {
   bool overwrite = false, dry_run = false;
   int stop_after_runs = 0;
 };
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(fmt::format("cannot read '{}'", path.string()));
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 void write_text(const fs::path& path, const std::string& text) {
   StagedFile staged(path, /*overwrite=*/true);
@@ -61,9 +52,9 @@ void run_sweep(const ErodeOptions& o) {
   std::string backend;
   if (resuming) {
     staged.emplace(StagedDirectory::resume(o.resume));
-    const nlohmann::json info = nlohmann::json::parse(read_text(staged->staging() / "sweep_info.json"));
-    sweep = load_sweep((staged->staging() / "sweep.toml").string(), info.at("base_dir").get<std::string>());
-    backend = info.at("backend").get<std::string>();
+    SweepOutput output = sweep_of_output(staged->staging());
+    sweep = std::move(output.sweep);
+    backend = output.backend;
   } else {
     sweep = load_sweep(o.sweep);  // every problem of the file is reported here, before any run
     if (o.dry_run) {

@@ -7,9 +7,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <map>
-#include <fstream>
 #include <memory>
-#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "erosion/results.hpp"
@@ -134,10 +132,7 @@ void run_plot(const PlotCommandOptions& o) {
   }
 
   // Before and after pictures, coloured by height, with the sweep's monomer radius.
-  const Material mat = load_sweep((dir / "sweep.toml").string(),
-                                  nlohmann::json::parse(std::ifstream(dir / "sweep_info.json")).at("base_dir").get<std::string>())
-                           .variants.front()
-                           .material;
+  const Material mat = sweep_of_output(dir).sweep.variants.front().material;
   for (const auto& entry : fs::directory_iterator(runs)) {
     if (entry.path().extension() != ".h5") continue;
     const Sample s = read_sample(entry.path().string());

@@ -63,11 +63,6 @@ class Progress {
   clock::time_point start_, last_;
 };
 
-std::string file_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 void run_scene(const RunOptions& o) {
   namespace fs = std::filesystem;
   const bool resuming = !o.resume.empty();
@@ -82,15 +77,15 @@ void run_scene(const RunOptions& o) {
   if (resuming) {
     staged.emplace(StagedDirectory::resume(o.resume));
     restored = read_checkpoint((staged->staging() / "checkpoint.h5").string(), info);
-    if (file_text(info.scene_path) != info.scene_text)
+    if (!fs::exists(info.scene_path) || file_text(info.scene_path) != info.scene_text)  // a missing scene has changed too
       throw std::runtime_error(fmt::format("scene '{}' has changed since the run started; resume needs the same scene", info.scene_path));
   } else {
     info.scene_path = o.scene;
-    info.scene_text = file_text(o.scene);
     info.overrides = o.overrides;
     if (!o.backend.empty()) info.overrides.push_back("run.backend=\"" + o.backend + "\"");
   }
-  const Scene scene = load_scene(info.scene_path, info.overrides);
+  const Scene scene = load_scene(info.scene_path, info.overrides);  // names a missing or bad scene first
+  if (!resuming) info.scene_text = file_text(o.scene);
   const EngineFactory factory = engine_factory(scene.backend);  // refuses an unknown backend before any work
   info.backend = scene.backend;
   if (!resuming) staged.emplace(StagedDirectory::resumable(o.output.empty() ? scene.name + "-output" : o.output, o.overwrite));

@@ -5,6 +5,9 @@
 #include <string>
 #include <vector>
 
+#include <filesystem>
+
+#include "erosion/sweep.hpp"
 #include "experiments/pair_collision.hpp"
 #include "physics/material.hpp"
 
@@ -23,6 +26,17 @@ void add_plot_command(CLI::App& app);
 // Engines this build can run, fastest last; and a factory for one of them by name.
 std::vector<std::string> available_backends();
 EngineFactory engine_factory(const std::string& backend);
+
+// The whole text of a file; throws naming the file when it cannot be read.
+std::string file_text(const std::filesystem::path& path);
+
+// The sweep of a `dustagg erode` output (or staging) directory: its copy DIR/sweep.toml, with relative
+// paths resolved against the original sweep's directory, and the backend (both from DIR/sweep_info.json).
+struct SweepOutput {
+  Sweep sweep;
+  std::string backend;
+};
+SweepOutput sweep_of_output(const std::filesystem::path& dir);
 
 // The built-in silicate, or a material file given with --material.
 Material material_from_option(const std::string& path_or_empty);
