@@ -198,25 +198,25 @@ class KokkosEngine final : public Engine {
 
   std::size_t contact_count() const override { return static_cast<std::size_t>(n_contacts_); }
   std::size_t bytes_per_particle() const override {
-    return particle_bytes() + n_walls_ * sizeof(WallContact) + (n_walls_ > 0 ? sizeof(double) * n_wall_channels : 0);
+    return particle_bytes() + n_walls_ * sizeof(WallContact);
   }
   std::size_t bytes_per_contact() const override { return contact_bytes(); }
 
   // Bytes the engine allocates per particle and per contact slot of its capacity (run summaries).
   // Per particle: 9 rows of 3 doubles (x, v, omega, force, torque and their old copies, x at the last
-  // search) and the orientation (walls add their contacts and energy terms); ints: contact slots, touching partners and skin candidates, 5
-  // counters and indices, and the cell buckets (2 per particle, start and fill).
+  // search) and the orientation (walls add their contacts); ints: contact slots, touching partners and
+  // skin candidates, 5 counters and indices, and the cell buckets (2 per particle, start and fill).
   static std::size_t particle_bytes() {
     return sizeof(double) * (9 * 3 + 4) + sizeof(int) * (2 * slots_per_particle + candidates_per_particle + 5 + 2 * 2);
   }
   // Per contact: the history, double-buffered for the survivors' copy (ids and new flag, previous normal,
-  // compression and its previous value, and what the effect set needs), plus the force results and
-  // the energy terms of the step.
+  // compression and its previous value, and what the effect set needs), plus the force results
+  // (force and the two torques) for the gather.
   static std::size_t contact_bytes() {
     const std::size_t history = sizeof(int) * 3 + sizeof(double) * (3 + 1 + 1) + (Fx::pointers ? sizeof(double) * 6 : 0) +
                                 (Fx::twisting ? sizeof(double) : 0) + (Fx::damping_history ? sizeof(double) : 0) +
                                 (Fx::pointers || Fx::twisting ? sizeof(double) * 3 : 0);
-    return 2 * history + sizeof(double) * (9 + n_channels);
+    return 2 * history + sizeof(double) * 9;
   }
 
  // The steps below launch device lambdas; nvcc requires their enclosing member functions to be public.
@@ -236,7 +236,6 @@ class KokkosEngine final : public Engine {
     for (int w = 0; w < n_walls_; ++w) walls(w) = config_.walls[w];
     Kokkos::deep_copy(walls_, walls);
     wall_contact_ = View<WallContact*>("wall_contacts", static_cast<std::size_t>(n) * n_walls_);
-    wall_energy_ = View<double* [n_wall_channels]>("wall_energy", n_walls_ > 0 ? n : 0);
   }
 
   struct ContactArrays {
@@ -260,7 +259,6 @@ class KokkosEngine final : public Engine {
     }
     cf_ = View<double* [3]>("contact_force", cap), cti_ = View<double* [3]>("contact_torque_i", cap);
     ctj_ = View<double* [3]>("contact_torque_j", cap);
-    energy_ = View<double* [n_channels]>("contact_energy", cap);
   }
 
   void upload(const Particles& p) {
@@ -581,7 +579,26 @@ class KokkosEngine final : public Engine {
     if constexpr (Fx::damping_history) permute_rows(cur_.damping_old, cfrom, m);
     if constexpr (Fx::pointers || Fx::twisting) permute_rows(cur_.springs_old, cfrom, m);
     rebuild_slots();
-    candidate_count_ = View<int*>();  // candidates hold storage indices: search afresh
+    permute_candidates(from, to);
+  }
+
+  // The skin candidates follow their particles, renumbered (each list stays sorted: it is ordered by
+  // original id), so a reordering costs no new search.
+  void permute_candidates(const View<int*>& from, const View<int*>& to) {
+    if (candidate_count_.extent(0) == 0) return;
+    View<int**> moved(candidates_.label(), n_, int(candidates_per_particle));
+    View<int*> moved_count(candidate_count_.label(), n_);
+    auto source = candidates_;
+    auto source_count = candidate_count_;
+    Kokkos::parallel_for(
+        "dustagg::permute_candidates", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int k) {
+          const int old = from(k);
+          moved_count(k) = source_count(old);
+          for (int u = 0; u < source_count(old); ++u) moved(k, u) = to(source(old, u));
+        });
+    candidates_ = moved;
+    candidate_count_ = moved_count;
+    permute_rows(x_at_search_, from, n_);
   }
 
   // A particle's wall contacts move with it.
@@ -621,7 +638,7 @@ class KokkosEngine final : public Engine {
   // Initial contacts: every touching pair, zero displacement, delta_old = delta (physics.md §10.6).
   void adopt_initial_contacts() {
     n_contacts_ = 0;
-    append_new_contacts(/*initial=*/true);
+    append_new_contacts(/*initial=*/true, cur_);
     rebuild_slots();
   }
 
@@ -637,14 +654,17 @@ class KokkosEngine final : public Engine {
     auto t_old = t_old_;
     // Broken contacts: book their losses (physics.md §2.4, contact_interaction.hpp) and drop them.
     double lost_contact = 0, lost_damping = 0, lost_rolling = 0, lost_sliding = 0, lost_twisting = 0;
+    int broken = 0;
     const double potential_at_break = jkr_potential(law, law.a_break_m);
     Kokkos::parallel_reduce(
         "dustagg::broken_contacts", Kokkos::RangePolicy<Space>(0, n_contacts_),
-        KOKKOS_LAMBDA(const int c, double& contact, double& damping, double& rolling, double& sliding, double& twisting) {
+        KOKKOS_LAMBDA(const int c, int& count, double& contact, double& damping, double& rolling, double& sliding,
+                      double& twisting) {
           const int i = a.ci(c), j = a.cj(c);
           const Vec3 separation = row(x, i) - row(x, j);
           const double compression = 2.0 * r - separation.norm();
           if (!jkr_contact_breaks(law, compression)) return;
+          ++count;
           contact += potential_at_break;
           if (Fx::damping_history) damping += 0.5 * a.damping_old(c) * (compression - a.delta_old(c));
           if (Fx::pointers || Fx::twisting) {
@@ -658,27 +678,30 @@ class KokkosEngine final : public Engine {
             rolling += lost.rolling_J, sliding += lost.sliding_J, twisting += lost.twisting_J;
           }
         },
-        lost_contact, lost_damping, lost_rolling, lost_sliding, lost_twisting);
+        broken, lost_contact, lost_damping, lost_rolling, lost_sliding, lost_twisting);
     ledger_.dissipated_contact_J += lost_contact;
     ledger_.dissipated_damping_J += lost_damping;
     ledger_.dissipated_rolling_J += lost_rolling;
     ledger_.dissipated_sliding_J += lost_sliding;
     ledger_.dissipated_twisting_J += lost_twisting;
-    // Survivors keep their order and history.
-    int kept = 0;
-    Kokkos::parallel_scan(
-        "dustagg::keep_contacts", Kokkos::RangePolicy<Space>(0, n_contacts_),
-        KOKKOS_LAMBDA(const int c, int& position, const bool final) {
-          const double compression = 2.0 * r - (row(x, a.ci(c)) - row(x, a.cj(c))).norm();
-          if (jkr_contact_breaks(law, compression)) return;
-          if (final) copy_contact(a, c, b, position);
-          ++position;
-        },
-        kept);
-    std::swap(cur_, next_);
-    n_contacts_ = kept;
-    append_new_contacts(/*initial=*/false);
-    rebuild_slots();
+    // Survivors keep their order and history (copied only when some contact broke).
+    const ContactArrays slotted = cur_;  // what the slots index until they are rebuilt
+    if (broken > 0) {
+      int kept = 0;
+      Kokkos::parallel_scan(
+          "dustagg::keep_contacts", Kokkos::RangePolicy<Space>(0, n_contacts_),
+          KOKKOS_LAMBDA(const int c, int& position, const bool final) {
+            const double compression = 2.0 * r - (row(x, a.ci(c)) - row(x, a.cj(c))).norm();
+            if (jkr_contact_breaks(law, compression)) return;
+            if (final) copy_contact(a, c, b, position);
+            ++position;
+          },
+          kept);
+      std::swap(cur_, next_);
+      n_contacts_ = kept;
+    }
+    const int added = append_new_contacts(/*initial=*/false, slotted);
+    if (broken > 0 || added > 0) rebuild_slots();  // unchanged contacts keep their slots
   }
 
   KOKKOS_INLINE_FUNCTION static TangentialHistory history(const ContactArrays& a, int c) {
@@ -701,8 +724,9 @@ class KokkosEngine final : public Engine {
       for (int k = 0; k < 3; ++k) to.springs_old(d, k) = from.springs_old(c, k);
   }
 
-  // New contacts for touching pairs not yet in contact, appended in (i, j) order.
-  void append_new_contacts(bool initial) {
+  // New contacts for touching pairs not yet in contact (no slot of `slotted` holds them), appended in
+  // (i, j) order; returns how many.
+  int append_new_contacts(bool initial, const ContactArrays& slotted) {
     const double r = monomer_.radius_m;
     ContactArrays a = cur_;
     auto x = x_;
@@ -716,7 +740,7 @@ class KokkosEngine final : public Engine {
     // For every i, which of its touching partners is new: search i's slots of the previous step.
     if (static_cast<int>(pair_new_.extent(0)) < n_pairs_ + 1) pair_new_ = View<int*>("pair_new", n_pairs_ + n_pairs_ / 2 + 16);
     auto is_new_pair = pair_new_;
-    auto previous = next_;  // the contact arrays the slots point into (before the survivors' copy)
+    const ContactArrays previous = slotted;
     Kokkos::parallel_for(
         "dustagg::new_pairs", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
           for (int k = count(i); k < count(i + 1); ++k) {
@@ -760,6 +784,7 @@ class KokkosEngine final : public Engine {
         });
     if (!initial) ledger_.dissipated_contact_J -= added * jkr_potential(law_, jkr_contact_radius(law_, 0.0));
     n_contacts_ = base + added;
+    return added;
   }
 
   // Per-particle contact slots, sorted by partner index: the gather then adds contributions in the
@@ -819,13 +844,16 @@ class KokkosEngine final : public Engine {
     auto cf = cf_;
     auto cti = cti_;
     auto ctj = ctj_;
-    auto energy = energy_;
     const bool atomics = config_.numerics.atomic_accumulation;
     auto f = f_;
     auto t = t_;
     if (atomics) Kokkos::deep_copy(f_, 0.0), Kokkos::deep_copy(t_, 0.0);
-    Kokkos::parallel_for(
-        "dustagg::contact_forces", Kokkos::RangePolicy<Space>(0, n_contacts_), KOKKOS_LAMBDA(const int c) {
+    // The energy channels are summed in the kernel (one pass, no per-contact energy terms stored).
+    double sums[n_wall_channels] = {};
+    Kokkos::parallel_reduce(
+        "dustagg::contact_forces", Kokkos::RangePolicy<Space>(0, n_contacts_),
+        KOKKOS_LAMBDA(const int c, double& e_n, double& e_r, double& e_s, double& e_t, double& d_d, double& d_r, double& d_s,
+                      double& d_t) {
           const int i = a.ci(c), j = a.cj(c);
           const Vec3 separation = row(x, i) - row(x, j);
           const double distance = separation.norm();
@@ -856,33 +884,19 @@ class KokkosEngine final : public Engine {
           } else {
             set_row(cf, c, force), set_row(cti, c, torque_i), set_row(ctj, c, torque_j);
           }
-          energy(c, e_normal) = nrm.potential_J;
-          energy(c, e_rolling) = elastic.rolling_J, energy(c, e_sliding) = elastic.sliding_J, energy(c, e_twisting) = elastic.twisting_J;
-          energy(c, d_damping) = nrm.damping_work_J;
-          energy(c, d_rolling) = dissipated.rolling_J, energy(c, d_sliding) = dissipated.sliding_J;
-          energy(c, d_twisting) = dissipated.twisting_J;
+          e_n += nrm.potential_J, e_r += elastic.rolling_J, e_s += elastic.sliding_J, e_t += elastic.twisting_J;
+          d_d += nrm.damping_work_J, d_r += dissipated.rolling_J, d_s += dissipated.sliding_J, d_t += dissipated.twisting_J;
           set_row(a.normal_old, c, normal);
           a.delta_old(c) = compression;
           a.is_new(c) = 0;
           if (Fx::damping_history) a.damping_old(c) = nrm.damping_N;
-        });
+        },
+        sums[e_normal], sums[e_rolling], sums[e_sliding], sums[e_twisting], sums[d_damping], sums[d_rolling], sums[d_sliding],
+        sums[d_twisting]);
     if (!atomics) gather();
-    double sums[n_wall_channels];
-    sum_channels(energy_, n_contacts_, n_channels, sums);
     ledger_.elastic_normal_J = ledger_.elastic_rolling_J = ledger_.elastic_sliding_J = ledger_.elastic_twisting_J = 0.0;
     book(sums, 0.0);
     compute_wall_forces(first_evaluation);
-  }
-
-  // sums[ch] = sum over rows of terms(row, ch), for the first `channels` channels.
-  template <int Columns>
-  static void sum_channels(const View<double* [Columns]>& terms, int rows, int channels, double* sums) {
-    for (int ch = 0; ch < channels; ++ch) {
-      sums[ch] = 0.0;
-      Kokkos::parallel_reduce(
-          "dustagg::energy_channel", Kokkos::RangePolicy<Space>(0, rows),
-          KOKKOS_LAMBDA(const int c, double& sum) { sum += terms(c, ch); }, sums[ch]);
-    }
   }
 
   // Adds one evaluation's energy terms to the ledger: elastic ones describe the state, dissipated ones accumulate.
@@ -908,7 +922,6 @@ class KokkosEngine final : public Engine {
     const int walls = n_walls_;
     auto wall = walls_;
     auto wc = wall_contact_;
-    auto energy = wall_energy_;
     auto x = x_;
     auto x_old = x_old_;
     auto q = q_;
@@ -916,25 +929,25 @@ class KokkosEngine final : public Engine {
     auto t_old = t_old_;
     auto f = f_;
     auto t = t_;
-    Kokkos::parallel_for(
-        "dustagg::wall_forces", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int p) {
+    double sums[n_wall_channels] = {};
+    Kokkos::parallel_reduce(
+        "dustagg::wall_forces", Kokkos::RangePolicy<Space>(0, n_),
+        KOKKOS_LAMBDA(const int p, double& e_n, double& e_r, double& e_s, double& e_t, double& d_d, double& d_r, double& d_s,
+                      double& d_t, double& d_c) {
           const WallMotion motion{row(x, p), row(x_old, p), quat(q, p), row(w, p), row(t_old, p)};
           Vec3 force = row(f, p), torque = row(t, p);
-          for (int ch = 0; ch < n_wall_channels; ++ch) energy(p, ch) = 0.0;
           for (int k = 0; k < walls; ++k) {
             const WallStepResult res = wall_contact_step(law, Fx::damping, fx, r, inertia, dt, wall(k), motion,
                                                          first_evaluation, wc(p * walls + k));
             force += res.force_N, torque += res.torque_Nm;
-            energy(p, e_normal) += res.potential_J;
-            energy(p, e_rolling) += res.elastic.rolling_J, energy(p, e_sliding) += res.elastic.sliding_J;
-            energy(p, e_twisting) += res.elastic.twisting_J, energy(p, d_damping) += res.damping_work_J;
-            energy(p, d_rolling) += res.dissipated.rolling_J, energy(p, d_sliding) += res.dissipated.sliding_J;
-            energy(p, d_twisting) += res.dissipated.twisting_J, energy(p, d_contact) += res.contact_J;
+            e_n += res.potential_J, e_r += res.elastic.rolling_J, e_s += res.elastic.sliding_J, e_t += res.elastic.twisting_J;
+            d_d += res.damping_work_J, d_r += res.dissipated.rolling_J, d_s += res.dissipated.sliding_J;
+            d_t += res.dissipated.twisting_J, d_c += res.contact_J;
           }
           set_row(f, p, force), set_row(t, p, torque);
-        });
-    double sums[n_wall_channels];
-    sum_channels(wall_energy_, n_, n_wall_channels, sums);
+        },
+        sums[e_normal], sums[e_rolling], sums[e_sliding], sums[e_twisting], sums[d_damping], sums[d_rolling], sums[d_sliding],
+        sums[d_twisting], sums[d_contact]);
     book(sums, sums[d_contact]);
   }
 
@@ -1002,13 +1015,11 @@ class KokkosEngine final : public Engine {
   int n_, n_walls_, capacity_;
   View<Wall*> walls_;
   View<WallContact*> wall_contact_;  // [stored particle * walls + wall]
-  View<double* [n_wall_channels]> wall_energy_;
   View<double* [3]> x_, v_, w_, f_, t_, f_old_, t_old_, x_old_;
   View<double* [4]> q_;
   View<int*> id_;  // original index of each stored particle
   ContactArrays cur_, next_;
   View<double* [3]> cf_, cti_, ctj_;
-  View<double* [n_channels]> energy_;
   View<int**> slot_, partners_, candidates_;
   View<int*> candidate_count_;
   View<double* [3]> x_at_search_;

@@ -98,7 +98,10 @@ void fuzz(const fs::path& original, const std::function<Outcome(const std::strin
   const toml::table root = toml::parse_file(original.string());
   std::ostringstream text;
   text << root;
-  ASSERT_TRUE(attempt(write_temp(text.str(), original, 0)).loaded) << original << " itself must load";
+  const std::string unmutated = write_temp(text.str(), original, 0);
+  const bool unmutated_loads = attempt(unmutated).loaded;
+  fs::remove(unmutated);
+  ASSERT_TRUE(unmutated_loads) << original << " itself must load";
   std::vector<Leaf> leaves;
   collect(root, "", leaves);
   int serial = 1, refused = 0, accepted = 0;

@@ -67,13 +67,13 @@ DUSTAGG_HD TangentialInteraction tangential_interaction(const ContactLaw& law, T
                                                         const Vec3& normal, double distance_m, bool first_evaluation,
                                                         TangentialHistory& h) {
   TangentialInteraction out;
-  Vec3 n1 = qi * h.pointer_i_body, n2 = qj * h.pointer_j_body;
+  Vec3 n1 = rotate(qi, h.pointer_i_body), n2 = rotate(qj, h.pointer_j_body);
   if (!first_evaluation) {
     if (fx.sliding) out.dissipated.sliding_J = apply_inelastic_sliding(law, radius_m, n1, n2, normal);
     if (fx.rolling) out.dissipated.rolling_J = apply_inelastic_rolling(law, n1, n2);
     if (out.dissipated.sliding_J > 0.0 || out.dissipated.rolling_J > 0.0) {
-      h.pointer_i_body = qi.conjugate() * n1;
-      h.pointer_j_body = qj.conjugate() * n2;
+      h.pointer_i_body = rotate(qi.conjugate(), n1);
+      h.pointer_j_body = rotate(qj.conjugate(), n2);
     }
   }
   if (fx.sliding) {

@@ -13,9 +13,11 @@ namespace dustagg {
 struct ContactLaw {
   double reduced_radius_m;     // R
   double a0_m;                 // equilibrium contact radius (9 pi gamma R^2 / E*)^(1/3)
+  double a0_32;                // a0^(3/2), m^(3/2): the constant of the JKR compression
   double delta0_m;             // equilibrium compression a0^2 / (3R)
   double delta_c_m;            // critical pull-off extension a0^2 / (2 6^(1/3) R)
   double pull_off_force_N;     // F_c = 3 pi gamma R
+  double potential_scale_J;     // 4 6^(1/3) F_c delta_c, the scale of the JKR potential
   double a_break_m;            // contact radius at breaking, a(-delta_c) = a0 / 6^(2/3)
   double newton_start_c2;      // (a0 - a_break) / sqrt(delta_c + delta0), for the solver's start value
   double k_roll_N_m;           // k_r = m_r 4 F_c / R
@@ -54,9 +56,11 @@ inline ContactLaw make_contact_law(const Material& mat, double reduced_radius_m)
   law.reduced_radius_m = R;
   law.a0_m = math::cbrt(9.0 * pi() * gamma * R * R / e_star);
   const double a0 = law.a0_m;
+  law.a0_32 = a0 * math::sqrt(a0);
   law.delta0_m = a0 * a0 / (3.0 * R);
   law.delta_c_m = a0 * a0 / (2.0 * cbrt6 * R);
   law.pull_off_force_N = 3.0 * pi() * gamma * R;
+  law.potential_scale_J = 4.0 * cbrt6 * law.pull_off_force_N * law.delta_c_m;
   law.a_break_m = a0 / (cbrt6 * cbrt6);
   law.newton_start_c2 = (a0 - law.a_break_m) / math::sqrt(law.delta_c_m + law.delta0_m);
   law.k_roll_N_m = mat.rolling_modifier * 4.0 * law.pull_off_force_N / R;

@@ -8,8 +8,7 @@ namespace dustagg {
 
 // Compression delta(a) = a^2/R - (2/3) a0^(3/2) a^(1/2) / R  (physics.md §2.2).
 DUSTAGG_HD double jkr_compression(const ContactLaw& law, double a) {
-  const double a0_32 = law.a0_m * math::sqrt(law.a0_m);
-  return (a * a - (2.0 / 3.0) * a0_32 * math::sqrt(a)) / law.reduced_radius_m;
+  return (a * a - (2.0 / 3.0) * law.a0_32 * math::sqrt(a)) / law.reduced_radius_m;
 }
 
 // Contact radius on the stable JKR branch for a compression delta >= -delta_c (clamped there).
@@ -17,11 +16,13 @@ DUSTAGG_HD double jkr_compression(const ContactLaw& law, double a) {
 // x0 = sqrt(a_break + c2 sqrt(delta + delta_c)) follows the square-root shape of a(delta) near
 // breaking, where d(delta)/da -> 0 and a plain start converges only linearly. With
 // law.newton_iterations > 0 exactly that many steps are taken (bench/accuracy measures the trade).
+// Otherwise the iteration stops as soon as the error left after a step is below round-off: Newton's
+// error after a step s is f''/(2 f') s^2 = 6 x^2 s^2 / f'(x), so no extra step is spent confirming it.
 DUSTAGG_HD double jkr_contact_radius(const ContactLaw& law, double delta) {
   const int max_iterations = law.newton_iterations > 0 ? law.newton_iterations : 20;
-  const double relative_tolerance = law.newton_iterations > 0 ? 0.0 : 1e-14;
+  const double relative_tolerance = law.newton_iterations > 0 ? 0.0 : 1e-16;
   const double d = math::fmax(delta, -law.delta_c_m);
-  const double a0_32 = law.a0_m * math::sqrt(law.a0_m);
+  const double a0_32 = law.a0_32;
   const double r_delta = law.reduced_radius_m * d;
   double x = math::sqrt(law.a_break_m + law.newton_start_c2 * math::sqrt(d + law.delta_c_m));
   for (int it = 0; it < max_iterations; ++it) {
@@ -31,7 +32,8 @@ DUSTAGG_HD double jkr_contact_radius(const ContactLaw& law, double delta) {
     // (to round-off), and dividing two round-off-sized numbers would only lose it.
     if (!(slope > 1e-12 * x3)) break;
     const double x_new = (3.0 * x3 * x + r_delta) / slope;
-    const bool converged = math::fabs(x_new - x) < relative_tolerance * x_new;
+    const double step = x_new - x;
+    const bool converged = 6.0 * x * x * step * step < relative_tolerance * x_new * slope;
     x = x_new;
     if (converged) break;
   }
@@ -49,8 +51,7 @@ DUSTAGG_HD double jkr_normal_force(const ContactLaw& law, double a) {
 DUSTAGG_HD double jkr_potential(const ContactLaw& law, double a) {
   const double u = a / law.a0_m;
   const double u2 = u * u;
-  const double scale = 4.0 * math::cbrt(6.0) * law.pull_off_force_N * law.delta_c_m;
-  return scale * ((4.0 / 5.0) * u2 * u2 * u - (4.0 / 3.0) * u2 * u * math::sqrt(u) + (1.0 / 3.0) * u2);
+  return law.potential_scale_J * ((4.0 / 5.0) * u2 * u2 * u - (4.0 / 3.0) * u2 * u * math::sqrt(u) + (1.0 / 3.0) * u2);
 }
 
 // A contact forms when two free surfaces touch (delta > 0) and breaks beyond the pull-off

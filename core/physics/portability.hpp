@@ -45,4 +45,12 @@ DUSTAGG_HD double sign(double x) { return x < 0.0 ? -1.0 : 1.0; }
 DUSTAGG_HD constexpr double pi() { return 3.14159265358979323846; }
 }  // namespace math
 
+// The vector v turned by the unit quaternion q (q v q*): Eigen's own formula, written out because
+// its operator* is not inlined into the force kernels.
+DUSTAGG_HD Vec3 rotate(const Quat& q, const Vec3& v) {
+  Vec3 twice_cross = q.vec().cross(v);
+  twice_cross += twice_cross;
+  return v + q.w() * twice_cross + q.vec().cross(twice_cross);
+}
+
 }  // namespace dustagg

@@ -47,8 +47,9 @@ DUSTAGG_HD double clamp_dissipation(double stiffness, double length_before, doub
 DUSTAGG_HD double apply_inelastic_sliding(const ContactLaw& law, double radius_m, Vec3& n1, Vec3& n2,
                                           const Vec3& nc) {
   const Vec3 xi = sliding_displacement(radius_m, n1, n2, nc);
-  const double length = xi.norm();
-  if (!(length > law.xi_slide_crit_m)) return 0.0;
+  const double length_squared = xi.squaredNorm();  // compared squared: the elastic case needs no root
+  if (!(length_squared > law.xi_slide_crit_m * law.xi_slide_crit_m)) return 0.0;
+  const double length = math::sqrt(length_squared);
   const Vec3 excess = (1.0 - law.xi_slide_crit_m / length) * xi;
   const double alpha1 = pointer_shift_factor(n1, excess);
   const double alpha2 = pointer_shift_factor(n2, excess);
@@ -62,8 +63,9 @@ DUSTAGG_HD double apply_inelastic_sliding(const ContactLaw& law, double radius_m
 // xi_crit is split equally between the two pointers (c / r = c / (2R) each). Returns the dissipation.
 DUSTAGG_HD double apply_inelastic_rolling(const ContactLaw& law, Vec3& n1, Vec3& n2) {
   const Vec3 xi = rolling_displacement(law, n1, n2);
-  const double length = xi.norm();
-  if (!(length > law.xi_roll_crit_m)) return 0.0;
+  const double length_squared = xi.squaredNorm();
+  if (!(length_squared > law.xi_roll_crit_m * law.xi_roll_crit_m)) return 0.0;
+  const double length = math::sqrt(length_squared);
   const Vec3 excess = (1.0 - law.xi_roll_crit_m / length) * xi;
   const double alpha1 = pointer_shift_factor(n1, excess);
   const double alpha2 = pointer_shift_factor(n2, excess);

@@ -45,14 +45,14 @@ DUSTAGG_HD TangentialInteraction wall_tangential(const ContactLaw& law, Tangenti
                                                  const Quat& q, const Vec3& omega, const Vec3& torque_old,
                                                  bool first_evaluation, WallContact& c) {
   TangentialInteraction out;
-  Vec3 n1 = q * c.pointer_body;
+  Vec3 n1 = rotate(q, c.pointer_body);
   if (!first_evaluation) {
     if (fx.sliding) out.dissipated.sliding_J = apply_inelastic_wall_sliding(law, radius_m, x, n1, c.anchor_m, nw);
     if (fx.rolling) {
       const Vec3 n1_before = n1;
       out.dissipated.rolling_J = apply_inelastic_wall_rolling(law, n1, nw);
       if (out.dissipated.rolling_J > 0.0) {
-        c.pointer_body = q.conjugate() * n1;
+        c.pointer_body = rotate(q.conjugate(), n1);
         // The wall's pointer cannot take half of the correction as a partner monomer's does, so the
         // anchor moves with the contact point: rolling slip leaves the sliding spring as it was.
         c.anchor_m += radius_m * (n1 - n1_before);
