@@ -101,7 +101,7 @@ class KokkosEngine final : public Engine {
   std::vector<ContactSnapshot> contacts() const override {
     auto ci = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.ci);
     auto cj = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.cj);
-    auto delta = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.delta);
+    auto delta = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.delta_old);  // as of the last evaluation
     auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), id_);
     std::vector<ContactSnapshot> out;
     for (int c = 0; c < n_contacts_; ++c) out.push_back({id(ci(c)), id(cj(c)), delta(c)});
@@ -131,7 +131,7 @@ class KokkosEngine final : public Engine {
     const auto host = [](const auto& view) { return Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), view); };
     auto ci = host(cur_.ci), cj = host(cur_.cj);
     auto normal = host(cur_.normal_old);
-    auto delta = host(cur_.delta);
+    auto delta = host(cur_.delta_old);
     auto b1 = host(cur_.b1), b2 = host(cur_.b2);
     auto twist = host(cur_.twist), damping = host(cur_.damping_old);
     auto springs = host(cur_.springs_old);
@@ -168,7 +168,7 @@ class KokkosEngine final : public Engine {
     const auto mirror = [](const auto& view) { return Kokkos::create_mirror_view(view); };
     auto ci = mirror(cur_.ci), cj = mirror(cur_.cj), is_new = mirror(cur_.is_new);
     auto normal = mirror(cur_.normal_old);
-    auto delta = mirror(cur_.delta), delta_old = mirror(cur_.delta_old);
+    auto delta_old = mirror(cur_.delta_old);
     auto b1 = mirror(cur_.b1), b2 = mirror(cur_.b2);
     auto twist = mirror(cur_.twist), damping = mirror(cur_.damping_old);
     auto springs = mirror(cur_.springs_old);
@@ -176,7 +176,7 @@ class KokkosEngine final : public Engine {
       const ContactRecord& r = s.contacts[c];
       ci(c) = r.i, cj(c) = r.j, is_new(c) = 0;
       for (int k = 0; k < 3; ++k) normal(c, k) = r.normal_old[k];
-      delta(c) = delta_old(c) = r.compression_m;
+      delta_old(c) = r.compression_m;
       if constexpr (Fx::pointers)
         for (int k = 0; k < 3; ++k) b1(c, k) = r.tangential.pointer_i_body[k], b2(c, k) = r.tangential.pointer_j_body[k];
       if constexpr (Fx::twisting) twist(c) = r.tangential.twist_rad;
@@ -185,7 +185,7 @@ class KokkosEngine final : public Engine {
         springs(c, 0) = r.springs_old.rolling_J, springs(c, 1) = r.springs_old.sliding_J, springs(c, 2) = r.springs_old.twisting_J;
     }
     Kokkos::deep_copy(cur_.ci, ci), Kokkos::deep_copy(cur_.cj, cj), Kokkos::deep_copy(cur_.is_new, is_new);
-    Kokkos::deep_copy(cur_.normal_old, normal), Kokkos::deep_copy(cur_.delta, delta), Kokkos::deep_copy(cur_.delta_old, delta_old);
+    Kokkos::deep_copy(cur_.normal_old, normal), Kokkos::deep_copy(cur_.delta_old, delta_old);
     Kokkos::deep_copy(cur_.b1, b1), Kokkos::deep_copy(cur_.b2, b2), Kokkos::deep_copy(cur_.twist, twist);
     Kokkos::deep_copy(cur_.damping_old, damping), Kokkos::deep_copy(cur_.springs_old, springs);
     n_contacts_ = static_cast<int>(s.contacts.size());
@@ -210,13 +210,13 @@ class KokkosEngine final : public Engine {
     return sizeof(double) * (9 * 3 + 4) + sizeof(int) * (2 * slots_per_particle + candidates_per_particle + 5 + 2 * 2);
   }
   // Per contact: the history, double-buffered for the survivors' copy (ids and new flag, previous normal,
-  // compression and its previous value, and what the effect set needs), plus the force results
-  // (force and the two torques) for the gather.
+  // compression, and what the effect set needs), plus the force results
+  // (force and the two torques) for the gather and the contact radius.
   static std::size_t contact_bytes() {
-    const std::size_t history = sizeof(int) * 3 + sizeof(double) * (3 + 1 + 1) + (Fx::pointers ? sizeof(double) * 6 : 0) +
+    const std::size_t history = sizeof(int) * 3 + sizeof(double) * (3 + 1) + (Fx::pointers ? sizeof(double) * 6 : 0) +
                                 (Fx::twisting ? sizeof(double) : 0) + (Fx::damping_history ? sizeof(double) : 0) +
                                 (Fx::pointers || Fx::twisting ? sizeof(double) * 3 : 0);
-    return 2 * history + sizeof(double) * 9;
+    return 2 * history + sizeof(double) * (9 + 1);
   }
 
  // The steps below launch device lambdas; nvcc requires their enclosing member functions to be public.
@@ -241,7 +241,7 @@ class KokkosEngine final : public Engine {
   struct ContactArrays {
     View<int*> ci, cj, is_new;
     View<double* [3]> normal_old, b1, b2;
-    View<double*> delta, delta_old, twist, damping_old;
+    View<double*> delta_old, twist, damping_old;  // delta_old: the compression at the last evaluation
     View<double* [3]> springs_old;
   };
 
@@ -249,7 +249,7 @@ class KokkosEngine final : public Engine {
     for (ContactArrays* a : {&cur_, &next_}) {
       a->ci = View<int*>("ci", cap), a->cj = View<int*>("cj", cap), a->is_new = View<int*>("is_new", cap);
       a->normal_old = View<double* [3]>("normal_old", cap);
-      a->delta = View<double*>("delta", cap), a->delta_old = View<double*>("delta_old", cap);
+      a->delta_old = View<double*>("delta_old", cap);
       // History of disabled effects is not stored.
       a->b1 = View<double* [3]>("pointer_i", Fx::pointers ? cap : 0);
       a->b2 = View<double* [3]>("pointer_j", Fx::pointers ? cap : 0);
@@ -259,6 +259,7 @@ class KokkosEngine final : public Engine {
     }
     cf_ = View<double* [3]>("contact_force", cap), cti_ = View<double* [3]>("contact_torque_i", cap);
     ctj_ = View<double* [3]>("contact_torque_j", cap);
+    contact_radius_ = View<double*>("contact_radius", cap);
   }
 
   void upload(const Particles& p) {
@@ -573,7 +574,7 @@ class KokkosEngine final : public Engine {
     Kokkos::deep_copy(cfrom, cfrom_host);
     const int m = n_contacts_;
     permute_rows(cur_.ci, cfrom, m), permute_rows(cur_.cj, cfrom, m), permute_rows(cur_.is_new, cfrom, m);
-    permute_rows(cur_.normal_old, cfrom, m), permute_rows(cur_.delta, cfrom, m), permute_rows(cur_.delta_old, cfrom, m);
+    permute_rows(cur_.normal_old, cfrom, m), permute_rows(cur_.delta_old, cfrom, m);
     if constexpr (Fx::pointers) permute_rows(cur_.b1, cfrom, m), permute_rows(cur_.b2, cfrom, m);
     if constexpr (Fx::twisting) permute_rows(cur_.twist, cfrom, m);
     if constexpr (Fx::damping_history) permute_rows(cur_.damping_old, cfrom, m);
@@ -710,14 +711,17 @@ class KokkosEngine final : public Engine {
     if constexpr (Fx::twisting) h.twist_rad = a.twist(c);
     return h;
   }
-  KOKKOS_INLINE_FUNCTION static void store_history(const ContactArrays& a, int c, const TangentialHistory& h) {
+  KOKKOS_INLINE_FUNCTION static void store_pointers(const ContactArrays& a, int c, const TangentialHistory& h) {
     if constexpr (Fx::pointers) set_row(a.b1, c, h.pointer_i_body), set_row(a.b2, c, h.pointer_j_body);
+  }
+  KOKKOS_INLINE_FUNCTION static void store_history(const ContactArrays& a, int c, const TangentialHistory& h) {
+    store_pointers(a, c, h);
     if constexpr (Fx::twisting) a.twist(c) = h.twist_rad;
   }
   KOKKOS_INLINE_FUNCTION static void copy_contact(const ContactArrays& from, int c, const ContactArrays& to, int d) {
     to.ci(d) = from.ci(c), to.cj(d) = from.cj(c), to.is_new(d) = from.is_new(c);
     set_row(to.normal_old, d, row(from.normal_old, c));
-    to.delta(d) = from.delta(c), to.delta_old(d) = from.delta_old(c);
+    to.delta_old(d) = from.delta_old(c);
     store_history(to, d, history(from, c));
     if constexpr (Fx::damping_history) to.damping_old(d) = from.damping_old(c);
     if constexpr (Fx::pointers || Fx::twisting)
@@ -737,20 +741,21 @@ class KokkosEngine final : public Engine {
     auto slot = slot_;
     auto slot_count = slot_count_;
     const int n = n_, base = n_contacts_, cap = capacity_;
-    // For every i, which of its touching partners is new: search i's slots of the previous step.
+    // For every i, which of its touching partners is new: a merge of its touching partners with its slots,
+    // both sorted by the partner's original id.
     if (static_cast<int>(pair_new_.extent(0)) < n_pairs_ + 1) pair_new_ = View<int*>("pair_new", n_pairs_ + n_pairs_ / 2 + 16);
     auto is_new_pair = pair_new_;
     const ContactArrays previous = slotted;
+    auto id = id_;
     Kokkos::parallel_for(
         "dustagg::new_pairs", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
+          const int slots = initial ? 0 : slot_count(i);
+          const auto partner_id = [&](int c) { return id(previous.ci(c) == i ? previous.cj(c) : previous.ci(c)); };
+          int s = 0;
           for (int k = count(i); k < count(i + 1); ++k) {
             const int j = pair_j(k);
-            bool known = false;
-            if (!initial)
-              for (int s = 0; s < slot_count(i); ++s) {
-                const int c = slot(i, s);
-                known = known || (previous.ci(c) == i && previous.cj(c) == j);
-              }
+            while (s < slots && partner_id(slot(i, s)) < id(j)) ++s;
+            const bool known = s < slots && previous.ci(slot(i, s)) == i && previous.cj(slot(i, s)) == j;
             is_new_pair(k) = known ? 0 : 1;
           }
         });
@@ -775,7 +780,6 @@ class KokkosEngine final : public Engine {
             const double compression = 2.0 * r - (row(x, i) - row(x, j)).norm();
             // Loaded samples start at delta_old = delta; contacts made in a step from the true
             // compression at the step's start, with the damping rate counted from 0 (physics.md §4a).
-            a.delta(c) = compression;
             a.delta_old(c) = initial ? compression : 2.0 * r - (row(x_old, i) - row(x_old, j)).norm();
             a.is_new(c) = initial ? 0 : 1;
             store_history(a, c, {quat(q, i).conjugate() * (-normal), quat(q, j).conjugate() * normal, 0.0});
@@ -848,6 +852,13 @@ class KokkosEngine final : public Engine {
     auto f = f_;
     auto t = t_;
     if (atomics) Kokkos::deep_copy(f_, 0.0), Kokkos::deep_copy(t_, 0.0);
+    // The contact radii first, in a loop of their own: its short body lets a core overlap the Newton
+    // iterations (chains of divisions) of consecutive contacts, which the long force kernel cannot.
+    auto radius = contact_radius_;
+    Kokkos::parallel_for(
+        "dustagg::contact_radius", Kokkos::RangePolicy<Space>(0, n_contacts_), KOKKOS_LAMBDA(const int c) {
+          radius(c) = jkr_contact_radius(law, 2.0 * r - (row(x, a.ci(c)) - row(x, a.cj(c))).norm());
+        });
     // The energy channels are summed in the kernel (one pass, no per-contact energy terms stored).
     double sums[n_wall_channels] = {};
     Kokkos::parallel_reduce(
@@ -859,10 +870,9 @@ class KokkosEngine final : public Engine {
           const double distance = separation.norm();
           const Vec3 normal = separation / distance;
           const double compression = 2.0 * r - distance;
-          a.delta(c) = compression;
           const double damping_old = Fx::damping_history ? a.damping_old(c) : 0.0;
           const NormalInteraction nrm =
-              normal_interaction(law, Fx::damping, dt, compression, a.delta_old(c), a.is_new(c) != 0, damping_old);
+              normal_interaction_at(law, Fx::damping, dt, radius(c), compression, a.delta_old(c), a.is_new(c) != 0, damping_old);
           Vec3 force = nrm.force_N * normal, torque_i = Vec3::Zero(), torque_j = Vec3::Zero();
           SpringEnergies elastic, dissipated;
           if (Fx::pointers || Fx::twisting) {
@@ -871,7 +881,9 @@ class KokkosEngine final : public Engine {
             const TangentialInteraction t = tangential_interaction(law, fx, r, inertia, dt, quat(q, i), quat(q, j), spin,
                                                                    row(a.normal_old, c), normal, distance,
                                                                    first_evaluation, h);
-            store_history(a, c, h);
+            // Only what changed is written back: the pointers move only in an inelastic correction.
+            if (t.pointers_moved) store_pointers(a, c, h);
+            if (Fx::twisting) a.twist(c) = h.twist_rad;
             force += t.force_i, torque_i = t.torque_i, torque_j = t.torque_j;
             elastic = t.elastic, dissipated = t.dissipated;
             a.springs_old(c, 0) = elastic.rolling_J, a.springs_old(c, 1) = elastic.sliding_J, a.springs_old(c, 2) = elastic.twisting_J;
@@ -888,7 +900,7 @@ class KokkosEngine final : public Engine {
           d_d += nrm.damping_work_J, d_r += dissipated.rolling_J, d_s += dissipated.sliding_J, d_t += dissipated.twisting_J;
           set_row(a.normal_old, c, normal);
           a.delta_old(c) = compression;
-          a.is_new(c) = 0;
+          if (a.is_new(c)) a.is_new(c) = 0;
           if (Fx::damping_history) a.damping_old(c) = nrm.damping_N;
         },
         sums[e_normal], sums[e_rolling], sums[e_sliding], sums[e_twisting], sums[d_damping], sums[d_rolling], sums[d_sliding],
@@ -1020,6 +1032,7 @@ class KokkosEngine final : public Engine {
   View<int*> id_;  // original index of each stored particle
   ContactArrays cur_, next_;
   View<double* [3]> cf_, cti_, ctj_;
+  View<double*> contact_radius_;
   View<int**> slot_, partners_, candidates_;
   View<int*> candidate_count_;
   View<double* [3]> x_at_search_;

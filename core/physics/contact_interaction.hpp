@@ -18,11 +18,11 @@ struct NormalInteraction {
 };
 
 // compression_old: delta at the previous evaluation (at creation: at the start of the step);
-// rate_from_zero: a contact created in this step takes its damping rate from delta_old = 0 (§4a).
-DUSTAGG_HD NormalInteraction normal_interaction(const ContactLaw& law, DampingModel damping_model, double dt_s,
-                                                double compression, double compression_old, bool rate_from_zero,
-                                                double damping_old_N) {
-  const double a = jkr_contact_radius(law, compression);
+// rate_from_zero: a contact created in this step takes its damping rate from delta_old = 0 (§4a);
+// a: the contact radius at `compression`, jkr_contact_radius(law, compression).
+DUSTAGG_HD NormalInteraction normal_interaction_at(const ContactLaw& law, DampingModel damping_model, double dt_s,
+                                                   double a, double compression, double compression_old,
+                                                   bool rate_from_zero, double damping_old_N) {
   const double v_delta = (compression - (rate_from_zero ? 0.0 : compression_old)) / dt_s;
   NormalInteraction out;
   out.damping_N = normal_damping_force(damping_model, law, a, v_delta);
@@ -31,6 +31,14 @@ DUSTAGG_HD NormalInteraction normal_interaction(const ContactLaw& law, DampingMo
   out.force_N = jkr_normal_force(law, a) + out.damping_N;
   out.potential_J = jkr_potential(law, a);
   return out;
+}
+
+// The same, solving for the contact radius itself.
+DUSTAGG_HD NormalInteraction normal_interaction(const ContactLaw& law, DampingModel damping_model, double dt_s,
+                                                double compression, double compression_old, bool rate_from_zero,
+                                                double damping_old_N) {
+  return normal_interaction_at(law, damping_model, dt_s, jkr_contact_radius(law, compression), compression,
+                               compression_old, rate_from_zero, damping_old_N);
 }
 
 struct TangentialSwitches {
@@ -45,6 +53,7 @@ struct SpringEnergies {
 struct TangentialInteraction {
   Vec3 force_i = Vec3::Zero(), torque_i = Vec3::Zero(), torque_j = Vec3::Zero();
   SpringEnergies elastic, dissipated;
+  bool pointers_moved = false;  // an inelastic correction rewrote the history's pointers
 };
 
 // The per-contact history the tangential model updates.
@@ -71,7 +80,8 @@ DUSTAGG_HD TangentialInteraction tangential_interaction(const ContactLaw& law, T
   if (!first_evaluation) {
     if (fx.sliding) out.dissipated.sliding_J = apply_inelastic_sliding(law, radius_m, n1, n2, normal);
     if (fx.rolling) out.dissipated.rolling_J = apply_inelastic_rolling(law, n1, n2);
-    if (out.dissipated.sliding_J > 0.0 || out.dissipated.rolling_J > 0.0) {
+    out.pointers_moved = out.dissipated.sliding_J > 0.0 || out.dissipated.rolling_J > 0.0;
+    if (out.pointers_moved) {
       h.pointer_i_body = rotate(qi.conjugate(), n1);
       h.pointer_j_body = rotate(qj.conjugate(), n2);
     }
