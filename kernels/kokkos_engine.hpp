@@ -44,7 +44,7 @@ class KokkosEngine final : public Engine {
         n_(static_cast<int>(initial.size())),
         n_walls_(static_cast<int>(config.walls.size())),
         capacity_(std::max(1, n_ * slots_per_particle / 2)) {
-    validate(config_);
+    validate(config_, initial.size());
     if (config_.max_contacts_per_particle > slots_per_particle)
       throw std::invalid_argument(fmt::format("the Kokkos engine holds at most {} contacts per particle", slots_per_particle));
     allocate();
@@ -205,9 +205,9 @@ class KokkosEngine final : public Engine {
   // Bytes the engine allocates per particle and per contact slot of its capacity (run summaries).
   // Per particle: 9 rows of 3 doubles (x, v, omega, force, torque and their old copies, x at the last
   // search) and the orientation (walls add their contacts); ints: contact slots, touching partners and
-  // skin candidates, 5 counters and indices, and the cell buckets (2 per particle, start and fill).
+  // skin candidates, 6 counters, indices and the group, and the cell buckets (2 per particle, start and fill).
   static std::size_t particle_bytes() {
-    return sizeof(double) * (9 * 3 + 4) + sizeof(int) * (2 * slots_per_particle + candidates_per_particle + 5 + 2 * 2);
+    return sizeof(double) * (9 * 3 + 4) + sizeof(int) * (2 * slots_per_particle + candidates_per_particle + 6 + 2 * 2);
   }
   // Per contact: the history, double-buffered for the survivors' copy (ids and new flag, previous normal,
   // compression, and what the effect set needs), plus the force results
@@ -226,6 +226,7 @@ class KokkosEngine final : public Engine {
     x_ = View<double* [3]>("x", n), v_ = View<double* [3]>("v", n), w_ = View<double* [3]>("omega", n);
     q_ = View<double* [4]>("orientation", n);
     id_ = View<int*>("original_id", n);
+    group_ = View<int*>("group", n);
     f_ = View<double* [3]>("f", n), t_ = View<double* [3]>("tau", n);
     f_old_ = View<double* [3]>("f_old", n), t_old_ = View<double* [3]>("tau_old", n), x_old_ = View<double* [3]>("x_old", n);
     slot_ = View<int**>("slot", n, slots_per_particle), slot_count_ = View<int*>("slot_count", n);
@@ -274,8 +275,10 @@ class KokkosEngine final : public Engine {
     Kokkos::deep_copy(x_, x), Kokkos::deep_copy(v_, v), Kokkos::deep_copy(w_, w), Kokkos::deep_copy(q_, q);
     Kokkos::deep_copy(x_old_, x_);
     auto id = Kokkos::create_mirror_view(id_);
-    for (int i = 0; i < n_; ++i) id(i) = i;  // stored in the original order until the next sort
+    auto group = Kokkos::create_mirror_view(group_);
+    for (int i = 0; i < n_; ++i) id(i) = i, group(i) = group_of(config_, i);  // original order until the next sort
     Kokkos::deep_copy(id_, id);
+    Kokkos::deep_copy(group_, group);
   }
 
   void download() const {
@@ -328,6 +331,12 @@ class KokkosEngine final : public Engine {
   // ---- 3a: cell list and touching pairs ----------------------------------------------------------
   KOKKOS_INLINE_FUNCTION static std::int64_t cell_of(double coordinate, double width) {
     return static_cast<std::int64_t>(kokkos_math::floor(coordinate / width));
+  }
+  // The x cell index of a particle of `group`: each group gets its own region of the cell grid, a
+  // million cells apart (an odd stride, so the regions also land in different buckets of the hash), and
+  // overlapping ensemble members rarely share a bucket.
+  KOKKOS_INLINE_FUNCTION static std::int64_t group_cell(int group, double x, double width) {
+    return cell_of(x, width) + static_cast<std::int64_t>(group) * 1000003;
   }
   // Linear cell hash, bucket = (ix A + iy B + iz) mod 2^k. A and B are chosen on the host so that
   // the 27 cells around any cell fall into 27 different buckets; a bucket may still hold far-away
@@ -410,6 +419,7 @@ class KokkosEngine final : public Engine {
     auto candidates = candidates_;
     auto candidate_count = candidate_count_;
     auto id = id_;
+    auto group = group_;
     Kokkos::deep_copy(start, 0);
     Kokkos::deep_copy(fill, 0);
     Kokkos::deep_copy(x_at_search_, x_);
@@ -417,7 +427,7 @@ class KokkosEngine final : public Engine {
     // Counting sort of particles by hashed cell.
     Kokkos::parallel_for(
         "dustagg::cell_count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int p) {
-          Kokkos::atomic_add(&start(hash(cell_of(x(p, 0), width), cell_of(x(p, 1), width), cell_of(x(p, 2), width)) + 1), 1);
+          Kokkos::atomic_add(&start(hash(group_cell(group(p), x(p, 0), width), cell_of(x(p, 1), width), cell_of(x(p, 2), width)) + 1), 1);
         });
     Kokkos::parallel_scan(
         "dustagg::cell_offsets", Kokkos::RangePolicy<Space>(0, buckets + 1),
@@ -428,7 +438,7 @@ class KokkosEngine final : public Engine {
         });
     Kokkos::parallel_for(
         "dustagg::cell_fill", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int p) {
-          const int b = hash(cell_of(x(p, 0), width), cell_of(x(p, 1), width), cell_of(x(p, 2), width));
+          const int b = hash(group_cell(group(p), x(p, 0), width), cell_of(x(p, 1), width), cell_of(x(p, 2), width));
           sorted(start(b) + Kokkos::atomic_fetch_add(&fill(b), 1)) = p;
         });
     // Candidates j > i within 2r + skin, each list sorted by j.
@@ -436,7 +446,7 @@ class KokkosEngine final : public Engine {
     Kokkos::parallel_reduce(
         "dustagg::candidate_pairs", Kokkos::RangePolicy<Space>(0, n),
         KOKKOS_LAMBDA(const int i, int& largest) {
-          const std::int64_t cx = cell_of(x(i, 0), width), cy = cell_of(x(i, 1), width), cz = cell_of(x(i, 2), width);
+          const std::int64_t cx = group_cell(group(i), x(i, 0), width), cy = cell_of(x(i, 1), width), cz = cell_of(x(i, 2), width);
           int found = 0;
           for (int dx = -1; dx <= 1; ++dx)
             for (int dy = -1; dy <= 1; ++dy)
@@ -445,6 +455,7 @@ class KokkosEngine final : public Engine {
                 for (int k = start(b); k < start(b + 1); ++k) {
                   const int j = sorted(k);
                   if (id(j) <= id(i)) continue;  // each pair once, the lower original id first
+                  if (group(j) != group(i)) continue;  // a hash collision with another ensemble member
                   const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
                   if (!(ddx * ddx + ddy * ddy + ddz * ddz < reach2)) continue;  // NaN is never a candidate
                   if (found < candidates_per_particle) {
@@ -556,6 +567,7 @@ class KokkosEngine final : public Engine {
     for (View<double* [3]>* v : {&x_, &v_, &w_, &f_, &t_}) permute_rows(*v, from, n_);
     permute_rows(q_, from, n_);
     permute_rows(id_, from, n_);
+    permute_rows(group_, from, n_);
     permute_wall_contacts(from);
     // Contacts: renumbered, then ordered by their first particle's new position.
     ContactArrays a = cur_;
@@ -1029,7 +1041,8 @@ class KokkosEngine final : public Engine {
   View<WallContact*> wall_contact_;  // [stored particle * walls + wall]
   View<double* [3]> x_, v_, w_, f_, t_, f_old_, t_old_, x_old_;
   View<double* [4]> q_;
-  View<int*> id_;  // original index of each stored particle
+  View<int*> id_;     // original index of each stored particle
+  View<int*> group_;  // its ensemble group: particles of different groups never interact
   ContactArrays cur_, next_;
   View<double* [3]> cf_, cti_, ctj_;
   View<double*> contact_radius_;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "experiments/pair_collision.hpp"
@@ -176,6 +177,50 @@ TEST_P(Equivalence, AtomicAccumulationAgreesWithTheReferenceToRoundOff) {
   for (std::size_t p = 0; p < cake.particles.size(); ++p)
     worst = std::max(worst, (oracle.particles().position_m[p] - engine->particles().position_m[p]).norm());
   EXPECT_LT(worst, position_tolerance_r * mat.radius_m);
+}
+
+TEST_P(Equivalence, GroupedMembersInOneEngineFollowTheirOwnRunsToTheBit) {
+  // Two bombarded cakes laid over each other in the same walls, in groups 0 and 1 (the second with
+  // slower projectiles): each must follow its own run exactly, in both engines. Were the groups to
+  // touch, monomers at the same place would meet at zero distance.
+  const Material mat = silicate();
+  const Ensemble cake = bombarded_cake(mat);
+  Particles slower = cake.particles;
+  for (Vec3& v : slower.velocity_m_s) v *= 0.5;
+  EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, cake.walls, {}};
+  Particles both = cake.particles;
+  for (std::size_t p = 0; p < slower.size(); ++p) both.add(slower.position_m[p], slower.velocity_m_s[p]);
+  EngineConfig grouped = config;
+  grouped.particle_group.assign(both.size(), 1);
+  std::fill(grouped.particle_group.begin(), grouped.particle_group.begin() + cake.particles.size(), 0);
+  using Factory = std::function<std::unique_ptr<Engine>(const EngineConfig&, const Particles&)>;
+  const Factory reference_factory = [](const EngineConfig& c, const Particles& p) {
+    return std::unique_ptr<Engine>(new reference::ReferenceEngine(c, p));
+  };
+  const Factory kokkos_factory = [this](const EngineConfig& c, const Particles& p) { return make_kokkos_engine(GetParam(), c, p); };
+  for (const Factory& make : {reference_factory, kokkos_factory}) {
+    const auto alone_a = make(config, cake.particles), alone_b = make(config, slower);
+    const auto together = make(grouped, both);
+    for (int step = 0; step < 300; ++step) alone_a->step(), alone_b->step(), together->step();
+    const std::size_t n = cake.particles.size();
+    std::size_t differing = 0;
+    for (std::size_t p = 0; p < n; ++p) {
+      differing += together->particles().position_m[p] != alone_a->particles().position_m[p];
+      differing += together->particles().position_m[n + p] != alone_b->particles().position_m[p];
+      differing += together->particles().angular_velocity_rad_s[n + p] != alone_b->particles().angular_velocity_rad_s[p];
+    }
+    EXPECT_EQ(differing, 0u) << together->name();
+    EXPECT_EQ(together->contact_count(), alone_a->contact_count() + alone_b->contact_count()) << together->name();
+  }
+  // Without the groups the two cakes overlap monomer on monomer: the engine must see them.
+  bool interacted = false;
+  try {
+    reference::ReferenceEngine mixed(config, both);
+    interacted = mixed.contact_count() > reference::ReferenceEngine(config, cake.particles).contact_count() * 2;
+  } catch (const std::exception&) {
+    interacted = true;  // more contacts than a monomer can hold
+  }
+  EXPECT_TRUE(interacted);
 }
 
 TEST_P(Equivalence, CapacityOverflowAndNonFiniteStatesAreReportedLikeTheReference) {

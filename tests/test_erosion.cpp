@@ -6,6 +6,8 @@
 
 #include "erosion/counting.hpp"
 #include "erosion/erosion_run.hpp"
+#include "erosion/experiment.hpp"
+#include "erosion/sweep.hpp"
 #include "erosion/placement.hpp"
 #include "generators/generators.hpp"
 #include "physics/characteristic.hpp"
@@ -151,7 +153,8 @@ TEST(ErosionPlacement, CakeProjectilesStartAboveTheFootprintOutOfContact) {
   }
 }
 
-TEST(ErosionRun, SlowMonomerSticksToACakeAndTheStoppingRuleEndsTheRun) {
+// A 200-monomer RBD cake with one monomer falling straight down onto its highest monomer.
+ErosionRunInput falling_monomer(double speed_m_s) {
   GeneratorOptions g;
   g.kind = "rbd";
   g.n = 200;
@@ -161,7 +164,7 @@ TEST(ErosionRun, SlowMonomerSticksToACakeAndTheStoppingRuleEndsTheRun) {
   ProjectileOptions o;
   o.protocol = ErosionProtocol::cake_normal;
   o.count = 1;
-  o.speed_m_s = 0.5;  // far below the accretion-erosion crossover: it sticks
+  o.speed_m_s = speed_m_s;
   o.edge_margin_m = 1e-6;
   o.injection_m = 0.05e-6;
   // Aimed straight down at the highest monomer (a random fall line may pass through a pore).
@@ -179,17 +182,81 @@ TEST(ErosionRun, SlowMonomerSticksToACakeAndTheStoppingRuleEndsTheRun) {
   in.n_target = cake.position_m.size();
   in.projectile_first = {in.n_target, in.n_target + 1};
   in.speed_m_s = o.speed_m_s;
+  return in;
+}
+
+StoppingRule short_rule(double max_duration_s) {
   StoppingRule rule;
-  rule.max_duration_s = 2e-6;
+  rule.max_duration_s = max_duration_s;
   rule.quiet_time_s = 2e-7;
   rule.check_every_s = 2e-8;
-  const auto reference = [](const EngineConfig& c, Particles x) { return std::make_unique<reference::ReferenceEngine>(c, std::move(x)); };
-  const ErosionRunResult r = run_erosion(in, reference, rule);
+  return rule;
+}
+
+const EngineFactory reference_engines = [](const EngineConfig& c, Particles x) {
+  return std::make_unique<reference::ReferenceEngine>(c, std::move(x));
+};
+
+TEST(ErosionRun, SlowMonomerSticksToACakeAndTheStoppingRuleEndsTheRun) {
+  const ErosionRunInput in = falling_monomer(0.5);  // far below the accretion-erosion crossover: it sticks
+  const StoppingRule rule = short_rule(2e-6);
+  const ErosionRunResult r = run_erosion(in, reference_engines, rule);
   EXPECT_DOUBLE_EQ(r.count.epsilon, -1.0) << "eroded " << r.count.eroded_target << ", bounced " << r.count.bounced_projectile
                                           << ", fragments " << r.count.fragments;
   EXPECT_EQ(r.count.accreted_projectile, 1u);
   EXPECT_TRUE(r.stopped_by_rule) << "ran " << r.simulated_time_s << " s";
   EXPECT_LT(r.simulated_time_s, rule.max_duration_s);
+}
+
+// Members of one launch end at different times (one by the stopping rule, one at a short maximum
+// duration, one at a long one) and must each give what they give alone, to the bit.
+TEST(ErosionRun, MembersOfALaunchGiveTheirOwnResults) {
+  const std::vector<ErosionRunInput> inputs{falling_monomer(0.5), falling_monomer(2.0), falling_monomer(0.5)};
+  const std::vector<StoppingRule> rules{short_rule(2e-6), short_rule(3e-7), short_rule(2e-6)};
+  const std::vector<ErosionRunResult> together = run_erosion_launch(inputs, reference_engines, rules);
+  ASSERT_EQ(together.size(), inputs.size());
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const ErosionRunResult alone = run_erosion(inputs[k], reference_engines, rules[k]);
+    EXPECT_EQ(together[k].steps, alone.steps) << "member " << k;
+    EXPECT_EQ(together[k].stopped_by_rule, alone.stopped_by_rule) << "member " << k;
+    EXPECT_EQ(together[k].count.epsilon, alone.count.epsilon) << "member " << k;
+    EXPECT_EQ(together[k].in_body, alone.in_body) << "member " << k;
+    EXPECT_EQ(together[k].final_state.particles.position_m, alone.final_state.particles.position_m) << "member " << k;
+  }
+  EXPECT_TRUE(together[0].stopped_by_rule);
+  EXPECT_FALSE(together[1].stopped_by_rule);  // the short maximum duration ended it first
+  EXPECT_LT(together[1].steps, together[0].steps);
+  // Runs whose walls differ cannot share an engine.
+  ErosionRunInput moved = falling_monomer(0.5);
+  moved.config.walls.front().point_m.y() += mat.radius_m;
+  EXPECT_FALSE(can_share_a_launch(inputs[0], moved));
+  EXPECT_THROW(run_erosion_launch({inputs[0], moved}, reference_engines, {rules[0], rules[0]}), std::invalid_argument);
+}
+
+// A passivation sweep (two barrages, two runs, fragments frozen out): all runs at once give each
+// run's own rows and final bodies.
+TEST(ErosionRun, ASweepRunTogetherMatchesItsRunsAlone) {
+  const Sweep sweep = load_sweep(std::string(DUSTAGG_TEST_DATA_DIR) + "/sweeps/launch_aggregate.toml");
+  const std::vector<SweepRun> runs = sweep_runs(sweep);
+  ASSERT_GE(runs.size(), 2u);
+  const std::vector<ExperimentResult> together = run_experiments(sweep, runs, reference_engines);
+  std::size_t frozen = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const ExperimentResult alone = run_experiment(sweep, runs[k], reference_engines);
+    ASSERT_EQ(together[k].barrages.size(), alone.barrages.size());
+    for (std::size_t b = 0; b < alone.barrages.size(); ++b) {
+      const BarrageResult &t = together[k].barrages[b], &a = alone.barrages[b];
+      EXPECT_EQ(t.count.epsilon, a.count.epsilon) << runs[k].id << " barrage " << b + 1;
+      EXPECT_EQ(t.count.fragments, a.count.fragments) << runs[k].id << " barrage " << b + 1;
+      EXPECT_EQ(t.steps, a.steps) << runs[k].id << " barrage " << b + 1;
+      EXPECT_EQ(t.frozen_monomers, a.frozen_monomers) << runs[k].id << " barrage " << b + 1;
+      EXPECT_EQ(t.launch_size, runs.size());
+      EXPECT_EQ(a.launch_size, 1u);
+      frozen += t.frozen_monomers;
+    }
+    EXPECT_EQ(together[k].after.position_m, alone.after.position_m) << runs[k].id;
+  }
+  EXPECT_GT(frozen, 0u) << "the sweep should freeze fragments out, so that launches are rebuilt mid-run";
 }
 
 }  // namespace

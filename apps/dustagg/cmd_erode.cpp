@@ -1,6 +1,7 @@
 // `dustagg erode SWEEP.toml [--backend B] [--output DIR]`: every run of an erosion sweep, one result
 // file per finished run (so `--resume DIR` redoes nothing that finished), then the results table
 // (CSV, HDF5) and the fits. The directory appears under its name only when the sweep is complete.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "commands.hpp"
 #include "erosion/results.hpp"
@@ -24,6 +26,7 @@ struct ErodeOptions {
   std::string sweep, backend, output, resume;
   bool overwrite = false, dry_run = false;
   int stop_after_runs = 0;
+  int members_per_launch = 0;  // 0: the sweep's run.members_per_launch
 };
 
 void write_text(const fs::path& path, const std::string& text) {
@@ -81,32 +84,55 @@ void run_sweep(const ErodeOptions& o) {
   fs::create_directories(runs_dir);
   const std::vector<SweepRun> runs = sweep_runs(sweep);
   std::vector<ResultRow> rows;
-  int done_now = 0;
-  const auto started = std::chrono::steady_clock::now();
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    const SweepRun& run = runs[k];
+  std::vector<SweepRun> pending;
+  for (const SweepRun& run : runs) {
     const fs::path result_file = runs_dir / (run.id + ".json");
-    if (fs::exists(result_file)) {  // finished before an interruption
+    if (fs::exists(result_file))  // finished before an interruption
       for (const ResultRow& row : read_run_file(result_file.string())) rows.push_back(row);
-      continue;
+    else
+      pending.push_back(run);
+  }
+  // Runs on the same target (same target, variant and seed: the same cake and walls) next to each other,
+  // so that the runs of a launch can share one engine.
+  std::stable_sort(pending.begin(), pending.end(), [](const SweepRun& a, const SweepRun& b) {
+    return std::tie(a.target, a.variant, a.seed) < std::tie(b.target, b.variant, b.seed);
+  });
+  const std::size_t per_launch = static_cast<std::size_t>(o.members_per_launch > 0 ? o.members_per_launch : sweep.members_per_launch);
+  std::size_t done_now = 0;
+  const auto started = std::chrono::steady_clock::now();
+  for (std::size_t first = 0; first < pending.size(); first += per_launch) {
+    const std::vector<SweepRun> batch(pending.begin() + first, pending.begin() + std::min(pending.size(), first + per_launch));
+    std::string ids;
+    for (const SweepRun& run : batch) ids += (ids.empty() ? "" : ", ") + run.id;
+    std::fprintf(stderr, "dustagg erode: runs %zu-%zu of the %zu left on %s: %s\n", first + 1, first + batch.size(),
+                 pending.size(), backend.c_str(), ids.c_str());
+    const std::vector<ExperimentResult> results =
+        run_experiments(sweep, batch, factory, [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); });
+    for (std::size_t k = 0; k < batch.size(); ++k) {
+      const SweepRun& run = batch[k];
+      const ExperimentResult& result = results[k];
+      if (run.seed == sweep.seeds.front()) {  // pictures of the first seed of each point
+        const Material& mat = sweep.variants[run.variant].material;
+        write_sample((runs_dir / (run.id + ".before.h5")).string(), result.before, mat);
+        write_sample((runs_dir / (run.id + ".after.h5")).string(), body_after(result), mat);
+      }
+      const std::vector<ResultRow> new_rows = result_rows(sweep, run, result, backend);
+      write_run_file((runs_dir / (run.id + ".json")).string(), new_rows);  // last: a run counts as finished only with its file
+      rows.insert(rows.end(), new_rows.begin(), new_rows.end());
     }
-    std::fprintf(stderr, "dustagg erode: run %zu/%zu %s on %s\n", k + 1, runs.size(), run.id.c_str(), backend.c_str());
-    const ExperimentResult result =
-        run_experiment(sweep, run, factory, [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); });
-    if (run.seed == sweep.seeds.front()) {  // pictures of the first seed of each point
-      const Material& mat = sweep.variants[run.variant].material;
-      write_sample((runs_dir / (run.id + ".before.h5")).string(), result.before, mat);
-      write_sample((runs_dir / (run.id + ".after.h5")).string(), body_after(result), mat);
-    }
-    const std::vector<ResultRow> new_rows = result_rows(sweep, run, result, backend);
-    write_run_file(result_file.string(), new_rows);  // last: a run counts as finished only with its file
-    rows.insert(rows.end(), new_rows.begin(), new_rows.end());
-    if (o.stop_after_runs > 0 && ++done_now >= o.stop_after_runs && k + 1 < runs.size()) {
-      std::fprintf(stderr, "dustagg erode: stopped after %d runs as asked; continue with --resume %s\n", done_now,
+    done_now += batch.size();
+    if (o.stop_after_runs > 0 && done_now >= static_cast<std::size_t>(o.stop_after_runs) && first + batch.size() < pending.size()) {
+      std::fprintf(stderr, "dustagg erode: stopped after %zu runs as asked; continue with --resume %s\n", done_now,
                    staged->target().string().c_str());
       std::exit(3);
     }
   }
+  // The table in the sweep's run order, however the runs were split across invocations and launches.
+  std::vector<ResultRow> ordered;
+  for (const SweepRun& run : runs)
+    for (const ResultRow& row : rows)
+      if (row.text("run") == run.id) ordered.push_back(row);
+  rows = std::move(ordered);
   write_results_csv((staged->staging() / "results.csv").string(), rows);
   write_results_h5((staged->staging() / "results.h5").string(), rows);
   write_fits((staged->staging() / "fits.json").string(), (staged->staging() / "fits.csv").string(), fit_sweep(rows));
@@ -127,6 +153,9 @@ void add_erode_command(CLI::App& app) {
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing output directory (or interrupted sweep)");
   cmd->add_option("--resume", o->resume, "Continue the interrupted sweep whose output directory this was");
   cmd->add_flag("--dry-run", o->dry_run, "Check the sweep file and list its runs without running them");
+  cmd->add_option("--members-per-launch", o->members_per_launch,
+                 "Runs advanced together by one engine (default: the sweep's run.members_per_launch); results do not change")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--stop-after-runs", o->stop_after_runs, "Stop after this many runs as if interrupted (for testing resume)")
       ->check(CLI::PositiveNumber);
   cmd->callback([o] { run_sweep(*o); });

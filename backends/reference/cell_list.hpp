@@ -10,7 +10,9 @@
 
 namespace dustagg::reference {
 
-// Every pair (i < j) whose centres are closer than `distance_m`, in increasing (i, j) order.
-std::vector<std::pair<int, int>> pairs_within(const std::vector<Vec3>& positions, double distance_m);
+// Every pair (i < j) of the same group whose centres are closer than `distance_m`, in increasing
+// (i, j) order. `group` holds each particle's group; empty: all in one.
+std::vector<std::pair<int, int>> pairs_within(const std::vector<Vec3>& positions, double distance_m,
+                                              const std::vector<int>& group = {});
 
 }  // namespace dustagg::reference

@@ -22,7 +22,7 @@ ReferenceEngine::ReferenceEngine(const EngineConfig& config, Particles initial)
       monomer_(make_monomer(config.material)),
       particles_(std::move(initial)),
       wall_law_(engine_wall_law(config)) {
-  validate(config_);
+  validate(config_, particles_.size());
   wall_contacts_.assign(particles_.size() * config_.walls.size(), WallContact());
   position_old_m_ = particles_.position_m;
   const std::size_t n = particles_.size();
@@ -30,7 +30,7 @@ ReferenceEngine::ReferenceEngine(const EngineConfig& config, Particles initial)
   torque_Nm_.assign(n, Vec3::Zero());
   force_old_N_.assign(n, Vec3::Zero());
   torque_old_Nm_.assign(n, Vec3::Zero());
-  for (const auto& [i, j] : pairs_within(particles_.position_m, 2.0 * monomer_.radius_m)) {
+  for (const auto& [i, j] : pairs_within(particles_.position_m, 2.0 * monomer_.radius_m, config_.particle_group)) {
     const double compression = 2.0 * monomer_.radius_m - (particles_.position_m[i] - particles_.position_m[j]).norm();
     contacts_.push_back(make_contact(i, j, compression));
   }
@@ -99,7 +99,7 @@ void ReferenceEngine::update_contacts() {
   std::vector<Contact> merged;
   merged.reserve(kept.size());
   auto old = kept.begin();
-  for (const auto& [i, j] : pairs_within(particles_.position_m, contact_distance)) {
+  for (const auto& [i, j] : pairs_within(particles_.position_m, contact_distance, config_.particle_group)) {
     for (; old != kept.end() && std::make_pair(old->i, old->j) < std::make_pair(i, j); ++old) merged.push_back(*old);
     if (old != kept.end() && old->i == i && old->j == j) continue;
     // The surfaces touched during this step. The damping rate of the first evaluation counts from

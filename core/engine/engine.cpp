@@ -7,7 +7,7 @@
 
 namespace dustagg {
 
-void validate(const EngineConfig& config) {
+void validate(const EngineConfig& config, std::size_t n_particles) {
   const CharacteristicScales scales = characteristic_scales(config.material);
   if (!std::isfinite(config.dt_s) || config.dt_s <= 0.0)
     throw std::invalid_argument(fmt::format("dt must be a positive number of seconds, got {}", config.dt_s));
@@ -25,6 +25,10 @@ void validate(const EngineConfig& config) {
         std::isnan(wall.top_y_m))
       throw std::invalid_argument(fmt::format("wall {} needs a finite point and a unit normal", w));
   }
+  if (!config.particle_group.empty() && config.particle_group.size() != n_particles)
+    throw std::invalid_argument(fmt::format("particle_group has {} entries for {} particles", config.particle_group.size(), n_particles));
+  for (int g : config.particle_group)
+    if (g < 0) throw std::invalid_argument(fmt::format("particle groups must be >= 0, got {}", g));
 }
 
 ContactLaw engine_sphere_law(const EngineConfig& config) {

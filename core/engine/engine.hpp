@@ -40,7 +40,16 @@ struct EngineConfig {
   int max_contacts_per_particle = 12;  // kissing number of equal spheres
   std::vector<Wall> walls;             // adhesive JKR walls (physics.md §7.2); none: the cost is nil
   Numerics numerics;
+  // Ensemble members advanced in one launch: the group of each particle (input order). Particles of
+  // different groups never interact; walls act on every group. Empty: one group.
+  std::vector<int> particle_group = {};
 };
+
+// The group of particle p (0 when the config has none).
+inline int group_of(const EngineConfig& config, std::size_t p) {
+  return config.particle_group.empty() ? 0 : config.particle_group[p];
+}
+
 
 // The two contact laws of an engine, with its numerical settings applied.
 ContactLaw engine_sphere_law(const EngineConfig& config);
@@ -50,8 +59,8 @@ ContactLaw engine_wall_law(const EngineConfig& config);
 void book_wall_step(EnergyLedger& ledger, const WallStepResult& result);
 
 // Throws std::invalid_argument naming the first impossible setting (dt above 0.05 P_s, a wall normal
-// that is not a unit vector, ...).
-void validate(const EngineConfig& config);
+// that is not a unit vector, groups that do not match the particles, ...).
+void validate(const EngineConfig& config, std::size_t n_particles);
 
 // Raised when a position or velocity stops being finite: names the particle and the step.
 struct NonFiniteState : std::runtime_error {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 
 namespace dustagg {
 
@@ -45,13 +46,13 @@ bool receding(const Cluster& a, const Cluster& b, double gap_m) {
   return dx.norm() > a.radius_m + b.radius_m + gap_m && dx.dot(a.velocity - b.velocity) > 0.0;
 }
 
-// The run's bookkeeping of which input particles the engine still integrates.
-class ErosionDriver {
+// One run's bookkeeping: which of its input particles are still integrated, which projectiles are
+// resolved, when contacts last changed, and what has been frozen out. It sees only its own particles
+// (a member of a batch sees its part of the launch's state) and never owns the engine.
+class MemberRun {
  public:
-  ErosionDriver(const ErosionRunInput& in, const EngineFactory& make_engine, const StoppingRule& rule)
-      : in_(in), make_engine_(make_engine), rule_(rule), walls_(in.config.walls.size()) {
-    engine_ = make_engine_(in_.config, in_.particles);
-    if (in_.state) engine_->restore(*in_.state);
+  MemberRun(const ErosionRunInput& in, const StoppingRule& rule, std::int64_t start_step)
+      : in_(in), rule_(rule), walls_(in.config.walls.size()), start_step_(start_step) {
     const std::size_t n = in_.particles.size();
     for (std::size_t p = 0; p < n; ++p) global_.push_back(p);
     initial_velocity_ = in_.particles.velocity_m_s;
@@ -60,38 +61,82 @@ class ErosionDriver {
       for (std::size_t p = in_.projectile_first[k]; p < in_.projectile_first[k + 1]; ++p) projectile_of_[p] = static_cast<int>(k);
     resolved_.assign(in_.projectile_first.size() - 1, 0);
     target_extent_ = extent_of(std::vector<Vec3>(in_.particles.position_m.begin(), in_.particles.position_m.begin() + in_.n_target));
+    const double dt = in_.config.dt_s;
+    check_steps_ = std::max<std::int64_t>(1, std::llround(rule_.check_every_s / dt));
+    last_step_ = start_step_ + static_cast<std::int64_t>(std::ceil(rule_.max_duration_s / dt));
+    last_change_s_ = static_cast<double>(start_step_) * dt;  // the quiet time counts from the start
   }
 
-  ErosionRunResult run(const ProgressReport& progress) {
-    const auto started = std::chrono::steady_clock::now();
-    const double dt = in_.config.dt_s;
-    const std::int64_t check_steps = std::max<std::int64_t>(1, std::llround(rule_.check_every_s / dt));
-    const std::int64_t first_step = engine_->step_count();
-    const std::int64_t last_step = first_step + static_cast<std::int64_t>(std::ceil(rule_.max_duration_s / dt));
-    double last_change_s = engine_->time_s(), last_report = 0.0;
+  std::size_t integrated() const { return global_.size(); }
+  bool done() const { return done_; }
+  // The next engine step (at or after `step`) at which this run is judged.
+  std::int64_t next_check(std::int64_t step) const {
+    const std::int64_t since = step - start_step_;
+    return std::min(last_step_, start_step_ + (since / check_steps_ + 1) * check_steps_);
+  }
+  bool checks_at(std::int64_t step) const { return step == last_step_ || (step - start_step_) % check_steps_ == 0; }
+
+  // Judges the run on its own particles' state `s` at engine step `step`: freezes fragments that have
+  // left for good (then frozen() is true and state() holds the rest) and ends the run when the rule holds
+  // or its time is up. Returns a progress line.
+  std::string judge(const EngineState& s, std::int64_t step, double time_s) {
+    const Check c = check(s, time_s);
+    if (c.contacts_changed) last_change_s_ = time_s;
+    const bool quiet = time_s - last_change_s_ >= rule_.quiet_time_s;
+    stopped_by_rule_ = c.all_resolved && quiet && c.free_fragments == 0;
+    done_ = stopped_by_rule_ || step >= last_step_;
+    return fmt::format("{} monomers integrated, {} frozen, {} contacts, projectiles resolved {}/{}", global_.size(),
+                       frozen_count_, state_.contacts.size(), c.resolved, resolved_.size());
+  }
+  bool frozen() const { return frozen_now_; }
+  const EngineState& state() const { return state_; }
+  // The state of its integrated particles now, between judgements (when the launch is rebuilt).
+  void update(EngineState s) { state_ = std::move(s); }
+
+  ErosionRunResult finish(std::int64_t step, double time_s, double wall_time_s) const {
     ErosionRunResult result;
-    while (engine_->step_count() < last_step) {
-      for (std::int64_t k = 0; k < check_steps && engine_->step_count() < last_step; ++k) engine_->step();
-      const Check c = check();
-      if (c.contacts_changed) last_change_s = engine_->time_s();
-      const bool quiet = engine_->time_s() - last_change_s >= rule_.quiet_time_s;
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-      if (progress && elapsed - last_report > 10.0) {
-        last_report = elapsed;
-        progress(fmt::format("t = {:.3g} s, {} monomers integrated, {} frozen, {} contacts, projectiles resolved {}/{}",
-                             engine_->time_s(), global_.size(), frozen_count_, engine_->contact_count(), c.resolved,
-                             resolved_.size()));
-      }
-      if (c.all_resolved && quiet && c.free_fragments == 0) {
-        result.stopped_by_rule = true;
-        break;
-      }
-    }
-    result.steps = engine_->step_count() - first_step;
-    result.simulated_time_s = static_cast<double>(result.steps) * dt;
-    result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    result.stopped_by_rule = stopped_by_rule_;
+    result.steps = step - start_step_;
+    result.simulated_time_s = static_cast<double>(result.steps) * in_.config.dt_s;
+    result.wall_time_s = wall_time_s;
     result.frozen_monomers = frozen_count_;
-    finish(result);
+    const EngineState& s = state_;
+    const std::size_t n = in_.particles.size();
+    EngineState& out = result.final_state;
+    out.step = (in_.state ? in_.state->step : 0) + result.steps;
+    out.ledger = s.ledger;
+    out.particles.position_m.assign(n, Vec3::Zero());
+    out.particles.velocity_m_s.assign(n, Vec3::Zero());
+    out.particles.angular_velocity_rad_s.assign(n, Vec3::Zero());
+    out.particles.orientation.assign(n, Quat::Identity());
+    out.force_N.assign(n, Vec3::Zero());
+    out.torque_Nm.assign(n, Vec3::Zero());
+    out.wall_contacts.assign(n * walls_, WallContact());
+    for (std::size_t p = 0; p < s.particles.size(); ++p) {
+      const std::size_t g = global_[p];
+      out.particles.position_m[g] = s.particles.position_m[p];
+      out.particles.velocity_m_s[g] = s.particles.velocity_m_s[p];
+      out.particles.angular_velocity_rad_s[g] = s.particles.angular_velocity_rad_s[p];
+      out.particles.orientation[g] = s.particles.orientation[p];
+      out.force_N[g] = s.force_N[p];
+      out.torque_Nm[g] = s.torque_Nm[p];
+      for (std::size_t w = 0; w < walls_; ++w) out.wall_contacts[g * walls_ + w] = s.wall_contacts[p * walls_ + w];
+    }
+    for (const FrozenMonomer& f : frozen_monomers_) {
+      out.particles.position_m[f.global] = f.position + f.velocity * (time_s - f.frozen_at_s);
+      out.particles.velocity_m_s[f.global] = f.velocity;
+      out.particles.angular_velocity_rad_s[f.global] = f.spin;
+      out.particles.orientation[f.global] = f.orientation;  // (its rotation is of no consequence)
+    }
+    for (ContactRecord c : s.contacts) {
+      c.i = static_cast<int>(global_[c.i]), c.j = static_cast<int>(global_[c.j]);
+      if (c.i > c.j) std::swap(c.i, c.j);
+      out.contacts.push_back(c);
+    }
+    ErosionGraph g = graph_of(out);  // frozen fragments keep their internal contacts
+    g.n_target = in_.n_target;
+    g.contacts.insert(g.contacts.end(), frozen_contacts_.begin(), frozen_contacts_.end());
+    result.count = count_erosion(g, in_.size_threshold, &result.in_body);
     return result;
   }
 
@@ -116,8 +161,8 @@ class ErosionDriver {
     return g;
   }
 
-  Check check() {
-    const EngineState s = engine_->state();
+  Check check(const EngineState& s, double time_s) {
+    frozen_now_ = false;
     const double r = in_.config.material.radius_m;
     Check out;
     // Contact set, in input indices (wall contacts as negative partners).
@@ -205,12 +250,13 @@ class ErosionDriver {
     for (std::size_t p = 0; p < s.particles.size(); ++p)
       if (gone[comp.label[p]]) keep[p] = 0, ++freezing;
     for (std::size_t k = 0; k < clusters.size(); ++k) out.free_fragments += static_cast<int>(k) != body && !gone[k];
-    if (freezing > 0) freeze(s, keep);
+    if (freezing > 0) freeze(s, keep, time_s);
+    else state_ = s;
     return out;
   }
 
-  // Takes the particles not kept out of the engine; they fly on ballistically and keep their contacts.
-  void freeze(const EngineState& s, const std::vector<char>& keep) {
+  // Takes the particles not kept out of the integration; they fly on ballistically and keep their contacts.
+  void freeze(const EngineState& s, const std::vector<char>& keep, double time_s) {
     std::vector<int> frozen_index(s.particles.size(), -1);
     for (std::size_t p = 0; p < s.particles.size(); ++p) {
       if (keep[p]) continue;
@@ -218,58 +264,17 @@ class ErosionDriver {
       ++frozen_count_;
       frozen_index[p] = static_cast<int>(g);
       FrozenMonomer f{g, s.particles.position_m[p], s.particles.velocity_m_s[p], s.particles.angular_velocity_rad_s[p],
-                      s.particles.orientation[p], engine_->time_s()};
+                      s.particles.orientation[p], time_s};
       frozen_monomers_.push_back(f);
     }
     for (const ContactRecord& c : s.contacts)
       if (!keep[c.i] && !keep[c.j]) frozen_contacts_.emplace_back(frozen_index[c.i], frozen_index[c.j]);
-    EngineState kept = select_particles(s, keep, walls_);
+    state_ = select_particles(s, keep, walls_);
+    frozen_now_ = true;
     std::vector<std::size_t> global;
     for (std::size_t p = 0; p < s.particles.size(); ++p)
       if (keep[p]) global.push_back(global_[p]);
     global_ = std::move(global);
-    engine_ = make_engine_(in_.config, kept.particles);
-    engine_->restore(kept);
-  }
-
-  void finish(ErosionRunResult& result) const {
-    const EngineState s = engine_->state();
-    const std::size_t n = in_.particles.size();
-    EngineState& out = result.final_state;
-    out.step = s.step;
-    out.ledger = s.ledger;
-    out.particles.position_m.assign(n, Vec3::Zero());
-    out.particles.velocity_m_s.assign(n, Vec3::Zero());
-    out.particles.angular_velocity_rad_s.assign(n, Vec3::Zero());
-    out.particles.orientation.assign(n, Quat::Identity());
-    out.force_N.assign(n, Vec3::Zero());
-    out.torque_Nm.assign(n, Vec3::Zero());
-    out.wall_contacts.assign(n * walls_, WallContact());
-    for (std::size_t p = 0; p < s.particles.size(); ++p) {
-      const std::size_t g = global_[p];
-      out.particles.position_m[g] = s.particles.position_m[p];
-      out.particles.velocity_m_s[g] = s.particles.velocity_m_s[p];
-      out.particles.angular_velocity_rad_s[g] = s.particles.angular_velocity_rad_s[p];
-      out.particles.orientation[g] = s.particles.orientation[p];
-      out.force_N[g] = s.force_N[p];
-      out.torque_Nm[g] = s.torque_Nm[p];
-      for (std::size_t w = 0; w < walls_; ++w) out.wall_contacts[g * walls_ + w] = s.wall_contacts[p * walls_ + w];
-    }
-    for (const FrozenMonomer& f : frozen_monomers_) {
-      out.particles.position_m[f.global] = f.position + f.velocity * (engine_->time_s() - f.frozen_at_s);
-      out.particles.velocity_m_s[f.global] = f.velocity;
-      out.particles.angular_velocity_rad_s[f.global] = f.spin;
-      out.particles.orientation[f.global] = f.orientation;  // (its rotation is of no consequence)
-    }
-    for (ContactRecord c : s.contacts) {
-      c.i = static_cast<int>(global_[c.i]), c.j = static_cast<int>(global_[c.j]);
-      if (c.i > c.j) std::swap(c.i, c.j);
-      out.contacts.push_back(c);
-    }
-    ErosionGraph g = graph_of(out);  // frozen fragments keep their internal contacts
-    g.n_target = in_.n_target;
-    g.contacts.insert(g.contacts.end(), frozen_contacts_.begin(), frozen_contacts_.end());
-    result.count = count_erosion(g, in_.size_threshold, &result.in_body);
   }
 
   struct FrozenMonomer {
@@ -280,11 +285,13 @@ class ErosionDriver {
   };
 
   const ErosionRunInput& in_;
-  const EngineFactory& make_engine_;
   StoppingRule rule_;
   std::size_t walls_;
-  std::unique_ptr<Engine> engine_;
+  std::int64_t start_step_, check_steps_ = 1, last_step_ = 0;
   std::vector<std::size_t> global_;  // input index of each integrated particle
+  EngineState state_;                // the integrated particles after the last judgement
+  bool frozen_now_ = false, done_ = false, stopped_by_rule_ = false;
+  double last_change_s_ = 0.0;
   std::size_t frozen_count_ = 0;
   std::vector<FrozenMonomer> frozen_monomers_;
   std::vector<std::pair<int, int>> frozen_contacts_;
@@ -295,13 +302,159 @@ class ErosionDriver {
   std::vector<std::pair<long, long>> signature_;
 };
 
+// Appends `part` to `whole`, its particles renumbered after those already there.
+void append_state(EngineState& whole, const EngineState& part, std::size_t walls) {
+  const int offset = static_cast<int>(whole.particles.size());
+  for (std::size_t p = 0; p < part.particles.size(); ++p) {
+    whole.particles.add(part.particles.position_m[p], part.particles.velocity_m_s[p], part.particles.angular_velocity_rad_s[p]);
+    whole.particles.orientation.back() = part.particles.orientation[p];
+  }
+  whole.force_N.insert(whole.force_N.end(), part.force_N.begin(), part.force_N.end());
+  whole.torque_Nm.insert(whole.torque_Nm.end(), part.torque_Nm.begin(), part.torque_Nm.end());
+  whole.wall_contacts.insert(whole.wall_contacts.end(), part.wall_contacts.begin(), part.wall_contacts.begin() + part.particles.size() * walls);
+  for (ContactRecord c : part.contacts) {
+    c.i += offset, c.j += offset;
+    whole.contacts.push_back(c);
+  }
+}
+
+// Several runs with the same engine settings advanced by one engine, each member in its own particle
+// group (they never interact, and each follows exactly the trajectory it has alone).
+class Launch {
+ public:
+  Launch(const std::vector<ErosionRunInput>& inputs, const EngineFactory& make_engine, const std::vector<StoppingRule>& rules)
+      : inputs_(inputs), make_engine_(make_engine), walls_(inputs.front().config.walls.size()) {
+    std::int64_t step = 0;
+    for (const ErosionRunInput& in : inputs) step = std::max<std::int64_t>(step, in.state ? in.state->step : 0);
+    EngineState start;
+    start.step = step;
+    for (std::size_t m = 0; m < inputs.size(); ++m) {
+      if (inputs[m].state) {
+        append_state(start, *inputs[m].state, walls_);
+        start.ledger = inputs[m].state->ledger;  // (the ledger of a launch is shared by its members)
+      } else {
+        EngineState fresh;
+        fresh.particles = inputs[m].particles;
+        fresh.force_N.assign(fresh.particles.size(), Vec3::Zero());
+        fresh.torque_Nm.assign(fresh.particles.size(), Vec3::Zero());
+        fresh.wall_contacts.assign(fresh.particles.size() * walls_, WallContact());
+        append_state(start, fresh, walls_);
+      }
+      members_.emplace_back(inputs[m], rules[m], step);
+    }
+    // Fresh runs start from their particles (the engine makes the touching pairs contacts, physics.md
+    // §10.6); continued ones from their states. A launch holds one kind or the other.
+    const bool continued = bool(inputs.front().state);
+    for (const ErosionRunInput& in : inputs)
+      if (bool(in.state) != continued) throw std::invalid_argument("a launch cannot mix fresh and continued runs");
+    build(start, continued);
+  }
+
+  std::vector<ErosionRunResult> run(const ProgressReport& progress) {
+    const auto started = std::chrono::steady_clock::now();
+    std::vector<ErosionRunResult> results(members_.size());
+    double last_report = 0.0;
+    while (true) {
+      std::int64_t next = std::numeric_limits<std::int64_t>::max();
+      for (const MemberRun& m : members_)
+        if (!m.done()) next = std::min(next, m.next_check(engine_->step_count()));
+      if (next == std::numeric_limits<std::int64_t>::max()) break;
+      while (engine_->step_count() < next) engine_->step();
+      const std::int64_t step = engine_->step_count();
+      const double time = engine_->time_s();
+      const EngineState s = engine_->state();
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      bool changed = false;
+      std::string line;
+      std::vector<std::pair<std::size_t, std::size_t>> unjudged;  // (member, first particle in the engine)
+      std::size_t offset = 0;
+      for (std::size_t k = 0; k < members_.size(); ++k) {
+        MemberRun& m = members_[k];
+        if (m.done()) continue;
+        const std::size_t size = m.integrated();
+        if (m.checks_at(step)) {
+          line = m.judge(part_of(s, offset, size), step, time);
+          if (m.done()) results[k] = m.finish(step, time, elapsed);
+          changed = changed || m.frozen() || m.done();
+        } else {
+          unjudged.emplace_back(k, offset);
+        }
+        offset += size;
+      }
+      // A new engine starts from every running member's state of now, judged or not.
+      if (changed)
+        for (const auto& [k, first] : unjudged) members_[k].update(part_of(s, first, members_[k].integrated()));
+      if (progress && elapsed - last_report > 10.0) {
+        last_report = elapsed;
+        progress(fmt::format("t = {:.3g} s, {}{}", time, line,
+                             members_.size() > 1 ? fmt::format(" (last of {} members)", members_.size()) : ""));
+      }
+      if (changed) rebuild(s);
+    }
+    return results;
+  }
+
+ private:
+  // Particles [first, first + count) of a launch's state, with their contacts.
+  EngineState part_of(const EngineState& s, std::size_t first, std::size_t count) const {
+    std::vector<char> mine(s.particles.size(), 0);
+    std::fill(mine.begin() + first, mine.begin() + first + count, 1);
+    return select_particles(s, mine, walls_);
+  }
+
+  // The engine for the members still running, from their current states.
+  void rebuild(const EngineState& s) {
+    EngineState whole;
+    whole.step = s.step;
+    whole.ledger = s.ledger;
+    for (const MemberRun& m : members_)
+      if (!m.done()) append_state(whole, m.state(), walls_);
+    if (!whole.particles.size()) return;  // every member has finished
+    build(whole, true);
+  }
+
+  void build(const EngineState& whole, bool restore) {
+    EngineConfig config = inputs_.front().config;
+    config.particle_group.clear();
+    if (members_.size() > 1)
+      for (std::size_t k = 0; k < members_.size(); ++k)
+        if (!members_[k].done()) config.particle_group.insert(config.particle_group.end(), members_[k].integrated(), static_cast<int>(k));
+    engine_ = make_engine_(config, whole.particles);
+    if (restore) engine_->restore(whole);
+  }
+
+  const std::vector<ErosionRunInput>& inputs_;
+  const EngineFactory& make_engine_;
+  std::size_t walls_;
+  std::vector<MemberRun> members_;
+  std::unique_ptr<Engine> engine_;
+};
+
 }  // namespace
+
+bool can_share_a_launch(const ErosionRunInput& a, const ErosionRunInput& b) {
+  const auto same_wall = [](const Wall& u, const Wall& v) {
+    return u.point_m == v.point_m && u.normal == v.normal && u.top_y_m == v.top_y_m;
+  };
+  return a.config.dt_s == b.config.dt_s && a.holding_walls == b.holding_walls && a.cake == b.cake &&
+         a.config.walls.size() == b.config.walls.size() &&
+         std::equal(a.config.walls.begin(), a.config.walls.end(), b.config.walls.begin(), same_wall);
+}
+
+std::vector<ErosionRunResult> run_erosion_launch(const std::vector<ErosionRunInput>& inputs, const EngineFactory& make_engine,
+                                                 const std::vector<StoppingRule>& rules, const ProgressReport& progress) {
+  if (inputs.empty() || rules.size() != inputs.size()) throw std::invalid_argument("a launch needs one stopping rule per run");
+  for (const ErosionRunInput& in : inputs) {
+    if (in.projectile_first.size() < 2) throw std::invalid_argument("an erosion run needs at least one projectile");
+    if (!can_share_a_launch(inputs.front(), in)) throw std::invalid_argument("runs of one launch need the same walls and dt");
+  }
+  Launch launch(inputs, make_engine, rules);
+  return launch.run(progress);
+}
 
 ErosionRunResult run_erosion(const ErosionRunInput& input, const EngineFactory& make_engine, const StoppingRule& rule,
                              const ProgressReport& progress) {
-  if (input.projectile_first.size() < 2) throw std::invalid_argument("an erosion run needs at least one projectile");
-  ErosionDriver driver(input, make_engine, rule);
-  return driver.run(progress);
+  return run_erosion_launch({input}, make_engine, {rule}, progress).front();
 }
 
 }  // namespace dustagg

@@ -48,6 +48,16 @@ using ProgressReport = std::function<void(const std::string&)>;
 ErosionRunResult run_erosion(const ErosionRunInput& input, const EngineFactory& make_engine, const StoppingRule& rule,
                              const ProgressReport& progress = {});
 
+// Several runs as members of one launch: one engine advances them all, each in its own particle group,
+// so they never interact and each gives exactly the result it gives alone (the basis of GPU ensembles).
+// They need the same engine settings (the caller's variant and dt; the walls and the holding walls are
+// checked here), and all start fresh or all continue from states. Results in input order.
+std::vector<ErosionRunResult> run_erosion_launch(const std::vector<ErosionRunInput>& inputs, const EngineFactory& make_engine,
+                                                 const std::vector<StoppingRule>& rules, const ProgressReport& progress = {});
+
+// Whether two runs can share a launch as far as the engine can tell: the same dt, walls and holding walls.
+bool can_share_a_launch(const ErosionRunInput& a, const ErosionRunInput& b);
+
 // The part of a state that `keep` selects, renumbered in order (contacts between kept particles only).
 EngineState select_particles(const EngineState& state, const std::vector<char>& keep, std::size_t walls);
 

@@ -20,6 +20,7 @@ struct BarrageResult {
   std::int64_t steps = 0;
   double simulated_time_s = 0.0, wall_time_s = 0.0;
   std::size_t frozen_monomers = 0;
+  std::size_t launch_size = 1;  // runs advanced together in this barrage's launch (wall time is the launch's)
 };
 
 struct ExperimentResult {
@@ -30,5 +31,10 @@ struct ExperimentResult {
 
 ExperimentResult run_experiment(const Sweep& sweep, const SweepRun& run, const EngineFactory& make_engine,
                                 const ProgressReport& progress = {});
+
+// Several runs of a sweep at once: in each barrage, the runs of one variant whose walls agree go into
+// one launch (run_erosion_launch). Each result is the one run_experiment gives for that run alone.
+std::vector<ExperimentResult> run_experiments(const Sweep& sweep, const std::vector<SweepRun>& runs,
+                                              const EngineFactory& make_engine, const ProgressReport& progress = {});
 
 }  // namespace dustagg

@@ -62,6 +62,7 @@ std::vector<ResultRow> result_rows(const Sweep& s, const SweepRun& run, const Ex
                  {"simulated_time_s", n(b.simulated_time_s)},
                  {"wall_time_s", n(b.wall_time_s)},
                  {"frozen_monomers", n(b.frozen_monomers)},
+                 {"launch_size", n(b.launch_size)},
                  {"dt_s", n(s.dt_s)},
                  {"backend", backend}};
     rows.push_back(row);

@@ -19,7 +19,7 @@ const TomlSchema sweep_schema{
     {"material", {"file"}},
     {"effects", {"rolling", "sliding", "twisting"}},
     {"placement", {"edge_margin_um", "injection_um", "impact_parameter", "min_vertical"}},
-    {"run", {"dt_s", "backend", "max_duration_s", "quiet_time_s", "check_every_s"}},
+    {"run", {"dt_s", "backend", "max_duration_s", "quiet_time_s", "check_every_s", "members_per_launch"}},
 };
 const std::set<std::string> target_keys{"name", "file", "generator", "n", "base_um", "seed", "migration", "cut_sphere_um"};
 const std::set<std::string> variant_keys{"name", "damping", "constant_damping_g_s", "viscoelastic_time_s"};
@@ -161,6 +161,7 @@ Sweep load_sweep(const std::string& path, const std::string& base_dir) {
     s.stopping.max_duration_s = r.number("run.max_duration_s", 0.0, 0.0, 1.0, "s, 0 = the protocol's duration");
     s.stopping.quiet_time_s = r.number("run.quiet_time_s", 5e-6, 0.0, 1.0, "s");
     s.stopping.check_every_s = r.number("run.check_every_s", 1e-7, s.dt_s, 1.0, "s, at least one step");
+    s.members_per_launch = static_cast<int>(r.integer("run.members_per_launch", 1, 1, 100000));
 
     // Projectiles larger than 10 % of a target are fragmentation, not erosion: refused up front.
     for (std::size_t k = 0; k < s.targets.size(); ++k) {

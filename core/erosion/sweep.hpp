@@ -40,6 +40,7 @@ struct Sweep {
   StoppingRule stopping;        // max_duration_s <= 0: the protocol's duration
   double dt_s = 0.0;
   std::string backend;          // empty: the fastest available
+  int members_per_launch = 1;   // runs advanced by one engine together (GPU ensembles; results do not change)
 };
 
 struct SweepRun {

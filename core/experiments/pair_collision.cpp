@@ -15,7 +15,7 @@ void validate(const PairCollisionSetup& setup) {
     throw std::invalid_argument(fmt::format("offset must lie in [0, 1) (units of 2r), got {}", setup.offset));
   if (!std::isfinite(setup.max_duration_s) || setup.max_duration_s < 0.0)
     throw std::invalid_argument(fmt::format("max duration must be >= 0 s, got {}", setup.max_duration_s));
-  validate(setup.engine);
+  validate(setup.engine, 2);
 }
 
 Particles pair_collision_particles(const PairCollisionSetup& setup) {

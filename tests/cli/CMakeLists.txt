@@ -66,6 +66,12 @@ add_test(NAME cli.resume_is_bit_identical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ch
 set(sweeps ${CMAKE_CURRENT_SOURCE_DIR}/../data/sweeps)
 add_test(NAME cli.erode_resume_gives_the_same_table
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_erode.sh $<TARGET_FILE:dustagg> ${out}/erode ${sweeps}/tiny.toml)
+# Runs sharing one engine (cakes on one target with its walls; free aggregates in a passivation series)
+# give the table of the runs alone.
+add_test(NAME cli.erode_launch_cake_gives_the_same_table
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_launch.sh $<TARGET_FILE:dustagg> ${out}/launch_cake ${sweeps}/launch_cake.toml 3)
+add_test(NAME cli.erode_launch_aggregate_gives_the_same_table
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_launch.sh $<TARGET_FILE:dustagg> ${out}/launch_aggregate ${sweeps}/launch_aggregate.toml 2)
 file(GLOB erosion_examples ${examples}/erosion/*.toml)
 foreach(sweep ${erosion_examples})
   get_filename_component(sweep_name ${sweep} NAME_WE)
