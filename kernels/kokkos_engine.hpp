@@ -61,17 +61,22 @@ class KokkosEngine final : public Engine {
 
   void step() override {
     if (step_count_ > 0 && step_count_ % sort_interval == 0) sort_for_locality();
-    Kokkos::deep_copy(f_old_, f_);
-    Kokkos::deep_copy(t_old_, t_);
-    Kokkos::deep_copy(x_old_, x_);
+    // The current forces and positions become the old ones by exchanging views, not copying them: the
+    // predictor writes every position from the old ones, the force evaluation every force.
+    std::swap(f_old_, f_);
+    std::swap(t_old_, t_);
+    std::swap(x_old_, x_);
     predict();
     find_touching_pairs();
     update_contacts();
     compute_forces(false);
-    correct();
+    const int first_non_finite = correct();
     ++step_count_;
     host_valid_ = false;
-    check_finite();
+    if (first_non_finite < n_) {
+      auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), id_);
+      throw NonFiniteState(static_cast<std::size_t>(id(first_non_finite)), step_count_);
+    }
   }
 
   const Particles& particles() const override {
@@ -310,6 +315,7 @@ class KokkosEngine final : public Engine {
   void predict() {
     const double dt = config_.dt_s, m = monomer_.mass_kg, inertia = monomer_.inertia_kg_m2;
     auto x = x_;
+    auto x_old = x_old_;
     auto v = v_;
     auto w = w_;
     auto f = f_old_;
@@ -317,7 +323,7 @@ class KokkosEngine final : public Engine {
     auto q = q_;
     Kokkos::parallel_for(
         "dustagg::predict", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int p) {
-          set_row(x, p, row(x, p) + (row(v, p) * dt + row(f, p) * (dt * dt / (2.0 * m))));  // the reference's association
+          set_row(x, p, row(x_old, p) + (row(v, p) * dt + row(f, p) * (dt * dt / (2.0 * m))));  // the reference's association
           const Vec3 spin = row(w, p) + row(t, p) * (dt / (2.0 * inertia));
           const double angle = spin.norm() * dt;
           if (angle > 0.0) {
@@ -997,38 +1003,29 @@ class KokkosEngine final : public Engine {
         });
   }
 
-  // ---- 5: corrector --------------------------------------------------------------------------------
-  void correct() {
+  // ---- 5: corrector, and the check that the state is finite ------------------------------------------
+  // Returns the lowest stored index of a particle whose position or velocity is not finite (n_: none).
+  int correct() {
     const double dt = config_.dt_s, m = monomer_.mass_kg, inertia = monomer_.inertia_kg_m2;
+    auto x = x_;
     auto v = v_;
     auto w = w_;
     auto f = f_;
     auto t = t_;
     auto f_old = f_old_;
     auto t_old = t_old_;
-    Kokkos::parallel_for(
-        "dustagg::correct", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int p) {
-          set_row(v, p, row(v, p) + (row(f_old, p) + row(f, p)) * (dt / (2.0 * m)));
-          set_row(w, p, row(w, p) + (row(t_old, p) + row(t, p)) * (dt / (2.0 * inertia)));
-        });
-  }
-
-  void check_finite() const {
-    auto x = x_;
-    auto v = v_;
     int first_bad = n_;
     Kokkos::parallel_reduce(
-        "dustagg::finite", Kokkos::RangePolicy<Space>(0, n_),
+        "dustagg::correct", Kokkos::RangePolicy<Space>(0, n_),
         KOKKOS_LAMBDA(const int p, int& lowest) {
+          set_row(v, p, row(v, p) + (row(f_old, p) + row(f, p)) * (dt / (2.0 * m)));
+          set_row(w, p, row(w, p) + (row(t_old, p) + row(t, p)) * (dt / (2.0 * inertia)));
           bool finite = true;
           for (int k = 0; k < 3; ++k) finite = finite && kokkos_math::isfinite(x(p, k)) && kokkos_math::isfinite(v(p, k));
           if (!finite && p < lowest) lowest = p;
         },
         Kokkos::Min<int>(first_bad));
-    if (first_bad < n_) {
-      auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), id_);
-      throw NonFiniteState(static_cast<std::size_t>(id(first_bad)), step_count_);
-    }
+    return first_bad;
   }
 
  private:
