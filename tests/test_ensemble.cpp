@@ -44,5 +44,40 @@ TEST(Ensemble, MembersDoNotInteractAndMemberZeroIsTheLoneRun) {
   EXPECT_GT(projectile_contacts, 0u);  // the projectiles did hit
 }
 
+TEST(Ensemble, MemberGroupsKeepMembersApartEvenWhenTheyOverlap) {
+  // Member 1 laid over member 0: with the groups of member_groups no contact joins them; without, the
+  // engine finds the overlaps (or refuses the crowding).
+  Scene scene;
+  scene.material = silicate();
+  GeneratorOptions o;
+  o.kind = "rbd";
+  o.n = 300;
+  o.base_x_m = o.base_z_m = 8e-6;
+  scene.generator = o;
+  scene.members = 2;
+  Ensemble ensemble = build_ensemble(scene);
+  const Particles second = build_member(scene, 1);
+  for (std::size_t i = 0; i < second.size(); ++i) ensemble.particles.position_m[ensemble.first[1] + i] = second.position_m[i];
+  EngineConfig config{scene.material, {}, characteristic_scales(scene.material).dt_default_s, 12, {}, {}};
+  config.particle_group = member_groups(ensemble);
+  ASSERT_EQ(config.particle_group.size(), ensemble.particles.size());
+  reference::ReferenceEngine grouped(config, ensemble.particles);
+  for (int k = 0; k < 20; ++k) grouped.step();
+  for (const ContactSnapshot& c : grouped.contacts())
+    ASSERT_EQ(c.i < static_cast<int>(ensemble.first[1]), c.j < static_cast<int>(ensemble.first[1])) << "contact " << c.i << "-" << c.j;
+  config.particle_group.clear();
+  bool interacted = false;
+  try {
+    reference::ReferenceEngine mixed(config, ensemble.particles);
+    for (const ContactSnapshot& c : mixed.contacts())
+      interacted = interacted || (c.i < static_cast<int>(ensemble.first[1])) != (c.j < static_cast<int>(ensemble.first[1]));
+  } catch (const std::exception&) {
+    interacted = true;
+  }
+  EXPECT_TRUE(interacted);
+  scene.members = 1;
+  EXPECT_TRUE(member_groups(build_ensemble(scene)).empty());  // one member: one group
+}
+
 }  // namespace
 }  // namespace dustagg

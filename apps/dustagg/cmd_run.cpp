@@ -94,7 +94,7 @@ void run_scene(const RunOptions& o) {
 
   const Ensemble ensemble = build_ensemble(scene);
   const Particles& particles = ensemble.particles;
-  EngineConfig config{scene.material, scene.effects, scene.dt_s, 12, ensemble.walls, {}};
+  EngineConfig config{scene.material, scene.effects, scene.dt_s, 12, ensemble.walls, {}, member_groups(ensemble)};
   std::unique_ptr<Engine> engine = factory(config, particles);
   std::optional<H5mdWriter> writer;
   if (restored) {

@@ -193,4 +193,12 @@ Ensemble build_ensemble(const Scene& scene) {
   return e;
 }
 
+std::vector<int> member_groups(const Ensemble& ensemble) {
+  std::vector<int> group;
+  if (ensemble.first.size() <= 2) return group;
+  for (std::size_t m = 0; m + 1 < ensemble.first.size(); ++m)
+    group.insert(group.end(), ensemble.first[m + 1] - ensemble.first[m], static_cast<int>(m));
+  return group;
+}
+
 }  // namespace dustagg

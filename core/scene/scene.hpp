@@ -67,4 +67,9 @@ struct Ensemble {
 };
 Ensemble build_ensemble(const Scene& scene);
 
+// Each particle's member, as the engine's particle groups (EngineConfig::particle_group): then no
+// contact can join two members even if an ejected monomer flies from one into the other's region.
+// Empty for a single member.
+std::vector<int> member_groups(const Ensemble& ensemble);
+
 }  // namespace dustagg
