@@ -8,6 +8,14 @@
 
 namespace dustagg {
 
+namespace {
+// Appends particle p of `from` to `to`, its spin and orientation included.
+void copy_particle(const Particles& from, std::size_t p, Particles& to) {
+  to.add(from.position_m[p], from.velocity_m_s[p], from.angular_velocity_rad_s[p]);
+  to.orientation.back() = from.orientation[p];
+}
+}  // namespace
+
 EngineState select_particles(const EngineState& s, const std::vector<char>& keep, std::size_t walls) {
   std::vector<int> new_index(s.particles.size(), -1);
   EngineState out;
@@ -16,8 +24,7 @@ EngineState select_particles(const EngineState& s, const std::vector<char>& keep
   for (std::size_t p = 0; p < s.particles.size(); ++p) {
     if (!keep[p]) continue;
     new_index[p] = static_cast<int>(out.particles.size());
-    out.particles.add(s.particles.position_m[p], s.particles.velocity_m_s[p], s.particles.angular_velocity_rad_s[p]);
-    out.particles.orientation.back() = s.particles.orientation[p];
+    copy_particle(s.particles, p, out.particles);
     out.force_N.push_back(s.force_N[p]);
     out.torque_Nm.push_back(s.torque_Nm[p]);
     for (std::size_t w = 0; w < walls; ++w) out.wall_contacts.push_back(s.wall_contacts[p * walls + w]);
@@ -305,10 +312,7 @@ class MemberRun {
 // Appends `part` to `whole`, its particles renumbered after those already there.
 void append_state(EngineState& whole, const EngineState& part, std::size_t walls) {
   const int offset = static_cast<int>(whole.particles.size());
-  for (std::size_t p = 0; p < part.particles.size(); ++p) {
-    whole.particles.add(part.particles.position_m[p], part.particles.velocity_m_s[p], part.particles.angular_velocity_rad_s[p]);
-    whole.particles.orientation.back() = part.particles.orientation[p];
-  }
+  for (std::size_t p = 0; p < part.particles.size(); ++p) copy_particle(part.particles, p, whole.particles);
   whole.force_N.insert(whole.force_N.end(), part.force_N.begin(), part.force_N.end());
   whole.torque_Nm.insert(whole.torque_Nm.end(), part.torque_Nm.begin(), part.torque_Nm.end());
   whole.wall_contacts.insert(whole.wall_contacts.end(), part.wall_contacts.begin(), part.wall_contacts.begin() + part.particles.size() * walls);
@@ -324,29 +328,22 @@ class Launch {
  public:
   Launch(const std::vector<ErosionRunInput>& inputs, const EngineFactory& make_engine, const std::vector<StoppingRule>& rules)
       : inputs_(inputs), make_engine_(make_engine), walls_(inputs.front().config.walls.size()) {
-    std::int64_t step = 0;
-    for (const ErosionRunInput& in : inputs) step = std::max<std::int64_t>(step, in.state ? in.state->step : 0);
-    EngineState start;
-    start.step = step;
-    for (std::size_t m = 0; m < inputs.size(); ++m) {
-      if (inputs[m].state) {
-        append_state(start, *inputs[m].state, walls_);
-        start.ledger = inputs[m].state->ledger;  // (the ledger of a launch is shared by its members)
-      } else {
-        EngineState fresh;
-        fresh.particles = inputs[m].particles;
-        fresh.force_N.assign(fresh.particles.size(), Vec3::Zero());
-        fresh.torque_Nm.assign(fresh.particles.size(), Vec3::Zero());
-        fresh.wall_contacts.assign(fresh.particles.size() * walls_, WallContact());
-        append_state(start, fresh, walls_);
-      }
-      members_.emplace_back(inputs[m], rules[m], step);
-    }
     // Fresh runs start from their particles (the engine makes the touching pairs contacts, physics.md
     // §10.6); continued ones from their states. A launch holds one kind or the other.
     const bool continued = bool(inputs.front().state);
     for (const ErosionRunInput& in : inputs)
       if (bool(in.state) != continued) throw std::invalid_argument("a launch cannot mix fresh and continued runs");
+    EngineState start;
+    for (const ErosionRunInput& in : inputs) {
+      if (continued) {
+        start.step = std::max(start.step, in.state->step);
+        append_state(start, *in.state, walls_);
+        start.ledger = in.state->ledger;  // (the ledger of a launch is shared by its members)
+      } else {
+        for (std::size_t p = 0; p < in.particles.size(); ++p) copy_particle(in.particles, p, start.particles);
+      }
+    }
+    for (std::size_t m = 0; m < inputs.size(); ++m) members_.emplace_back(inputs[m], rules[m], start.step);
     build(start, continued);
   }
 
