@@ -53,6 +53,17 @@ inline void initialize(int num_threads) {
 #endif
 }
 
+// A hint that the cache line at `address` will be read soon: contact kernels read their partners'
+// rows in an order the hardware prefetcher cannot follow. Host compilers only; a no-op on GPUs, which
+// hide the latency with other warps instead.
+KOKKOS_INLINE_FUNCTION void prefetch(const void* address) {
+#if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__)
+  (void)address;
+#else
+  __builtin_prefetch(address);
+#endif
+}
+
 }  // namespace kokkos_compat
 }  // namespace dustagg
 
