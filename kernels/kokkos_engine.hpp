@@ -4,8 +4,8 @@
 // reference's order (by partner index), so host backends reproduce the reference to round-off.
 //
 // Per step: predictor and exact rotation (particle-parallel); cell list by hashed counting sort;
-// touching pairs (particle-parallel, two passes); contact update keeping every survivor's history and
-// appending new contacts (contact-parallel, prefix sums); per-particle contact slots sorted by partner;
+// touching pairs not yet in contact (particle-parallel, one pass); contact update keeping every
+// survivor's history and appending new contacts (contact-parallel, prefix sums); per-particle contact slots sorted by partner;
 // contact-parallel forces with one JKR solve per contact; per-particle gather; corrector.
 // Effect switches are constexpr members of Fx: `if constexpr` in the helpers, and a plain `if` on the
 // same constant inside device lambdas (nvcc rejects a lambda's first capture in a constexpr-if branch);
@@ -209,10 +209,11 @@ class KokkosEngine final : public Engine {
 
   // Bytes the engine allocates per particle and per contact slot of its capacity (run summaries).
   // Per particle: 9 rows of 3 doubles (x, v, omega, force, torque and their old copies, x at the last
-  // search) and the orientation (walls add their contacts); ints: contact slots, touching partners and
-  // skin candidates, 6 counters, indices and the group, and the cell buckets (2 per particle, start and fill).
+  // search) and the orientation (walls add their contacts); ints: contact slots with their partners, new
+  // touching partners and skin candidates, 6 counters, indices and the group, and the cell buckets (2 per
+  // particle, start and fill).
   static std::size_t particle_bytes() {
-    return sizeof(double) * (9 * 3 + 4) + sizeof(int) * (2 * slots_per_particle + candidates_per_particle + 6 + 2 * 2);
+    return sizeof(double) * (9 * 3 + 4) + sizeof(int) * (3 * slots_per_particle + candidates_per_particle + 6 + 2 * 2);
   }
   // Per contact: the history, double-buffered for the survivors' copy (ids and new flag, previous normal,
   // compression, and what the effect set needs), plus the force results
@@ -235,6 +236,7 @@ class KokkosEngine final : public Engine {
     f_ = View<double* [3]>("f", n), t_ = View<double* [3]>("tau", n);
     f_old_ = View<double* [3]>("f_old", n), t_old_ = View<double* [3]>("tau_old", n), x_old_ = View<double* [3]>("x_old", n);
     slot_ = View<int**>("slot", n, slots_per_particle), slot_count_ = View<int*>("slot_count", n);
+    slot_partner_ = View<int**>("slot_partner", n, slots_per_particle);
     allocate_contacts(cap);
     // Walls: nothing is allocated or launched without them.
     walls_ = View<Wall*>("walls", n_walls_);
@@ -411,8 +413,8 @@ class KokkosEngine final : public Engine {
       bucket_start_ = View<int*>("bucket_start", buckets + 1);
       bucket_fill_ = View<int*>("bucket_fill", buckets);
       sorted_ = View<int*>("sorted", n_);
-      pair_count_ = View<int*>("pair_count", n_ + 1);
-      partners_ = View<int**>("partners", n_, slots_per_particle);
+      new_pair_count_ = View<int*>("new_pair_count", n_ + 1);
+      new_partners_ = View<int**>("new_partners", n_, slots_per_particle);
       candidates_ = View<int**>("candidates", n_, candidates_per_particle);
       candidate_count_ = View<int*>("candidate_count", n_);
       x_at_search_ = View<double* [3]>("x_at_search", n_);
@@ -482,51 +484,43 @@ class KokkosEngine final : public Engine {
                                            int(candidates_per_particle), step_count_));
   }
 
-  // The touching pairs (j > i, d < 2r) among the candidates, as per-particle lists sorted by j (CSR).
+  // The touching pairs (j > i, d < 2r) among the candidates that are not contacts yet, per particle in
+  // candidate (original id) order. A pair is known when i's slots hold j as a second particle; a step
+  // in which nothing touches anew (most steps) then ends here.
   void filter_candidates() {
     const double touch2 = 4.0 * monomer_.radius_m * monomer_.radius_m;
     auto x = x_;
     auto candidates = candidates_;
     auto candidate_count = candidate_count_;
-    auto count = pair_count_;
-    auto partners = partners_;
-    const int n = n_;
-    int most = 0;
+    auto count = new_pair_count_;
+    auto partners = new_partners_;
+    auto slot_partner = slot_partner_;
+    auto slot_count = slot_count_;
+    int overfull = 0;
     Kokkos::parallel_reduce(
-        "dustagg::touching_pairs", Kokkos::RangePolicy<Space>(0, n),
-        KOKKOS_LAMBDA(const int i, int& largest) {
-          int found = 0;
+        "dustagg::new_touching_pairs", Kokkos::RangePolicy<Space>(0, n_),
+        KOKKOS_LAMBDA(const int i, int& found_total, int& overfull_particles) {
+          int touching = 0, found = 0;
           for (int c = 0; c < candidate_count(i); ++c) {
             const int j = candidates(i, c);
             const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
             if (!(ddx * ddx + ddy * ddy + ddz * ddz < touch2)) continue;  // NaN never touches
-            if (found < slots_per_particle) partners(i, found) = j;     // candidates are sorted by j
+            ++touching;
+            bool known = false;
+            for (int s = 0; s < slot_count(i); ++s) known = known || slot_partner(i, s) == j;
+            if (known) continue;
+            if (found < slots_per_particle) partners(i, found) = j;
             ++found;
           }
           count(i) = found;
-          if (found > largest) largest = found;
+          found_total += found;
+          if (touching > slots_per_particle) ++overfull_particles;
         },
-        Kokkos::Max<int>(most));
+        n_new_pairs_, overfull);
     // More than 12 touching partners cannot all become contacts: a capacity error.
-    if (most > slots_per_particle)
+    if (overfull > 0)
       throw std::runtime_error(fmt::format("contact capacity exceeded: a particle touches more than {} others at step {}",
                                            int(slots_per_particle), step_count_));
-    int total = 0;
-    Kokkos::parallel_scan(
-        "dustagg::pair_offsets", Kokkos::RangePolicy<Space>(0, n + 1),
-        KOKKOS_LAMBDA(const int i, int& sum, const bool final) {
-          const int here = i < n ? count(i) : 0;
-          if (final) count(i) = sum;
-          sum += here;
-        },
-        total);
-    if (static_cast<int>(pair_j_.extent(0)) < total) pair_j_ = View<int*>("pair_j", total + total / 2 + 16);
-    auto pair_j = pair_j_;
-    Kokkos::parallel_for(
-        "dustagg::pair_compact", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
-          for (int k = count(i); k < count(i + 1); ++k) pair_j(k) = partners(i, k - count(i));
-        });
-    n_pairs_ = total;
   }
 
   // ---- locality -----------------------------------------------------------------------------------
@@ -658,7 +652,7 @@ class KokkosEngine final : public Engine {
   // Initial contacts: every touching pair, zero displacement, delta_old = delta (physics.md §10.6).
   void adopt_initial_contacts() {
     n_contacts_ = 0;
-    append_new_contacts(/*initial=*/true, cur_);
+    append_new_contacts(/*initial=*/true);
     rebuild_slots();
   }
 
@@ -705,7 +699,6 @@ class KokkosEngine final : public Engine {
     ledger_.dissipated_sliding_J += lost_sliding;
     ledger_.dissipated_twisting_J += lost_twisting;
     // Survivors keep their order and history (copied only when some contact broke).
-    const ContactArrays slotted = cur_;  // what the slots index until they are rebuilt
     if (broken > 0) {
       int kept = 0;
       Kokkos::parallel_scan(
@@ -720,7 +713,7 @@ class KokkosEngine final : public Engine {
       std::swap(cur_, next_);
       n_contacts_ = kept;
     }
-    const int added = append_new_contacts(/*initial=*/false, slotted);
+    const int added = append_new_contacts(/*initial=*/false);
     if (broken > 0 || added > 0) rebuild_slots();  // unchanged contacts keep their slots
   }
 
@@ -747,52 +740,30 @@ class KokkosEngine final : public Engine {
       for (int k = 0; k < 3; ++k) to.springs_old(d, k) = from.springs_old(c, k);
   }
 
-  // New contacts for touching pairs not yet in contact (no slot of `slotted` holds them), appended in
-  // (i, j) order; returns how many.
-  int append_new_contacts(bool initial, const ContactArrays& slotted) {
+  // New contacts for the new touching pairs of filter_candidates, appended in (i, j) order; returns how many.
+  int append_new_contacts(bool initial) {
     const double r = monomer_.radius_m;
+    const int added = n_new_pairs_, base = n_contacts_;
+    if (added == 0) return 0;
+    if (base + added > capacity_) throw std::runtime_error("contact capacity exceeded");
     ContactArrays a = cur_;
     auto x = x_;
     auto x_old = x_old_;
     auto q = q_;
-    auto count = pair_count_;
-    auto pair_j = pair_j_;
-    auto slot = slot_;
-    auto slot_count = slot_count_;
-    const int n = n_, base = n_contacts_, cap = capacity_;
-    // For every i, which of its touching partners is new: a merge of its touching partners with its slots,
-    // both sorted by the partner's original id.
-    if (static_cast<int>(pair_new_.extent(0)) < n_pairs_ + 1) pair_new_ = View<int*>("pair_new", n_pairs_ + n_pairs_ / 2 + 16);
-    auto is_new_pair = pair_new_;
-    const ContactArrays previous = slotted;
-    auto id = id_;
-    Kokkos::parallel_for(
-        "dustagg::new_pairs", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
-          const int slots = initial ? 0 : slot_count(i);
-          const auto partner_id = [&](int c) { return id(previous.ci(c) == i ? previous.cj(c) : previous.ci(c)); };
-          int s = 0;
-          for (int k = count(i); k < count(i + 1); ++k) {
-            const int j = pair_j(k);
-            while (s < slots && partner_id(slot(i, s)) < id(j)) ++s;
-            const bool known = s < slots && previous.ci(slot(i, s)) == i && previous.cj(slot(i, s)) == j;
-            is_new_pair(k) = known ? 0 : 1;
-          }
-        });
-    int added = 0;
+    auto count = new_pair_count_;
+    auto partners = new_partners_;
+    const int n = n_;
     Kokkos::parallel_scan(
-        "dustagg::new_offsets", Kokkos::RangePolicy<Space>(0, n_pairs_),
-        KOKKOS_LAMBDA(const int k, int& sum, const bool final) {
-          const int here = is_new_pair(k);
-          if (final) is_new_pair(k) = here ? sum : -1;
+        "dustagg::new_offsets", Kokkos::RangePolicy<Space>(0, n + 1),
+        KOKKOS_LAMBDA(const int i, int& sum, const bool final) {
+          const int here = i < n ? count(i) : 0;
+          if (final) count(i) = sum;
           sum += here;
-        },
-        added);
-    if (base + added > cap) throw std::runtime_error("contact capacity exceeded");
+        });
     Kokkos::parallel_for(
         "dustagg::create_contacts", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
           for (int k = count(i); k < count(i + 1); ++k) {
-            if (is_new_pair(k) < 0) continue;
-            const int j = pair_j(k), c = base + is_new_pair(k);
+            const int j = partners(i, k - count(i)), c = base + k;
             const Vec3 normal = (row(x, i) - row(x, j)).normalized();
             a.ci(c) = i, a.cj(c) = j;
             set_row(a.normal_old, c, normal);
@@ -811,10 +782,13 @@ class KokkosEngine final : public Engine {
   }
 
   // Per-particle contact slots, sorted by partner index: the gather then adds contributions in the
-  // reference engine's order.
+  // reference engine's order. Beside each slot its partner's stored index, encoded -1 - index where the
+  // particle is the contact's second: the gather reads its role there, the search for new pairs its
+  // known partners.
   void rebuild_slots() {
     ContactArrays a = cur_;
     auto slot = slot_;
+    auto slot_partner = slot_partner_;
     auto slot_count = slot_count_;
     auto id = id_;
     const int capacity = std::min(config_.max_contacts_per_particle, int(slots_per_particle));
@@ -851,6 +825,10 @@ class KokkosEngine final : public Engine {
               const int tmp = slot(p, u);
               slot(p, u) = slot(p, u - 1), slot(p, u - 1) = tmp;
             }
+          for (int s = 0; s < slot_count(p); ++s) {
+            const int c = slot(p, s);
+            slot_partner(p, s) = a.ci(c) == p ? a.cj(c) : -1 - a.ci(c);
+          }
         });
   }
 
@@ -999,20 +977,20 @@ class KokkosEngine final : public Engine {
 
   // Each particle sums its contacts' contributions in partner order (deterministic, no atomics).
   void gather() {
-    ContactArrays a = cur_;
     auto f = f_;
     auto t = t_;
     auto cf = cf_;
     auto cti = cti_;
     auto ctj = ctj_;
     auto slot = slot_;
+    auto slot_partner = slot_partner_;
     auto slot_count = slot_count_;
     Kokkos::parallel_for(
         "dustagg::gather", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int p) {
           Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
           for (int s = 0; s < slot_count(p); ++s) {
             const int c = slot(p, s);
-            if (a.ci(c) == p) force += row(cf, c), torque += row(cti, c);
+            if (slot_partner(p, s) >= 0) force += row(cf, c), torque += row(cti, c);  // p is the first particle
             else force -= row(cf, c), torque += row(ctj, c);
           }
           set_row(f, p, force), set_row(t, p, torque);
@@ -1060,12 +1038,12 @@ class KokkosEngine final : public Engine {
   View<double* [3]> cf_, cti_, ctj_;
   View<double* [3]> contact_normal_;             // this evaluation's geometry, from the first pass over the contacts
   View<double*> contact_distance_, contact_radius_;
-  View<int**> slot_, partners_, candidates_;
+  View<int**> slot_, slot_partner_, new_partners_, candidates_;
   View<int*> candidate_count_;
   View<double* [3]> x_at_search_;
   CellHash cell_hash_{};
-  View<int*> slot_count_, bucket_start_, bucket_fill_, sorted_, pair_count_, pair_j_, pair_new_;
-  int n_pairs_ = 0, n_contacts_ = 0;
+  View<int*> slot_count_, bucket_start_, bucket_fill_, sorted_, new_pair_count_;
+  int n_new_pairs_ = 0, n_contacts_ = 0;
   EnergyLedger ledger_;
   std::int64_t step_count_ = 0;
   mutable Particles host_;

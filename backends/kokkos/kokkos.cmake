@@ -13,10 +13,17 @@ endif()
 
 message(STATUS "dustagg: Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR}")
 
+add_library(dustagg_device_flags INTERFACE)
 # Device builds: nvcc only warns about host calls from device code and implicit captures of this;
 # make both errors, and let Eigen's fixed-size types run on the device.
-add_library(dustagg_device_flags INTERFACE)
 if("CUDA" IN_LIST Kokkos_DEVICES)
   target_compile_options(dustagg_device_flags INTERFACE
     $<$<COMPILE_LANGUAGE:CXX>:-Werror=cross-execution-space-call,ext-lambda-captures-this --expt-relaxed-constexpr>)
+endif()
+# HIP builds use hipcc as the C++ compiler, which compiles every file as HIP source; HIP's __noinline__
+# macro then breaks toml++. Plain C++ everywhere, and HIP again for the Kokkos translation units (their
+# -xhip comes after the directory's -xc++ on the command line, and the last one counts).
+if("HIP" IN_LIST Kokkos_DEVICES)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-xc++>)
+  target_compile_options(dustagg_device_flags INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-xhip>)
 endif()
