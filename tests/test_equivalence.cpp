@@ -197,7 +197,7 @@ TEST_P(Equivalence, GroupedMembersInOneEngineFollowTheirOwnRunsToTheBit) {
   const Factory reference_factory = [](const EngineConfig& c, const Particles& p) {
     return std::unique_ptr<Engine>(new reference::ReferenceEngine(c, p));
   };
-  const Factory kokkos_factory = [this](const EngineConfig& c, const Particles& p) { return make_kokkos_engine(GetParam(), c, p); };
+  const Factory kokkos_factory = [](const EngineConfig& c, const Particles& p) { return make_kokkos_engine(GetParam(), c, p); };
   for (const Factory& make : {reference_factory, kokkos_factory}) {
     const auto alone_a = make(config, cake.particles), alone_b = make(config, slower);
     const auto together = make(grouped, both);
