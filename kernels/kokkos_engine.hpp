@@ -5,8 +5,9 @@
 //
 // Per step: predictor and exact rotation (particle-parallel); cell list by hashed counting sort;
 // touching pairs not yet in contact (particle-parallel, one pass); contact update keeping every
-// survivor's history and appending new contacts (contact-parallel, prefix sums); per-particle contact slots sorted by partner;
-// contact-parallel forces with one JKR solve per contact; per-particle gather; corrector.
+// survivor's history and appending new contacts (contact-parallel, prefix sums); per-particle contact
+// slots sorted by partner; contact-parallel forces with one JKR solve per contact; per-particle gather;
+// corrector.
 // Effect switches are constexpr members of Fx: `if constexpr` in the helpers, and a plain `if` on the
 // same constant inside device lambdas (nvcc rejects a lambda's first capture in a constexpr-if branch);
 // either way the disabled branch is compiled out.
