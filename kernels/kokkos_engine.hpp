@@ -104,6 +104,19 @@ class KokkosEngine final : public Engine {
     return out;
   }
 
+  double max_compression_m() const override {
+    if (n_contacts_ == 0) return 0.0;
+    auto delta = cur_.delta_old;  // as of the last evaluation
+    double largest = 0.0;
+    Kokkos::parallel_reduce(
+        "dustagg::max_compression", Kokkos::RangePolicy<Space>(0, n_contacts_),
+        KOKKOS_LAMBDA(const int c, double& most) {
+          if (delta(c) > most) most = delta(c);
+        },
+        Kokkos::Max<double>(largest));
+    return largest;
+  }
+
   std::vector<ContactSnapshot> contacts() const override {
     auto ci = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.ci);
     auto cj = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.cj);

@@ -151,6 +151,14 @@ TEST_P(Equivalence, BombardedCakeHasTheSameContactsPositionsAndEnergies) {
     double worst = 0.0;
     for (std::size_t p = 0; p < a.size(); ++p) worst = std::max(worst, (a.position_m[p] - b.position_m[p]).norm());
     ASSERT_LT(worst, position_tolerance_r * mat.radius_m) << "step " << step;
+    // The largest compression: that of the snapshot in each engine, and a difference of positions
+    // between them (the same tolerance).
+    for (const Engine* e : {static_cast<const Engine*>(&oracle), static_cast<const Engine*>(engine.get())}) {
+      double snapshot_largest = -std::numeric_limits<double>::infinity();
+      for (const ContactSnapshot& c : e->contacts()) snapshot_largest = std::max(snapshot_largest, c.compression_m);
+      ASSERT_EQ(snapshot_largest, e->max_compression_m()) << e->name() << " at step " << step;
+    }
+    ASSERT_NEAR(oracle.max_compression_m(), engine->max_compression_m(), position_tolerance_r * mat.radius_m) << "step " << step;
     const EnergyLedger ea = oracle.energies(), eb = engine->energies();
     const double scale = std::fabs(ea.total());
     const auto ca = ea.channels(), cb = eb.channels();

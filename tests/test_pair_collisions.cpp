@@ -137,6 +137,46 @@ TEST(PairCollision, AContactPulledApartBreaksAtMinusDeltaC) {
   EXPECT_LE(last_force, -5.0 / 9.0 + 1e-12);
 }
 
+TEST(PairCollision, LargestCompressionOfAnUndampedHeadOnImpactIsTheEnergyBalance) {
+  // Without damping or tangential springs a contact keeps KE + U(a) from its first evaluation on: at
+  // the deepest point the grains are at rest, so U(a_max) = mu v1^2 / 2 + U(a(delta1)), mu = m/2, with
+  // the relative speed v1 and compression delta1 of the first step in contact, and delta_max =
+  // delta(a_max) (jkr.hpp). (Taking delta = 0 and the approach speed instead differs by the attraction's
+  // work over the part of a step in which the contact forms: 1.5e-5 of the kinetic energy here.)
+  const Material mat = silicate();
+  const ContactLaw law = sphere_sphere_law(mat);
+  const double mu = 0.5 * make_monomer(mat).mass_kg;
+  PairCollisionSetup setup = setup_for(1.0, 0.0, DampingModel::none, 0.1);
+  setup.engine.effects = {DampingModel::none, false, false, false};
+  reference::ReferenceEngine engine(setup.engine, pair_collision_particles(setup));
+  double target_J = 0.0, largest_m = 0.0;
+  bool touched = false;
+  while (!touched || engine.contact_count() > 0) {
+    engine.step();
+    ASSERT_LT(engine.step_count(), 100000);
+    if (engine.contact_count() == 0) continue;
+    if (!touched) {
+      const Particles& p = engine.particles();
+      const double v1 = (p.velocity_m_s[0] - p.velocity_m_s[1]).norm();
+      target_J = 0.5 * mu * v1 * v1 + jkr_potential(law, jkr_contact_radius(law, engine.contacts().front().compression_m));
+      touched = true;
+    }
+    // The engine's reduction is the largest compression of its contact snapshot.
+    ASSERT_EQ(engine.max_compression_m(), engine.contacts().front().compression_m) << "step " << engine.step_count();
+    largest_m = std::max(largest_m, engine.max_compression_m());
+  }
+  double low = law.a0_m, high = 10 * law.a0_m;  // U rises monotonically beyond a0, the force-free radius
+  ASSERT_GT(jkr_potential(law, high), target_J);
+  for (int it = 0; it < 200; ++it) (jkr_potential(law, 0.5 * (low + high)) < target_J ? low : high) = 0.5 * (low + high);
+  const double expected_m = jkr_compression(law, 0.5 * (low + high));
+  EXPECT_GT(expected_m, 2 * law.delta0_m);  // the impact presses well beyond equilibrium
+  // dt = P_s/400: Verlet's energy error scales as dt^2 (a restitution error of 0.4 % at P_s/40,
+  // docs/accuracy.md, so ~1e-4 of the energy here, 4e-5 of delta_max since U grows about as
+  // delta^(5/2)), and over a contact of T ~ 200 steps, delta ~ sin(pi t / T), the sampled peak lies
+  // within (pi dt / 2T)^2 / 2 ~ 3e-5 of the true one. Measured: 5e-6.
+  EXPECT_NEAR(largest_m / expected_m, 1.0, 1e-4);
+}
+
 TEST(PairCollision, ContactCapacityOverflowIsAnError) {
   const Material mat = silicate();
   Particles p;

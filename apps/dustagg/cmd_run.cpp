@@ -125,6 +125,7 @@ void run_scene(const RunOptions& o) {
   const EnergyLedger initial = engine->energies();
   Progress progress(scene.steps);
   std::size_t max_contacts = engine->contact_count();
+  double max_compression = engine->max_compression_m();
   double contact_updates = 0.0;
   const std::int64_t first_step = engine->step_count();
   const auto start = std::chrono::steady_clock::now();
@@ -143,6 +144,7 @@ void run_scene(const RunOptions& o) {
     const std::size_t contacts = engine->contact_count();
     contact_updates += static_cast<double>(contacts);
     max_contacts = std::max(max_contacts, contacts);
+    max_compression = std::max(max_compression, engine->max_compression_m());
     const std::int64_t step = engine->step_count();
     if (step % scene.output_every == 0 || step == scene.steps) write_frame();
     if (step % checkpoint_every == 0 && step < scene.steps) checkpoint();
@@ -195,7 +197,8 @@ void run_scene(const RunOptions& o) {
       {"dt_s", scene.dt_s}, {"simulated_time_s", engine->time_s()}, {"wall_time_s", wall},
       {"particle_steps_per_s", particles.size() * static_cast<double>(steps_here) / wall},
       {"contact_updates_per_s", contact_updates / wall},
-      {"contacts", {{"final", engine->contact_count()}, {"max", max_contacts}}},
+      {"contacts", {{"final", engine->contact_count()}, {"max", max_contacts}, {"max_compression_m", max_compression},
+                    {"max_compression_over_delta0", max_compression / engine_sphere_law(config).delta0_m}}},
       {"walls", config.walls.size()}, {"bytes_per_particle", engine->bytes_per_particle()}, {"bytes_per_contact", engine->bytes_per_contact()},
       // The ledger carries the dissipation since the run began (through resumes), so its total stays
       // the run's initial energy; the residual is measured over this invocation.

@@ -140,6 +140,10 @@ TangentialInteraction ReferenceEngine::tangential(Contact& c, const Vec3& normal
                                 c.normal_old, normal, distance_m, first_evaluation, c.tangential);
 }
 
+double ReferenceEngine::max_compression_m() const {
+  return compression_m_.empty() ? 0.0 : *std::max_element(compression_m_.begin(), compression_m_.end());
+}
+
 void ReferenceEngine::compute_forces(bool first_evaluation) {
   const double r = monomer_.radius_m;
   std::fill(force_N_.begin(), force_N_.end(), Vec3::Zero());

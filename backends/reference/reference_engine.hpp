@@ -34,6 +34,7 @@ class ReferenceEngine final : public Engine {
   EnergyLedger energies() const override;
   std::vector<ContactSnapshot> contacts() const override;
   std::size_t contact_count() const override { return contacts_.size(); }
+  double max_compression_m() const override;
   double time_s() const override { return static_cast<double>(step_count_) * config_.dt_s; }
   std::int64_t step_count() const override { return step_count_; }
   // Position, velocity, spin, orientation, new and old force and torque, old position.

@@ -85,6 +85,10 @@ class Engine {
   virtual std::vector<ContactSnapshot> contacts() const = 0;
   // The number of contacts, without building the snapshot (cheap, for every-step statistics).
   virtual std::size_t contact_count() const = 0;
+  // The largest compression delta among the monomer-monomer contacts at the last force evaluation
+  // (negative when every contact is stretched, 0 without contacts), without building the snapshot. delta far above delta0 means the scene drives
+  // the contacts beyond the JKR model's range (or dt is too large to resolve them).
+  virtual double max_compression_m() const = 0;
   virtual double time_s() const = 0;
   virtual std::int64_t step_count() const = 0;
   // Bytes of state the engine keeps per particle and per contact (depends on the effects simulated).

@@ -11,6 +11,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 for f in trajectory.h5 trajectory.xdmf summary.json; do [ -s "$work/ref/$f" ] || fail "no $f"; done
 grep -q '"backend": "reference"' "$work/ref/summary.json" || fail "summary does not name the backend"
 grep -q 'particle_steps_per_s' "$work/ref/summary.json" || fail "summary has no throughput"
+grep -q '"max_compression_over_delta0"' "$work/ref/summary.json" || fail "summary has no largest compression"
 grep -q 'Polyvertex' "$work/ref/trajectory.xdmf" || fail "XDMF has no point topology"
 if "$dustagg" run "$examples/cake_bombardment.toml" --set run.steps=5 --output "$work/ref" 2> "$work/err"; then fail "existing output overwritten"; fi
 grep -q "exists" "$work/err" || fail "refusal does not say why"
