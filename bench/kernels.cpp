@@ -79,15 +79,20 @@ void kokkos_rebuild(benchmark::State& state, const std::string& kind) {
   set_counters(state, engine.particles().size(), engine.contacts().size());
 }
 
+// Sample sizes of issue 4's range, 1e4 to 1e5 monomers.
+benchmark::internal::Benchmark* sized(benchmark::internal::Benchmark* b) {
+  return b->Arg(10000)->Arg(50000)->Arg(100000)->Unit(benchmark::kMillisecond);
+}
+
 template <class Space>
 void register_space(const std::string& space) {
   for (const std::string kind : {"pca", "bam2"}) {
     const std::string suffix = "/" + space + "/full_viscoelastic/" + kind;
-    benchmark::RegisterBenchmark(("step" + suffix).c_str(), kokkos_step<Space>, kind)->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("forces" + suffix).c_str(), kokkos_forces<Space>, kind, false)->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond);
+    sized(benchmark::RegisterBenchmark(("step" + suffix).c_str(), kokkos_step<Space>, kind));
+    sized(benchmark::RegisterBenchmark(("forces" + suffix).c_str(), kokkos_forces<Space>, kind, false));
     // The same with atomic adds into the particles instead of the ordered gather (measure and choose).
-    benchmark::RegisterBenchmark(("forces_atomics" + suffix).c_str(), kokkos_forces<Space>, kind, true)->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("rebuild" + suffix).c_str(), kokkos_rebuild<Space>, kind)->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond);
+    sized(benchmark::RegisterBenchmark(("forces_atomics" + suffix).c_str(), kokkos_forces<Space>, kind, true));
+    sized(benchmark::RegisterBenchmark(("rebuild" + suffix).c_str(), kokkos_rebuild<Space>, kind));
   }
 }
 
@@ -98,8 +103,7 @@ int main(int argc, char** argv) {
   dustagg::kokkos_compat::initialize(0);
   {
     for (const std::string kind : {"pca", "bam2"})
-      benchmark::RegisterBenchmark(("step/reference/full_viscoelastic/" + kind).c_str(), dustagg::reference_step, kind)
-          ->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond);
+      dustagg::sized(benchmark::RegisterBenchmark(("step/reference/full_viscoelastic/" + kind).c_str(), dustagg::reference_step, kind));
 #if defined(KOKKOS_ENABLE_SERIAL)
     dustagg::register_space<Kokkos::Serial>("kokkos-serial");
 #endif
@@ -108,6 +112,9 @@ int main(int argc, char** argv) {
 #endif
 #if defined(KOKKOS_ENABLE_CUDA)
     dustagg::register_space<Kokkos::Cuda>("kokkos-cuda");
+#endif
+#if defined(KOKKOS_ENABLE_HIP)
+    dustagg::register_space<Kokkos::HIP>("kokkos-hip");
 #endif
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
