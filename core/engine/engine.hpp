@@ -86,8 +86,8 @@ class Engine {
   // The number of contacts, without building the snapshot (cheap, for every-step statistics).
   virtual std::size_t contact_count() const = 0;
   // The largest compression delta among the monomer-monomer contacts at the last force evaluation
-  // (negative when every contact is stretched, 0 without contacts), without building the snapshot. delta far above delta0 means the scene drives
-  // the contacts beyond the JKR model's range (or dt is too large to resolve them).
+  // (negative when every contact is stretched, 0 without contacts), without building the snapshot:
+  // how hard a scene presses its contacts, in a model that stays elastic however hard that is.
   virtual double max_compression_m() const = 0;
   virtual double time_s() const = 0;
   virtual std::int64_t step_count() const = 0;
