@@ -11,17 +11,23 @@
 namespace dustagg {
 namespace {
 
-TEST(Ensemble, MembersDoNotInteractAndMemberZeroIsTheLoneRun) {
+// An ensemble of `members` RBD cakes of n monomers on a square base of side base_m.
+Scene rbd_cake_scene(int n, double base_m, int members, std::uint64_t seed) {
   Scene scene;
   scene.material = silicate();
   GeneratorOptions o;
   o.kind = "rbd";
-  o.n = 600;
-  o.base_x_m = o.base_z_m = 10e-6;
-  o.seed = 5;
+  o.n = n;
+  o.base_x_m = o.base_z_m = base_m;
+  o.seed = seed;
   scene.generator = o;
+  scene.members = members;
+  return scene;
+}
+
+TEST(Ensemble, MembersDoNotInteractAndMemberZeroIsTheLoneRun) {
+  Scene scene = rbd_cake_scene(600, 10e-6, 3, 5);
   scene.projectiles = {4, 15.0, 0.0, 0.3e-6};
-  scene.members = 3;
   const Ensemble ensemble = build_ensemble(scene);
   ASSERT_EQ(ensemble.first.size(), 4u);
   const Particles lone = build_member(scene, 0);
@@ -47,14 +53,7 @@ TEST(Ensemble, MembersDoNotInteractAndMemberZeroIsTheLoneRun) {
 TEST(Ensemble, MemberGroupsKeepMembersApartEvenWhenTheyOverlap) {
   // Member 1 laid over member 0: with the groups of member_groups no contact joins them; without, the
   // engine finds the overlaps (or refuses the crowding).
-  Scene scene;
-  scene.material = silicate();
-  GeneratorOptions o;
-  o.kind = "rbd";
-  o.n = 300;
-  o.base_x_m = o.base_z_m = 8e-6;
-  scene.generator = o;
-  scene.members = 2;
+  Scene scene = rbd_cake_scene(300, 8e-6, 2, 1);
   Ensemble ensemble = build_ensemble(scene);
   const Particles second = build_member(scene, 1);
   for (std::size_t i = 0; i < second.size(); ++i) ensemble.particles.position_m[ensemble.first[1] + i] = second.position_m[i];
