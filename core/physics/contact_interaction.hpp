@@ -77,9 +77,22 @@ DUSTAGG_HD TangentialInteraction tangential_interaction(const ContactLaw& law, T
                                                         TangentialHistory& h) {
   TangentialInteraction out;
   Vec3 n1 = rotate(qi, h.pointer_i_body), n2 = rotate(qj, h.pointer_j_body);
+  // Each displacement is measured once; only an inelastic correction (rare) measures them again.
+  Vec3 xi_s = Vec3::Zero(), xi_r = Vec3::Zero();
+  const auto measure = [&] {
+    if (fx.sliding) xi_s = sliding_displacement(radius_m, n1, n2, normal);
+    if (fx.rolling) xi_r = rolling_displacement(law, n1, n2);
+  };
+  measure();
   if (!first_evaluation) {
-    if (fx.sliding) out.dissipated.sliding_J = apply_inelastic_sliding(law, radius_m, n1, n2, normal);
-    if (fx.rolling) out.dissipated.rolling_J = apply_inelastic_rolling(law, n1, n2);
+    if (fx.sliding && beyond_critical(xi_s, law.xi_slide_crit_m)) {
+      out.dissipated.sliding_J = apply_inelastic_sliding(law, radius_m, n1, n2, normal);
+      measure();
+    }
+    if (fx.rolling && beyond_critical(xi_r, law.xi_roll_crit_m)) {
+      out.dissipated.rolling_J = apply_inelastic_rolling(law, n1, n2);
+      measure();
+    }
     out.pointers_moved = out.dissipated.sliding_J > 0.0 || out.dissipated.rolling_J > 0.0;
     if (out.pointers_moved) {
       h.pointer_i_body = rotate(qi.conjugate(), n1);
@@ -91,13 +104,13 @@ DUSTAGG_HD TangentialInteraction tangential_interaction(const ContactLaw& law, T
     out.force_i = s.force_i;
     out.torque_i = s.torque_i;
     out.torque_j = s.torque_j;
-    out.elastic.sliding_J = spring_energy(law.k_slide_N_m, sliding_displacement(radius_m, n1, n2, normal).squaredNorm());
+    out.elastic.sliding_J = spring_energy(law.k_slide_N_m, xi_s.squaredNorm());
   }
   if (fx.rolling) {
     const Vec3 t = rolling_torque(law, n1, n2);
     out.torque_i += t;
     out.torque_j -= t;
-    out.elastic.rolling_J = spring_energy(law.k_roll_N_m, rolling_displacement(law, n1, n2).squaredNorm());
+    out.elastic.rolling_J = spring_energy(law.k_roll_N_m, xi_r.squaredNorm());
   }
   if (fx.twisting) {
     if (!first_evaluation) {

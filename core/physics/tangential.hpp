@@ -35,6 +35,9 @@ DUSTAGG_HD double pointer_shift_factor(const Vec3& n, const Vec3& c) {
   return denominator > 1e-12 ? 1.0 / denominator : 1.0;
 }
 
+// Whether a spring displacement exceeds its critical length (compared squared: no root needed).
+DUSTAGG_HD bool beyond_critical(const Vec3& xi, double critical_m) { return xi.squaredNorm() > critical_m * critical_m; }
+
 // Energy that the inelastic clamp of a spring of stiffness k removes when it brings a displacement
 // of length |xi_before| back to |xi_after|: the saturated force k |xi_after| works over the excess
 // (physics.md §3.5: k xi_crit (|xi| - xi_crit) per event).
@@ -47,9 +50,8 @@ DUSTAGG_HD double clamp_dissipation(double stiffness, double length_before, doub
 DUSTAGG_HD double apply_inelastic_sliding(const ContactLaw& law, double radius_m, Vec3& n1, Vec3& n2,
                                           const Vec3& nc) {
   const Vec3 xi = sliding_displacement(radius_m, n1, n2, nc);
-  const double length_squared = xi.squaredNorm();  // compared squared: the elastic case needs no root
-  if (!(length_squared > law.xi_slide_crit_m * law.xi_slide_crit_m)) return 0.0;
-  const double length = math::sqrt(length_squared);
+  if (!beyond_critical(xi, law.xi_slide_crit_m)) return 0.0;
+  const double length = xi.norm();
   const Vec3 excess = (1.0 - law.xi_slide_crit_m / length) * xi;
   const double alpha1 = pointer_shift_factor(n1, excess);
   const double alpha2 = pointer_shift_factor(n2, excess);
@@ -63,9 +65,8 @@ DUSTAGG_HD double apply_inelastic_sliding(const ContactLaw& law, double radius_m
 // xi_crit is split equally between the two pointers (c / r = c / (2R) each). Returns the dissipation.
 DUSTAGG_HD double apply_inelastic_rolling(const ContactLaw& law, Vec3& n1, Vec3& n2) {
   const Vec3 xi = rolling_displacement(law, n1, n2);
-  const double length_squared = xi.squaredNorm();
-  if (!(length_squared > law.xi_roll_crit_m * law.xi_roll_crit_m)) return 0.0;
-  const double length = math::sqrt(length_squared);
+  if (!beyond_critical(xi, law.xi_roll_crit_m)) return 0.0;
+  const double length = xi.norm();
   const Vec3 excess = (1.0 - law.xi_roll_crit_m / length) * xi;
   const double alpha1 = pointer_shift_factor(n1, excess);
   const double alpha2 = pointer_shift_factor(n2, excess);
