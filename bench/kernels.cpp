@@ -61,6 +61,7 @@ void kokkos_forces(benchmark::State& state, const std::string& kind, bool atomic
   KokkosEngine<Space, FullViscoelastic> engine(config, sample(kind, state.range(0)), "bench");
   engine.step();
   for (auto _ : state) {
+    engine.measure_contacts();  // the geometry pass is part of the evaluation
     engine.compute_forces(false);
     Kokkos::fence();
   }

@@ -210,6 +210,7 @@ class KokkosEngine final : public Engine {
     n_contacts_ = static_cast<int>(s.contacts.size());
     rebuild_slots();
     candidate_count_ = View<int*>();  // positions changed wholesale: the next step searches afresh
+    geometry_valid_ = false;
     ledger_ = s.ledger;
     step_count_ = s.step;
     host_valid_ = false;
@@ -224,10 +225,10 @@ class KokkosEngine final : public Engine {
   // Bytes the engine allocates per particle and per contact slot of its capacity (run summaries).
   // Per particle: 9 rows of 3 doubles (x, v, omega, force, torque and their old copies, x at the last
   // search) and the orientation (walls add their contacts); ints: contact slots with their partners, new
-  // touching partners and skin candidates, 6 counters, indices and the group, and the cell buckets (2 per
-  // particle, start and fill).
+  // touching partners, skin candidates and those not in contact, 7 counters, indices and the group, and
+  // the cell buckets (2 per particle, start and fill).
   static std::size_t particle_bytes() {
-    return sizeof(double) * (9 * 3 + 4) + sizeof(int) * (3 * slots_per_particle + candidates_per_particle + 6 + 2 * 2);
+    return sizeof(double) * (9 * 3 + 4) + sizeof(int) * (3 * slots_per_particle + 2 * candidates_per_particle + 7 + 2 * 2);
   }
   // Per contact: the history, double-buffered for the survivors' copy (ids and new flag, previous normal,
   // compression, and what the effect set needs), plus the force results
@@ -329,18 +330,25 @@ class KokkosEngine final : public Engine {
   KOKKOS_INLINE_FUNCTION static Quat quat(const View<double* [4]>& q, int i) { return Quat(q(i, 0), q(i, 1), q(i, 2), q(i, 3)); }
 
   // ---- 1, 2: predictor and rotation ----------------------------------------------------------------
+  // Also finds how far the particles have moved since the last candidate search (the skin check).
   void predict() {
+    geometry_valid_ = false;
     const double dt = config_.dt_s, m = monomer_.mass_kg, inertia = monomer_.inertia_kg_m2;
     auto x = x_;
     auto x_old = x_old_;
+    auto x_search = x_at_search_;
     auto v = v_;
     auto w = w_;
     auto f = f_old_;
     auto t = t_old_;
     auto q = q_;
-    Kokkos::parallel_for(
-        "dustagg::predict", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int p) {
-          set_row(x, p, row(x_old, p) + (row(v, p) * dt + row(f, p) * (dt * dt / (2.0 * m))));  // the reference's association
+    Kokkos::parallel_reduce(
+        "dustagg::predict", Kokkos::RangePolicy<Space>(0, n_),
+        KOKKOS_LAMBDA(const int p, double& moved2) {
+          const Vec3 moved = row(x_old, p) + (row(v, p) * dt + row(f, p) * (dt * dt / (2.0 * m)));  // the reference's association
+          set_row(x, p, moved);
+          const double d2 = (moved - row(x_search, p)).squaredNorm();
+          if (!(d2 <= moved2)) moved2 = d2;  // NaN propagates, forcing a new search
           const Vec3 spin = row(w, p) + row(t, p) * (dt / (2.0 * inertia));
           const double angle = spin.norm() * dt;
           if (angle > 0.0) {
@@ -348,7 +356,8 @@ class KokkosEngine final : public Engine {
             turned.normalize();
             q(p, 0) = turned.w(), q(p, 1) = turned.x(), q(p, 2) = turned.y(), q(p, 3) = turned.z();
           }
-        });
+        },
+        Kokkos::Max<double>(moved_since_search2_));
   }
 
   // ---- 3a: cell list and touching pairs ----------------------------------------------------------
@@ -404,19 +413,8 @@ class KokkosEngine final : public Engine {
 
   bool candidates_valid() const {
     if (candidate_count_.extent(0) == 0) return false;
-    auto x = x_;
-    auto x0 = x_at_search_;
-    double moved2 = 0.0;
-    Kokkos::parallel_reduce(
-        "dustagg::skin_check", Kokkos::RangePolicy<Space>(0, n_),
-        KOKKOS_LAMBDA(const int p, double& largest) {
-          const double dx = x(p, 0) - x0(p, 0), dy = x(p, 1) - x0(p, 1), dz = x(p, 2) - x0(p, 2);
-          const double d2 = dx * dx + dy * dy + dz * dz;
-          if (!(d2 <= largest)) largest = d2;  // NaN propagates, forcing a new search
-        },
-        Kokkos::Max<double>(moved2));
     const double half_skin = 0.5 * skin_m();
-    return moved2 < half_skin * half_skin;
+    return moved_since_search2_ < half_skin * half_skin;  // measured in predict()
   }
 
   void search_candidates() {
@@ -431,6 +429,8 @@ class KokkosEngine final : public Engine {
       new_partners_ = View<int**>("new_partners", n_, slots_per_particle);
       candidates_ = View<int**>("candidates", n_, candidates_per_particle);
       candidate_count_ = View<int*>("candidate_count", n_);
+      free_candidates_ = View<int**>("free_candidates", n_, candidates_per_particle);
+      free_count_ = View<int*>("free_candidate_count", n_);
       x_at_search_ = View<double* [3]>("x_at_search", n_);
       cell_hash_ = make_cell_hash(buckets);
     }
@@ -446,6 +446,7 @@ class KokkosEngine final : public Engine {
     Kokkos::deep_copy(start, 0);
     Kokkos::deep_copy(fill, 0);
     Kokkos::deep_copy(x_at_search_, x_);
+    moved_since_search2_ = 0.0;
     const int n = n_;
     // Counting sort of particles by hashed cell.
     Kokkos::parallel_for(
@@ -493,48 +494,67 @@ class KokkosEngine final : public Engine {
           if (found > largest) largest = found;
         },
         Kokkos::Max<int>(most));
+    free_candidates_valid_ = false;
     if (most > candidates_per_particle)
       throw std::runtime_error(fmt::format("more than {} particles within 2r + skin of one particle at step {} (overlapping state?)",
                                            int(candidates_per_particle), step_count_));
   }
 
   // The touching pairs (j > i, d < 2r) among the candidates that are not contacts yet, per particle in
-  // candidate (original id) order. A pair is known when i's slots hold j as a second particle; a step
-  // in which nothing touches anew (most steps) then ends here.
+  // candidate (original id) order; a step in which nothing touches anew (most steps) ends here. Only
+  // the free candidates are looked at: a contact's partner needs no distance check.
   void filter_candidates() {
+    if (!free_candidates_valid_) list_free_candidates();
     const double touch2 = 4.0 * monomer_.radius_m * monomer_.radius_m;
     auto x = x_;
-    auto candidates = candidates_;
-    auto candidate_count = candidate_count_;
+    auto free_candidates = free_candidates_;
+    auto free_count = free_count_;
     auto count = new_pair_count_;
     auto partners = new_partners_;
-    auto slot_partner = slot_partner_;
-    auto slot_count = slot_count_;
     int overfull = 0;
     Kokkos::parallel_reduce(
         "dustagg::new_touching_pairs", Kokkos::RangePolicy<Space>(0, n_),
         KOKKOS_LAMBDA(const int i, int& found_total, int& overfull_particles) {
-          int touching = 0, found = 0;
-          for (int c = 0; c < candidate_count(i); ++c) {
-            const int j = candidates(i, c);
+          int found = 0;
+          for (int c = 0; c < free_count(i); ++c) {
+            const int j = free_candidates(i, c);
             const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
             if (!(ddx * ddx + ddy * ddy + ddz * ddz < touch2)) continue;  // NaN never touches
-            ++touching;
-            bool known = false;
-            for (int s = 0; s < slot_count(i); ++s) known = known || slot_partner(i, s) == j;
-            if (known) continue;
             if (found < slots_per_particle) partners(i, found) = j;
             ++found;
           }
           count(i) = found;
           found_total += found;
-          if (touching > slots_per_particle) ++overfull_particles;
+          if (found > slots_per_particle) ++overfull_particles;
         },
         n_new_pairs_, overfull);
-    // More than 12 touching partners cannot all become contacts: a capacity error.
+    // More new touching partners than a particle has slots cannot all become contacts: a capacity error.
     if (overfull > 0)
       throw std::runtime_error(fmt::format("contact capacity exceeded: a particle touches more than {} others at step {}",
                                            int(slots_per_particle), step_count_));
+  }
+
+  // Each particle's candidates that are not its contacts (a contact is known when i's slots hold j as
+  // a second particle), in candidate order. Listed anew after the candidates or the contacts changed.
+  void list_free_candidates() {
+    auto candidates = candidates_;
+    auto candidate_count = candidate_count_;
+    auto free_candidates = free_candidates_;
+    auto free_count = free_count_;
+    auto slot_partner = slot_partner_;
+    auto slot_count = slot_count_;
+    Kokkos::parallel_for(
+        "dustagg::free_candidates", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int i) {
+          int kept = 0;
+          for (int c = 0; c < candidate_count(i) && c < candidates_per_particle; ++c) {
+            const int j = candidates(i, c);
+            bool known = false;
+            for (int s = 0; s < slot_count(i); ++s) known = known || slot_partner(i, s) == j;
+            if (!known) free_candidates(i, kept++) = j;
+          }
+          free_count(i) = kept;
+        });
+    free_candidates_valid_ = true;
   }
 
   // ---- locality -----------------------------------------------------------------------------------
@@ -606,6 +626,7 @@ class KokkosEngine final : public Engine {
     if constexpr (Fx::twisting) permute_rows(cur_.twist, cfrom, m);
     if constexpr (Fx::damping_history) permute_rows(cur_.damping_old, cfrom, m);
     if constexpr (Fx::pointers || Fx::twisting) permute_rows(cur_.springs_old, cfrom, m);
+    geometry_valid_ = false;
     rebuild_slots();
     permute_candidates(from, to);
   }
@@ -626,6 +647,7 @@ class KokkosEngine final : public Engine {
         });
     candidates_ = moved;
     candidate_count_ = moved_count;
+    free_candidates_valid_ = false;
     permute_rows(x_at_search_, from, n_);
   }
 
@@ -680,19 +702,22 @@ class KokkosEngine final : public Engine {
     auto q = q_;
     auto w = w_;
     auto t_old = t_old_;
+    // This step's geometry of every contact, which also tells how many break.
+    const int broken = measure_contacts();
+    if (broken == 0) {
+      if (append_new_contacts(/*initial=*/false) > 0) rebuild_slots();  // unchanged contacts keep their slots
+      return;
+    }
     // Broken contacts: book their losses (physics.md §2.4, contact_interaction.hpp) and drop them.
     double lost_contact = 0, lost_damping = 0, lost_rolling = 0, lost_sliding = 0, lost_twisting = 0;
-    int broken = 0;
     const double potential_at_break = jkr_potential(law, law.a_break_m);
     Kokkos::parallel_reduce(
         "dustagg::broken_contacts", Kokkos::RangePolicy<Space>(0, n_contacts_),
-        KOKKOS_LAMBDA(const int c, int& count, double& contact, double& damping, double& rolling, double& sliding,
-                      double& twisting) {
+        KOKKOS_LAMBDA(const int c, double& contact, double& damping, double& rolling, double& sliding, double& twisting) {
           const int i = a.ci(c), j = a.cj(c);
           const Vec3 separation = row(x, i) - row(x, j);
           const double compression = 2.0 * r - separation.norm();
           if (!jkr_contact_breaks(law, compression)) return;
-          ++count;
           contact += potential_at_break;
           if (Fx::damping_history) damping += 0.5 * a.damping_old(c) * (compression - a.delta_old(c));
           if (Fx::pointers || Fx::twisting) {
@@ -706,29 +731,64 @@ class KokkosEngine final : public Engine {
             rolling += lost.rolling_J, sliding += lost.sliding_J, twisting += lost.twisting_J;
           }
         },
-        broken, lost_contact, lost_damping, lost_rolling, lost_sliding, lost_twisting);
+        lost_contact, lost_damping, lost_rolling, lost_sliding, lost_twisting);
     ledger_.dissipated_contact_J += lost_contact;
     ledger_.dissipated_damping_J += lost_damping;
     ledger_.dissipated_rolling_J += lost_rolling;
     ledger_.dissipated_sliding_J += lost_sliding;
     ledger_.dissipated_twisting_J += lost_twisting;
-    // Survivors keep their order and history (copied only when some contact broke).
-    if (broken > 0) {
-      int kept = 0;
-      Kokkos::parallel_scan(
-          "dustagg::keep_contacts", Kokkos::RangePolicy<Space>(0, n_contacts_),
-          KOKKOS_LAMBDA(const int c, int& position, const bool final) {
-            const double compression = 2.0 * r - (row(x, a.ci(c)) - row(x, a.cj(c))).norm();
-            if (jkr_contact_breaks(law, compression)) return;
-            if (final) copy_contact(a, c, b, position);
-            ++position;
-          },
-          kept);
-      std::swap(cur_, next_);
-      n_contacts_ = kept;
-    }
-    const int added = append_new_contacts(/*initial=*/false);
-    if (broken > 0 || added > 0) rebuild_slots();  // unchanged contacts keep their slots
+    // Survivors keep their order and history; their geometry is measured again before the forces.
+    auto distance = contact_distance_;
+    int kept = 0;
+    Kokkos::parallel_scan(
+        "dustagg::keep_contacts", Kokkos::RangePolicy<Space>(0, n_contacts_),
+        KOKKOS_LAMBDA(const int c, int& position, const bool final) {
+          if (jkr_contact_breaks(law, 2.0 * r - distance(c))) return;
+          if (final) copy_contact(a, c, b, position);
+          ++position;
+        },
+        kept);
+    std::swap(cur_, next_);
+    n_contacts_ = kept;
+    geometry_valid_ = false;
+    append_new_contacts(/*initial=*/false);
+    rebuild_slots();
+  }
+
+  // This evaluation's normal, distance and contact radius of contact c (of i and j), in contact_normal_,
+  // contact_distance_ and contact_radius_; returns its compression.
+  KOKKOS_INLINE_FUNCTION static double measure(const View<double* [3]>& x, int i, int j, int c, const View<double* [3]>& normal,
+                                               const View<double*>& distance, const View<double*>& radius,
+                                               const ContactLaw& law, double r) {
+    const Vec3 separation = row(x, i) - row(x, j);
+    const double d = separation.norm();
+    set_row(normal, c, separation / d);
+    distance(c) = d;
+    radius(c) = jkr_contact_radius(law, 2.0 * r - d);
+    return 2.0 * r - d;
+  }
+
+  // Every contact's geometry at the current positions, in a loop of its own: its short body lets a core
+  // overlap the chains of divisions and square roots (distance, normal, Newton iterations) of
+  // consecutive contacts, which the long force kernel cannot, and the force kernel then reads no
+  // partner positions. Returns how many contacts are stretched beyond breaking.
+  int measure_contacts() {
+    const double r = monomer_.radius_m;
+    const ContactLaw law = law_;
+    ContactArrays a = cur_;
+    auto x = x_;
+    auto normal = contact_normal_;
+    auto distance = contact_distance_;
+    auto radius = contact_radius_;
+    int broken = 0;
+    Kokkos::parallel_reduce(
+        "dustagg::contact_geometry", Kokkos::RangePolicy<Space>(0, n_contacts_),
+        KOKKOS_LAMBDA(const int c, int& count) {
+          if (jkr_contact_breaks(law, measure(x, a.ci(c), a.cj(c), c, normal, distance, radius, law, r))) ++count;
+        },
+        broken);
+    geometry_valid_ = true;
+    return broken;
   }
 
   KOKKOS_INLINE_FUNCTION static TangentialHistory history(const ContactArrays& a, int c) {
@@ -760,12 +820,16 @@ class KokkosEngine final : public Engine {
     const int added = n_new_pairs_, base = n_contacts_;
     if (added == 0) return 0;
     if (base + added > capacity_) throw std::runtime_error("contact capacity exceeded");
+    const ContactLaw law = law_;
     ContactArrays a = cur_;
     auto x = x_;
     auto x_old = x_old_;
     auto q = q_;
     auto count = new_pair_count_;
     auto partners = new_partners_;
+    auto normal_now = contact_normal_;
+    auto distance = contact_distance_;
+    auto radius = contact_radius_;
     const int n = n_;
     Kokkos::parallel_scan(
         "dustagg::new_offsets", Kokkos::RangePolicy<Space>(0, n + 1),
@@ -778,10 +842,10 @@ class KokkosEngine final : public Engine {
         "dustagg::create_contacts", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
           for (int k = count(i); k < count(i + 1); ++k) {
             const int j = partners(i, k - count(i)), c = base + k;
-            const Vec3 normal = (row(x, i) - row(x, j)).normalized();
+            const double compression = measure(x, i, j, c, normal_now, distance, radius, law, r);
+            const Vec3 normal = row(normal_now, c);
             a.ci(c) = i, a.cj(c) = j;
             set_row(a.normal_old, c, normal);
-            const double compression = 2.0 * r - (row(x, i) - row(x, j)).norm();
             // Loaded samples start at delta_old = delta; contacts made in a step from the true
             // compression at the step's start, with the damping rate counted from 0 (physics.md §4a).
             a.delta_old(c) = initial ? compression : 2.0 * r - (row(x_old, i) - row(x_old, j)).norm();
@@ -800,6 +864,7 @@ class KokkosEngine final : public Engine {
   // particle is the contact's second: the gather reads its role there, the search for new pairs its
   // known partners.
   void rebuild_slots() {
+    free_candidates_valid_ = false;
     ContactArrays a = cur_;
     auto slot = slot_;
     auto slot_partner = slot_partner_;
@@ -863,21 +928,10 @@ class KokkosEngine final : public Engine {
     auto f = f_;
     auto t = t_;
     if (atomics) Kokkos::deep_copy(f_, 0.0), Kokkos::deep_copy(t_, 0.0);
-    // The geometry and the contact radii first, in a loop of their own: its short body lets a core
-    // overlap the chains of divisions and square roots (distance, normal, Newton iterations) of
-    // consecutive contacts, which the long force kernel cannot, and the force kernel then reads no
-    // partner positions.
+    if (!geometry_valid_) measure_contacts();
     auto normal_now = contact_normal_;
     auto distance_now = contact_distance_;
     auto radius = contact_radius_;
-    Kokkos::parallel_for(
-        "dustagg::contact_geometry", Kokkos::RangePolicy<Space>(0, n_contacts_), KOKKOS_LAMBDA(const int c) {
-          const Vec3 separation = row(x, a.ci(c)) - row(x, a.cj(c));
-          const double distance = separation.norm();
-          set_row(normal_now, c, separation / distance);
-          distance_now(c) = distance;
-          radius(c) = jkr_contact_radius(law, 2.0 * r - distance);
-        });
     // The energy channels are summed in the kernel (one pass, no per-contact energy terms stored).
     double sums[n_wall_channels] = {};
     // How far ahead the force kernel prefetches partner rows on host backends: 16 contacts (about
@@ -1050,10 +1104,13 @@ class KokkosEngine final : public Engine {
   View<int*> group_;  // its ensemble group: particles of different groups never interact
   ContactArrays cur_, next_;
   View<double* [3]> cf_, cti_, ctj_;
-  View<double* [3]> contact_normal_;             // this evaluation's geometry, from the first pass over the contacts
+  View<double* [3]> contact_normal_;             // this evaluation's geometry, from measure_contacts
   View<double*> contact_distance_, contact_radius_;
-  View<int**> slot_, slot_partner_, new_partners_, candidates_;
-  View<int*> candidate_count_;
+  View<int**> slot_, slot_partner_, new_partners_, candidates_, free_candidates_;
+  View<int*> candidate_count_, free_count_;
+  bool free_candidates_valid_ = false;
+  double moved_since_search2_ = 0.0;  // the largest squared displacement since the last search, m^2
+  bool geometry_valid_ = false;  // contact_normal_, contact_distance_ and contact_radius_ hold the current positions' values  // free_candidates_ agree with the candidates and the slots
   View<double* [3]> x_at_search_;
   CellHash cell_hash_{};
   View<int*> slot_count_, bucket_start_, bucket_fill_, sorted_, new_pair_count_;
