@@ -698,10 +698,11 @@ class KokkosEngine final : public Engine {
     const double inertia = monomer_.inertia_kg_m2, dt = config_.dt_s;
     const TangentialSwitches fx{Fx::rolling, Fx::sliding, Fx::twisting};
     ContactArrays a = cur_, b = next_;
-    auto x = x_;
     auto q = q_;
     auto w = w_;
     auto t_old = t_old_;
+    auto normal_now = contact_normal_;
+    auto distance = contact_distance_;
     // This step's geometry of every contact, which also tells how many break.
     const int broken = measure_contacts();
     if (broken == 0) {
@@ -715,8 +716,7 @@ class KokkosEngine final : public Engine {
         "dustagg::broken_contacts", Kokkos::RangePolicy<Space>(0, n_contacts_),
         KOKKOS_LAMBDA(const int c, double& contact, double& damping, double& rolling, double& sliding, double& twisting) {
           const int i = a.ci(c), j = a.cj(c);
-          const Vec3 separation = row(x, i) - row(x, j);
-          const double compression = 2.0 * r - separation.norm();
+          const double compression = 2.0 * r - distance(c);  // as measured above
           if (!jkr_contact_breaks(law, compression)) return;
           contact += potential_at_break;
           if (Fx::damping_history) damping += 0.5 * a.damping_old(c) * (compression - a.delta_old(c));
@@ -724,8 +724,8 @@ class KokkosEngine final : public Engine {
             TangentialHistory h = history(a, c);
             const SpinState spin{row(w, i), row(w, j), row(t_old, i), row(t_old, j)};
             const TangentialInteraction end = tangential_interaction(law, fx, r, inertia, dt, quat(q, i), quat(q, j), spin,
-                                                                     row(a.normal_old, c), separation.normalized(),
-                                                                     separation.norm(), false, h);
+                                                                     row(a.normal_old, c), row(normal_now, c),
+                                                                     distance(c), false, h);
             const SpringEnergies last{a.springs_old(c, 0), a.springs_old(c, 1), a.springs_old(c, 2)};
             const SpringEnergies lost = broken_spring_loss(last, end);
             rolling += lost.rolling_J, sliding += lost.sliding_J, twisting += lost.twisting_J;
@@ -738,7 +738,6 @@ class KokkosEngine final : public Engine {
     ledger_.dissipated_sliding_J += lost_sliding;
     ledger_.dissipated_twisting_J += lost_twisting;
     // Survivors keep their order and history; their geometry is measured again before the forces.
-    auto distance = contact_distance_;
     int kept = 0;
     Kokkos::parallel_scan(
         "dustagg::keep_contacts", Kokkos::RangePolicy<Space>(0, n_contacts_),
