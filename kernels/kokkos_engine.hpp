@@ -911,83 +911,197 @@ class KokkosEngine final : public Engine {
   }
 
   // ---- 4: forces -----------------------------------------------------------------------------------
+  // The eight energy channels of one evaluation, reduced in the force kernel.
+  struct Channels {
+    double &e_n, &e_r, &e_s, &e_t, &d_d, &d_r, &d_s, &d_t;
+  };
+
+  // What the force kernel reads and writes. contact_force evaluates one contact on any backend;
+  // contact_forces_in_lanes (host compilers) evaluates a batch in SIMD lanes with the same formulas.
+  struct ForceKernel {
+    ContactArrays a;
+    View<double* [4]> q;
+    View<double* [3]> w, t_old, cf, cti, ctj, f, t, normal_now;
+    View<double*> distance_now, radius;
+    ContactLaw law;
+    TangentialSwitches fx;
+    double r, dt, inertia;
+    bool first_evaluation, atomics;
+    int n_contacts;
+  };
+
+  // How far ahead the force kernel prefetches partner rows on host backends: 16 contacts (about
+  // five particles) measured best on a 5e4 BAM2 aggregate, 16.2 -> 14.5 ms (4 and 8: 15 ms).
+  static constexpr int prefetch_distance = 16;
+
+  KOKKOS_INLINE_FUNCTION static void prefetch_partner(const ForceKernel& k, int c) {
+    // Partner j's rows, a few contacts ahead: j jumps about in storage, i walks through it in order.
+    if (c + prefetch_distance < k.n_contacts) {
+      const int ahead = k.a.cj(c + prefetch_distance);
+      kokkos_compat::prefetch(&k.q(ahead, 0)), kokkos_compat::prefetch(&k.w(ahead, 0));
+      kokkos_compat::prefetch(&k.t_old(ahead, 0));
+    }
+  }
+
+  // The history a contact keeps from this evaluation for the next one.
+  KOKKOS_INLINE_FUNCTION static void keep_evaluation(const ForceKernel& k, int c, const Vec3& normal, double compression,
+                                                     double damping_N) {
+    set_row(k.a.normal_old, c, normal);
+    k.a.delta_old(c) = compression;
+    if (k.a.is_new(c)) k.a.is_new(c) = 0;
+    if (Fx::damping_history) k.a.damping_old(c) = damping_N;
+  }
+
+  KOKKOS_INLINE_FUNCTION static void contact_force(const ForceKernel& k, int c, const Channels& s) {
+    prefetch_partner(k, c);
+    const ContactArrays& a = k.a;
+    const int i = a.ci(c), j = a.cj(c);
+    const double distance = k.distance_now(c);
+    const Vec3 normal = row(k.normal_now, c);
+    const double compression = 2.0 * k.r - distance;
+    const double damping_old = Fx::damping_history ? a.damping_old(c) : 0.0;
+    const NormalInteraction nrm = normal_interaction_at(k.law, Fx::damping, k.dt, k.radius(c), compression, a.delta_old(c),
+                                                        a.is_new(c) != 0, damping_old);
+    Vec3 force = nrm.force_N * normal, torque_i = Vec3::Zero(), torque_j = Vec3::Zero();
+    SpringEnergies elastic, dissipated;
+    if (Fx::pointers || Fx::twisting) {
+      TangentialHistory h = history(a, c);
+      const SpinState spin{row(k.w, i), row(k.w, j), row(k.t_old, i), row(k.t_old, j)};
+      const TangentialInteraction t = tangential_interaction(k.law, k.fx, k.r, k.inertia, k.dt, quat(k.q, i), quat(k.q, j),
+                                                             spin, row(a.normal_old, c), normal, distance,
+                                                             k.first_evaluation, h);
+      // Only what changed is written back: the pointers move only in an inelastic correction.
+      if (t.pointers_moved) store_pointers(a, c, h);
+      if (Fx::twisting) a.twist(c) = h.twist_rad;
+      force += t.force_i, torque_i = t.torque_i, torque_j = t.torque_j;
+      elastic = t.elastic, dissipated = t.dissipated;
+      a.springs_old(c, 0) = elastic.rolling_J, a.springs_old(c, 1) = elastic.sliding_J, a.springs_old(c, 2) = elastic.twisting_J;
+    }
+    if (k.atomics) {
+      for (int d = 0; d < 3; ++d) {
+        Kokkos::atomic_add(&k.f(i, d), force[d]), Kokkos::atomic_add(&k.f(j, d), -force[d]);
+        Kokkos::atomic_add(&k.t(i, d), torque_i[d]), Kokkos::atomic_add(&k.t(j, d), torque_j[d]);
+      }
+    } else {
+      set_row(k.cf, c, force), set_row(k.cti, c, torque_i), set_row(k.ctj, c, torque_j);
+    }
+    s.e_n += nrm.potential_J, s.e_r += elastic.rolling_J, s.e_s += elastic.sliding_J, s.e_t += elastic.twisting_J;
+    s.d_d += nrm.damping_work_J, s.d_r += dissipated.rolling_J, s.d_s += dissipated.sliding_J, s.d_t += dissipated.twisting_J;
+    keep_evaluation(k, c, normal, compression, nrm.damping_N);
+  }
+
+#if defined(DUSTAGG_HOST_LANES)
+  // Contacts c0 ... c0 + lane_count - 1 in the lanes of one register, with stored forces (no atomics) and
+  // after the first evaluation. Each lane computes what contact_force computes, to the bit, and the
+  // energies are added lane by lane in contact order, as contact_force adds them. Returns false, having
+  // written nothing, when a spring of the batch slips: the inelastic corrections run per contact.
+  static bool contact_forces_in_lanes(const ForceKernel& k, int c0, const Channels& s) {
+    const ContactArrays& a = k.a;
+    const auto lanes = [c0](const auto& value_of) { return Lanes([&](auto l) { return double(value_of(c0 + int(l))); }); };
+    const auto vector = [&](const View<double* [3]>& v, const auto& index) {
+      return Vector3<Lanes>(lanes([&](int c) { return v(index(c), 0); }), lanes([&](int c) { return v(index(c), 1); }),
+                            lanes([&](int c) { return v(index(c), 2); }));
+    };
+    const auto contact = [](int c) { return c; };
+    const auto first = [&](int c) { return a.ci(c); };
+    const auto second = [&](int c) { return a.cj(c); };
+    const auto orientation = [&](const auto& index) {
+      return Eigen::Quaternion<Lanes>(lanes([&](int c) { return k.q(index(c), 0); }), lanes([&](int c) { return k.q(index(c), 1); }),
+                                      lanes([&](int c) { return k.q(index(c), 2); }), lanes([&](int c) { return k.q(index(c), 3); }));
+    };
+    for (int l = 0; l < lane_count; ++l) prefetch_partner(k, c0 + l);
+    const Vector3<Lanes> normal = vector(k.normal_now, contact);
+    TangentialInteractionOf<Lanes> tan;
+    Lanes twist(0.0);
+    if constexpr (Fx::pointers || Fx::twisting) {
+      SpringStretch<Lanes> stretch{Vector3<Lanes>::Zero(), Vector3<Lanes>::Zero()};
+      if constexpr (Fx::pointers) {
+        stretch = spring_stretch(k.law, k.fx, k.r, rotate(orientation(first), vector(a.b1, contact)),
+                                 rotate(orientation(second), vector(a.b2, contact)), normal);
+        if (any(slips(k.law, stretch))) return false;
+      }
+      if constexpr (Fx::twisting) twist = lanes([&](int c) { return a.twist(c); });
+      const SpinStateOf<Lanes> spin{vector(k.w, first), vector(k.w, second), vector(k.t_old, first), vector(k.t_old, second)};
+      add_spring_forces(k.law, k.fx, k.r, k.inertia, k.dt, spin, vector(a.normal_old, contact), normal,
+                        lanes([&](int c) { return k.distance_now(c); }), false, stretch, twist, tan);
+    }
+    const Lanes compression = 2.0 * k.r - lanes([&](int c) { return k.distance_now(c); });
+    const Lanes damping_old = Fx::damping_history ? lanes([&](int c) { return a.damping_old(c); }) : Lanes(0.0);
+    const LaneMask is_new = lanes([&](int c) { return a.is_new(c); }) != 0.0;
+    const NormalInteractionOf<Lanes> nrm =
+        normal_interaction_at(k.law, Fx::damping, k.dt, lanes([&](int c) { return k.radius(c); }), compression,
+                              lanes([&](int c) { return a.delta_old(c); }), is_new, damping_old);
+    const Vector3<Lanes> force = nrm.force_N * normal + tan.force_i;
+    for (int l = 0; l < lane_count; ++l) {
+      const int c = c0 + l;
+      for (int d = 0; d < 3; ++d) k.cf(c, d) = force[d][l], k.cti(c, d) = tan.torque_i[d][l], k.ctj(c, d) = tan.torque_j[d][l];
+      if constexpr (Fx::twisting) a.twist(c) = twist[l];
+      if constexpr (Fx::pointers || Fx::twisting) {
+        a.springs_old(c, 0) = tan.elastic.rolling_J[l], a.springs_old(c, 1) = tan.elastic.sliding_J[l];
+        a.springs_old(c, 2) = tan.elastic.twisting_J[l];
+      }
+      s.e_n += nrm.potential_J[l], s.e_r += tan.elastic.rolling_J[l], s.e_s += tan.elastic.sliding_J[l];
+      s.e_t += tan.elastic.twisting_J[l], s.d_d += nrm.damping_work_J[l], s.d_r += tan.dissipated.rolling_J[l];
+      s.d_s += tan.dissipated.sliding_J[l], s.d_t += tan.dissipated.twisting_J[l];
+      keep_evaluation(k, c, Vec3(normal[0][l], normal[1][l], normal[2][l]), compression[l], nrm.damping_N[l]);
+    }
+    return true;
+  }
+#endif
+
+  // Whether this backend evaluates the contact forces in SIMD lanes: host spaces, host compilers.
+  static constexpr bool forces_in_lanes() {
+#if defined(DUSTAGG_HOST_LANES)
+    return std::is_same<memory_space, Kokkos::HostSpace>::value;
+#else
+    return false;
+#endif
+  }
+
   void compute_forces(bool first_evaluation) {
-    const double r = monomer_.radius_m, dt = config_.dt_s, inertia = monomer_.inertia_kg_m2;
-    const ContactLaw law = law_;
-    const TangentialSwitches fx{Fx::rolling, Fx::sliding, Fx::twisting};
-    ContactArrays a = cur_;
-    auto x = x_;
-    auto q = q_;
-    auto w = w_;
-    auto t_old = t_old_;
-    auto cf = cf_;
-    auto cti = cti_;
-    auto ctj = ctj_;
     const bool atomics = config_.numerics.atomic_accumulation;
-    auto f = f_;
-    auto t = t_;
     if (atomics) Kokkos::deep_copy(f_, 0.0), Kokkos::deep_copy(t_, 0.0);
     if (!geometry_valid_) measure_contacts();
-    auto normal_now = contact_normal_;
-    auto distance_now = contact_distance_;
-    auto radius = contact_radius_;
+    const ForceKernel k{cur_, q_, w_, t_old_, cf_, cti_, ctj_, f_, t_, contact_normal_, contact_distance_, contact_radius_,
+                        law_, TangentialSwitches{Fx::rolling, Fx::sliding, Fx::twisting}, monomer_.radius_m, config_.dt_s,
+                        monomer_.inertia_kg_m2, first_evaluation, atomics, n_contacts_};
     // The energy channels are summed in the kernel (one pass, no per-contact energy terms stored).
     double sums[n_wall_channels] = {};
-    // How far ahead the force kernel prefetches partner rows on host backends: 16 contacts (about
-    // five particles) measured best on a 5e4 BAM2 aggregate, 16.2 -> 14.5 ms (4 and 8: 15 ms).
-    const int n_contacts = n_contacts_, prefetch_distance = 16;
-    Kokkos::parallel_reduce(
-        "dustagg::contact_forces", Kokkos::RangePolicy<Space>(0, n_contacts_),
-        KOKKOS_LAMBDA(const int c, double& e_n, double& e_r, double& e_s, double& e_t, double& d_d, double& d_r, double& d_s,
-                      double& d_t) {
-          // Partner j's rows, a few contacts ahead: j jumps about in storage, i walks through it in order.
-          if (c + prefetch_distance < n_contacts) {
-            const int ahead = a.cj(c + prefetch_distance);
-            kokkos_compat::prefetch(&q(ahead, 0)), kokkos_compat::prefetch(&w(ahead, 0)), kokkos_compat::prefetch(&t_old(ahead, 0));
-          }
-          const int i = a.ci(c), j = a.cj(c);
-          const double distance = distance_now(c);
-          const Vec3 normal = row(normal_now, c);
-          const double compression = 2.0 * r - distance;
-          const double damping_old = Fx::damping_history ? a.damping_old(c) : 0.0;
-          const NormalInteraction nrm =
-              normal_interaction_at(law, Fx::damping, dt, radius(c), compression, a.delta_old(c), a.is_new(c) != 0, damping_old);
-          Vec3 force = nrm.force_N * normal, torque_i = Vec3::Zero(), torque_j = Vec3::Zero();
-          SpringEnergies elastic, dissipated;
-          if (Fx::pointers || Fx::twisting) {
-            TangentialHistory h = history(a, c);
-            const SpinState spin{row(w, i), row(w, j), row(t_old, i), row(t_old, j)};
-            const TangentialInteraction t = tangential_interaction(law, fx, r, inertia, dt, quat(q, i), quat(q, j), spin,
-                                                                   row(a.normal_old, c), normal, distance,
-                                                                   first_evaluation, h);
-            // Only what changed is written back: the pointers move only in an inelastic correction.
-            if (t.pointers_moved) store_pointers(a, c, h);
-            if (Fx::twisting) a.twist(c) = h.twist_rad;
-            force += t.force_i, torque_i = t.torque_i, torque_j = t.torque_j;
-            elastic = t.elastic, dissipated = t.dissipated;
-            a.springs_old(c, 0) = elastic.rolling_J, a.springs_old(c, 1) = elastic.sliding_J, a.springs_old(c, 2) = elastic.twisting_J;
-          }
-          if (atomics) {
-            for (int k = 0; k < 3; ++k) {
-              Kokkos::atomic_add(&f(i, k), force[k]), Kokkos::atomic_add(&f(j, k), -force[k]);
-              Kokkos::atomic_add(&t(i, k), torque_i[k]), Kokkos::atomic_add(&t(j, k), torque_j[k]);
-            }
-          } else {
-            set_row(cf, c, force), set_row(cti, c, torque_i), set_row(ctj, c, torque_j);
-          }
-          e_n += nrm.potential_J, e_r += elastic.rolling_J, e_s += elastic.sliding_J, e_t += elastic.twisting_J;
-          d_d += nrm.damping_work_J, d_r += dissipated.rolling_J, d_s += dissipated.sliding_J, d_t += dissipated.twisting_J;
-          set_row(a.normal_old, c, normal);
-          a.delta_old(c) = compression;
-          if (a.is_new(c)) a.is_new(c) = 0;
-          if (Fx::damping_history) a.damping_old(c) = nrm.damping_N;
-        },
-        sums[e_normal], sums[e_rolling], sums[e_sliding], sums[e_twisting], sums[d_damping], sums[d_rolling], sums[d_sliding],
-        sums[d_twisting]);
+    if (forces_in_lanes() && !atomics && !first_evaluation) {
+      contact_forces_by_batch(k, sums);
+    } else {
+      Kokkos::parallel_reduce(
+          "dustagg::contact_forces", Kokkos::RangePolicy<Space>(0, n_contacts_),
+          KOKKOS_LAMBDA(const int c, double& e_n, double& e_r, double& e_s, double& e_t, double& d_d, double& d_r,
+                        double& d_s, double& d_t) { contact_force(k, c, Channels{e_n, e_r, e_s, e_t, d_d, d_r, d_s, d_t}); },
+          sums[e_normal], sums[e_rolling], sums[e_sliding], sums[e_twisting], sums[d_damping], sums[d_rolling],
+          sums[d_sliding], sums[d_twisting]);
+    }
     if (!atomics) gather();
     ledger_.elastic_normal_J = ledger_.elastic_rolling_J = ledger_.elastic_sliding_J = ledger_.elastic_twisting_J = 0.0;
     book(sums, 0.0);
     compute_wall_forces(first_evaluation);
+  }
+
+  // The host force kernel: batches of lane_count contacts, each in SIMD lanes unless it is the last,
+  // incomplete one or a spring in it slips (then contact by contact).
+  void contact_forces_by_batch(const ForceKernel& k, double* sums) {
+#if defined(DUSTAGG_HOST_LANES)
+    const int batches = (k.n_contacts + lane_count - 1) / lane_count;
+    Kokkos::parallel_reduce(
+        "dustagg::contact_forces_in_lanes", Kokkos::RangePolicy<Space>(0, batches),
+        [=](const int b, double& e_n, double& e_r, double& e_s, double& e_t, double& d_d, double& d_r, double& d_s,
+            double& d_t) {
+          const Channels channels{e_n, e_r, e_s, e_t, d_d, d_r, d_s, d_t};
+          const int c0 = b * lane_count, c_end = c0 + lane_count < k.n_contacts ? c0 + lane_count : k.n_contacts;
+          if (c_end - c0 == lane_count && contact_forces_in_lanes(k, c0, channels)) return;
+          for (int c = c0; c < c_end; ++c) contact_force(k, c, channels);
+        },
+        sums[e_normal], sums[e_rolling], sums[e_sliding], sums[e_twisting], sums[d_damping], sums[d_rolling], sums[d_sliding],
+        sums[d_twisting]);
+#else
+    (void)k, (void)sums;
+#endif
   }
 
   // Adds one evaluation's energy terms to the ledger: elastic ones describe the state, dissipated ones accumulate.

@@ -170,6 +170,32 @@ TEST_P(Equivalence, BombardedCakeHasTheSameContactsPositionsAndEnergies) {
   std::printf("[ compared ] %s vs reference: %zu monomers, up to %zu contacts\n", GetParam().c_str(), start.size(), most_contacts);
 }
 
+TEST_P(Equivalence, HostBackendsReproduceTheReferenceToTheBit) {
+  // On the host the force kernel evaluates batches of contacts in SIMD lanes (where the compiler has
+  // them), batch by batch falling back to one contact at a time when a spring slips; every lane does
+  // the scalar operations in the scalar order and the gather sums in the reference's order, so
+  // positions and velocities stay equal to the bit through the bombardment. (The energy sums are
+  // not compared here: the engines store their contacts in different orders.)
+  if (GetParam() != "kokkos-serial" && GetParam() != "kokkos-openmp") GTEST_SKIP() << "a GPU may contract multiply-adds";
+  const Material mat = silicate();
+  const Ensemble cake = bombarded_cake(mat);
+  EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, cake.walls, {}};
+  reference::ReferenceEngine oracle(config, cake.particles);
+  const auto engine = make_kokkos_engine(GetParam(), config, cake.particles);
+  for (int step = 1; step <= 600; ++step) {
+    oracle.step(), engine->step();
+    if (step % 50 != 0) continue;
+    const Particles &a = oracle.particles(), &b = engine->particles();
+    std::size_t differing = 0;
+    for (std::size_t p = 0; p < a.size(); ++p)
+      differing += a.position_m[p] != b.position_m[p] || a.velocity_m_s[p] != b.velocity_m_s[p] ||
+                   a.angular_velocity_rad_s[p] != b.angular_velocity_rad_s[p];
+    ASSERT_EQ(differing, 0u) << "step " << step;
+  }
+  // The impacts made springs slip, so batches also took the per-contact path.
+  EXPECT_GT(oracle.energies().dissipated_sliding_J + oracle.energies().dissipated_rolling_J, 0.0);
+}
+
 TEST_P(Equivalence, AtomicAccumulationAgreesWithTheReferenceToRoundOff) {
   // bench/kernels compares atomics with the ordered gather; the atomics change only the order of the
   // sums, so the bombarded cake stays within the cake tolerances for 500 steps.

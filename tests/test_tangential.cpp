@@ -32,7 +32,7 @@ TEST(Tangential, SlidingForceIsMinusTheGradientOfItsPotential) {
     return spring_energy(law.k_slide_N_m, sliding_displacement(r, n1, n2, nc).squaredNorm());
   };
   const double d = (xi - xj).norm();
-  const PairForceTorque ft = sliding_force_torques(law, r, d, n1, n2, (xi - xj) / d);
+  const PairForceTorque<double> ft = sliding_force_torques(law, r, d, n1, n2, Vec3((xi - xj) / d));
   const double h = 1e-7 * r;
   for (int k = 0; k < 3; ++k) {
     Vec3 e = Vec3::Zero();

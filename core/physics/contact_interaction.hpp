@@ -10,21 +10,24 @@
 
 namespace dustagg {
 
-struct NormalInteraction {
-  double force_N;         // JKR + damping, positive = repulsive
-  double damping_N;       // the damping part
-  double damping_work_J;  // work of the damping force over the step (trapezoid with the previous one)
-  double potential_J;     // JKR potential
+template <class T>
+struct NormalInteractionOf {
+  T force_N;         // JKR + damping, positive = repulsive
+  T damping_N;       // the damping part
+  T damping_work_J;  // work of the damping force over the step (trapezoid with the previous one)
+  T potential_J;     // JKR potential
 };
+using NormalInteraction = NormalInteractionOf<double>;
 
 // compression_old: delta at the previous evaluation (at creation: at the start of the step);
 // rate_from_zero: a contact created in this step takes its damping rate from delta_old = 0 (§4a);
 // a: the contact radius at `compression`, jkr_contact_radius(law, compression).
-DUSTAGG_HD NormalInteraction normal_interaction_at(const ContactLaw& law, DampingModel damping_model, double dt_s,
-                                                   double a, double compression, double compression_old,
-                                                   bool rate_from_zero, double damping_old_N) {
-  const double v_delta = (compression - (rate_from_zero ? 0.0 : compression_old)) / dt_s;
-  NormalInteraction out;
+template <class T, class Mask>
+DUSTAGG_HD NormalInteractionOf<T> normal_interaction_at(const ContactLaw& law, DampingModel damping_model, double dt_s,
+                                                        const T& a, const T& compression, const T& compression_old,
+                                                        const Mask& rate_from_zero, const T& damping_old_N) {
+  const T v_delta = (compression - select(rate_from_zero, T(0.0), compression_old)) / dt_s;
+  NormalInteractionOf<T> out;
   out.damping_N = normal_damping_force(damping_model, law, a, v_delta);
   // Work of the damping force over the step by the trapezoid rule, as velocity Verlet applies it.
   out.damping_work_J = 0.5 * (damping_old_N + out.damping_N) * (compression - compression_old);
@@ -46,15 +49,19 @@ struct TangentialSwitches {
 };
 
 // Energies of the three tangential springs of one contact.
-struct SpringEnergies {
-  double rolling_J = 0.0, sliding_J = 0.0, twisting_J = 0.0;
+template <class T>
+struct SpringEnergiesOf {
+  T rolling_J = 0.0, sliding_J = 0.0, twisting_J = 0.0;
 };
+using SpringEnergies = SpringEnergiesOf<double>;
 
-struct TangentialInteraction {
-  Vec3 force_i = Vec3::Zero(), torque_i = Vec3::Zero(), torque_j = Vec3::Zero();
-  SpringEnergies elastic, dissipated;
+template <class T>
+struct TangentialInteractionOf {
+  Vector3<T> force_i = Vector3<T>::Zero(), torque_i = Vector3<T>::Zero(), torque_j = Vector3<T>::Zero();
+  SpringEnergiesOf<T> elastic, dissipated;
   bool pointers_moved = false;  // an inelastic correction rewrote the history's pointers
 };
+using TangentialInteraction = TangentialInteractionOf<double>;
 
 // The per-contact history the tangential model updates.
 struct TangentialHistory {
@@ -62,10 +69,69 @@ struct TangentialHistory {
   double twist_rad;                     // phi
 };
 
-struct SpinState {
-  Vec3 omega_i, omega_j;            // at the start of the step
-  Vec3 torque_i_old, torque_j_old;  // of the previous evaluation
+template <class T>
+struct SpinStateOf {
+  Vector3<T> omega_i, omega_j;            // at the start of the step
+  Vector3<T> torque_i_old, torque_j_old;  // of the previous evaluation
 };
+using SpinState = SpinStateOf<double>;
+
+// The contact pointers n1, n2 in the world frame and the displacements of the sliding and rolling
+// springs they give (zero for a disabled spring).
+template <class T>
+struct SpringStretch {
+  Vector3<T> n1, n2, xi_s = Vector3<T>::Zero(), xi_r = Vector3<T>::Zero();
+};
+
+template <class T>
+DUSTAGG_HD SpringStretch<T> spring_stretch(const ContactLaw& law, TangentialSwitches fx, double radius_m,
+                                           const Vector3<T>& n1, const Vector3<T>& n2, const Vector3<T>& normal) {
+  SpringStretch<T> s{n1, n2};
+  if (fx.sliding) s.xi_s = sliding_displacement(radius_m, n1, n2, normal);
+  if (fx.rolling) s.xi_r = rolling_displacement(law, n1, n2);
+  return s;
+}
+
+// Whether the sliding or the rolling spring is stretched beyond its critical length, so that an
+// inelastic correction is due (physics.md §3.5). A disabled spring has no displacement and never slips.
+template <class T>
+DUSTAGG_HD auto slips(const ContactLaw& law, const SpringStretch<T>& s) {
+  return beyond_critical(s.xi_s, law.xi_slide_crit_m) || beyond_critical(s.xi_r, law.xi_roll_crit_m);
+}
+
+// Forces, torques and elastic energies of the springs at the pointers of `s` (already corrected), with
+// the twist advanced and clamped; adds to `out`, whose dissipated sliding and rolling energies the
+// corrections have set.
+template <class T>
+DUSTAGG_HD void add_spring_forces(const ContactLaw& law, TangentialSwitches fx, double radius_m, double inertia_kg_m2,
+                                  double dt_s, const SpinStateOf<T>& spin, const Vector3<T>& normal_old,
+                                  const Vector3<T>& normal, const T& distance_m, bool first_evaluation,
+                                  const SpringStretch<T>& s, T& twist_rad, TangentialInteractionOf<T>& out) {
+  if (fx.sliding) {
+    const PairForceTorque<T> f = sliding_force_torques(law, radius_m, distance_m, s.n1, s.n2, normal);
+    out.force_i = f.force_i;
+    out.torque_i = f.torque_i;
+    out.torque_j = f.torque_j;
+    out.elastic.sliding_J = spring_energy(law.k_slide_N_m, squared_norm(s.xi_s));
+  }
+  if (fx.rolling) {
+    const Vector3<T> t = rolling_torque(law, s.n1, s.n2);
+    out.torque_i += t;
+    out.torque_j -= t;
+    out.elastic.rolling_J = spring_energy(law.k_roll_N_m, squared_norm(s.xi_r));
+  }
+  if (fx.twisting) {
+    if (!first_evaluation) {
+      twist_rad += twisting_increment(dt_s, inertia_kg_m2, spin.omega_i, spin.omega_j, spin.torque_i_old,
+                                      spin.torque_j_old, normal_old, normal);
+      out.dissipated.twisting_J = apply_inelastic_twisting(law, twist_rad);
+    }
+    const Vector3<T> t = twisting_torque(law, twist_rad, normal);
+    out.torque_i += t;
+    out.torque_j -= t;
+    out.elastic.twisting_J = spring_energy(law.k_twist_Nm_rad, twist_rad * twist_rad);
+  }
+}
 
 // Rolling, sliding and twisting at the current configuration (physics.md §3): inelastic corrections
 // (sliding first, then rolling; twisting clamp), which update the history, then forces, torques and
@@ -76,53 +142,26 @@ DUSTAGG_HD TangentialInteraction tangential_interaction(const ContactLaw& law, T
                                                         const Vec3& normal, double distance_m, bool first_evaluation,
                                                         TangentialHistory& h) {
   TangentialInteraction out;
-  Vec3 n1 = rotate(qi, h.pointer_i_body), n2 = rotate(qj, h.pointer_j_body);
   // Each displacement is measured once; only an inelastic correction (rare) measures them again.
-  Vec3 xi_s = Vec3::Zero(), xi_r = Vec3::Zero();
-  const auto measure = [&] {
-    if (fx.sliding) xi_s = sliding_displacement(radius_m, n1, n2, normal);
-    if (fx.rolling) xi_r = rolling_displacement(law, n1, n2);
-  };
-  measure();
-  if (!first_evaluation) {
-    if (fx.sliding && beyond_critical(xi_s, law.xi_slide_crit_m)) {
-      out.dissipated.sliding_J = apply_inelastic_sliding(law, radius_m, n1, n2, normal);
-      measure();
+  SpringStretch<double> s =
+      spring_stretch(law, fx, radius_m, rotate(qi, h.pointer_i_body), rotate(qj, h.pointer_j_body), normal);
+  if (!first_evaluation && slips(law, s)) {
+    if (fx.sliding && beyond_critical(s.xi_s, law.xi_slide_crit_m)) {
+      out.dissipated.sliding_J = apply_inelastic_sliding(law, radius_m, s.n1, s.n2, normal);
+      s = spring_stretch(law, fx, radius_m, s.n1, s.n2, normal);
     }
-    if (fx.rolling && beyond_critical(xi_r, law.xi_roll_crit_m)) {
-      out.dissipated.rolling_J = apply_inelastic_rolling(law, n1, n2);
-      measure();
+    if (fx.rolling && beyond_critical(s.xi_r, law.xi_roll_crit_m)) {
+      out.dissipated.rolling_J = apply_inelastic_rolling(law, s.n1, s.n2);
+      s = spring_stretch(law, fx, radius_m, s.n1, s.n2, normal);
     }
     out.pointers_moved = out.dissipated.sliding_J > 0.0 || out.dissipated.rolling_J > 0.0;
     if (out.pointers_moved) {
-      h.pointer_i_body = rotate(qi.conjugate(), n1);
-      h.pointer_j_body = rotate(qj.conjugate(), n2);
+      h.pointer_i_body = rotate(qi.conjugate(), s.n1);
+      h.pointer_j_body = rotate(qj.conjugate(), s.n2);
     }
   }
-  if (fx.sliding) {
-    const PairForceTorque s = sliding_force_torques(law, radius_m, distance_m, n1, n2, normal);
-    out.force_i = s.force_i;
-    out.torque_i = s.torque_i;
-    out.torque_j = s.torque_j;
-    out.elastic.sliding_J = spring_energy(law.k_slide_N_m, xi_s.squaredNorm());
-  }
-  if (fx.rolling) {
-    const Vec3 t = rolling_torque(law, n1, n2);
-    out.torque_i += t;
-    out.torque_j -= t;
-    out.elastic.rolling_J = spring_energy(law.k_roll_N_m, xi_r.squaredNorm());
-  }
-  if (fx.twisting) {
-    if (!first_evaluation) {
-      h.twist_rad += twisting_increment(dt_s, inertia_kg_m2, spin.omega_i, spin.omega_j, spin.torque_i_old,
-                                        spin.torque_j_old, normal_old, normal);
-      out.dissipated.twisting_J = apply_inelastic_twisting(law, h.twist_rad);
-    }
-    const Vec3 t = twisting_torque(law, h.twist_rad, normal);
-    out.torque_i += t;
-    out.torque_j -= t;
-    out.elastic.twisting_J = spring_energy(law.k_twist_Nm_rad, h.twist_rad * h.twist_rad);
-  }
+  add_spring_forces(law, fx, radius_m, inertia_kg_m2, dt_s, spin, normal_old, normal, distance_m, first_evaluation, s,
+                    h.twist_rad, out);
   return out;
 }
 

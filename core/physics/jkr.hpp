@@ -41,16 +41,18 @@ DUSTAGG_HD double jkr_contact_radius(const ContactLaw& law, double delta) {
 }
 
 // Normal force, positive = repulsive: F = 4 F_c [(a/a0)^3 - (a/a0)^(3/2)]  (physics.md §2.1).
-DUSTAGG_HD double jkr_normal_force(const ContactLaw& law, double a) {
-  const double u = a / law.a0_m;
+template <class T>
+DUSTAGG_HD T jkr_normal_force(const ContactLaw& law, const T& a) {
+  const T u = a / law.a0_m;
   return 4.0 * law.pull_off_force_N * (u * u * u - u * math::sqrt(u));
 }
 
 // Elastic potential, zero at a = 0: U = 4 6^(1/3) F_c delta_c [(4/5)u^5 - (4/3)u^(7/2) + (1/3)u^2]
 // (physics.md §2.3); dU/d(delta) = F.
-DUSTAGG_HD double jkr_potential(const ContactLaw& law, double a) {
-  const double u = a / law.a0_m;
-  const double u2 = u * u;
+template <class T>
+DUSTAGG_HD T jkr_potential(const ContactLaw& law, const T& a) {
+  const T u = a / law.a0_m;
+  const T u2 = u * u;
   return law.potential_scale_J * ((4.0 / 5.0) * u2 * u2 * u - (4.0 / 3.0) * u2 * u * math::sqrt(u) + (1.0 / 3.0) * u2);
 }
 

@@ -18,7 +18,10 @@
 
 namespace dustagg {
 
-using Vec3 = Eigen::Matrix<double, 3, 1>;
+// The formulas are templates on their scalar T: double, or Lanes (lanes.hpp) on host compilers.
+template <class T>
+using Vector3 = Eigen::Matrix<T, 3, 1>;
+using Vec3 = Vector3<double>;
 using Quat = Eigen::Quaternion<double>;
 
 namespace math {
@@ -41,14 +44,49 @@ using std::cos;
 DUSTAGG_HD double square(double x) { return x * x; }
 DUSTAGG_HD double fmax(double a, double b) { return a > b ? a : b; }
 DUSTAGG_HD double fmin(double a, double b) { return a < b ? a : b; }
-DUSTAGG_HD double sign(double x) { return x < 0.0 ? -1.0 : 1.0; }
 DUSTAGG_HD constexpr double pi() { return 3.14159265358979323846; }
 }  // namespace math
 
+// The scalar forms of the lane operations: a mask is a bool.
+DUSTAGG_HD double select(bool m, double a, double b) { return m ? a : b; }
+DUSTAGG_HD bool any(bool m) { return m; }
+
+}  // namespace dustagg
+
+#if !defined(__CUDACC__) && !defined(__HIPCC__) && defined(__has_include)
+#if __has_include(<experimental/simd>) && defined(_GLIBCXX_RELEASE) && _GLIBCXX_RELEASE >= 11
+#define DUSTAGG_HOST_LANES 1
+#include "lanes.hpp"
+#endif
+#endif
+
+namespace dustagg {
+namespace math {
+template <class T>
+DUSTAGG_HD T sign(const T& x) {
+  return select(x < 0.0, T(-1.0), T(1.0));
+}
+}  // namespace math
+
+// Reductions written out, so that a double and a lane add the terms in the same order.
+template <class A, class B>
+DUSTAGG_HD typename A::Scalar dot(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
+  return a.coeff(0) * b.coeff(0) + a.coeff(1) * b.coeff(1) + a.coeff(2) * b.coeff(2);
+}
+template <class A>
+DUSTAGG_HD typename A::Scalar squared_norm(const Eigen::MatrixBase<A>& a) {
+  return dot(a, a);
+}
+template <class A>
+DUSTAGG_HD Vector3<typename A::Scalar> normalized(const Eigen::MatrixBase<A>& a) {
+  return a / math::sqrt(squared_norm(a));
+}
+
 // The vector v turned by the unit quaternion q (q v q*): Eigen's own formula, written out because
 // its operator* is not inlined into the force kernels.
-DUSTAGG_HD Vec3 rotate(const Quat& q, const Vec3& v) {
-  Vec3 twice_cross = q.vec().cross(v);
+template <class T>
+DUSTAGG_HD Vector3<T> rotate(const Eigen::Quaternion<T>& q, const Vector3<T>& v) {
+  Vector3<T> twice_cross = q.vec().cross(v);
   twice_cross += twice_cross;
   return v + q.w() * twice_cross + q.vec().cross(twice_cross);
 }

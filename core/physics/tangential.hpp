@@ -12,36 +12,44 @@
 namespace dustagg {
 
 // Rolling displacement xi_r = R (n1 + n2)  (physics.md §3.3).
-DUSTAGG_HD Vec3 rolling_displacement(const ContactLaw& law, const Vec3& n1, const Vec3& n2) {
+template <class T>
+DUSTAGG_HD Vector3<T> rolling_displacement(const ContactLaw& law, const Vector3<T>& n1, const Vector3<T>& n2) {
   return law.reduced_radius_m * (n1 + n2);
 }
 
 // The part of dn = n1 - n2 perpendicular to the contact normal.
-DUSTAGG_HD Vec3 pointer_difference_perp(const Vec3& n1, const Vec3& n2, const Vec3& nc) {
-  const Vec3 dn = n1 - n2;
-  return dn - dn.dot(nc) * nc;
+template <class T>
+DUSTAGG_HD Vector3<T> pointer_difference_perp(const Vector3<T>& n1, const Vector3<T>& n2, const Vector3<T>& nc) {
+  const Vector3<T> dn = n1 - n2;
+  return dn - dot(dn, nc) * nc;
 }
 
 // Sliding displacement xi_s = r [dn - (dn . nc) nc]  (physics.md §3.3).
-DUSTAGG_HD Vec3 sliding_displacement(double radius_m, const Vec3& n1, const Vec3& n2, const Vec3& nc) {
+template <class T>
+DUSTAGG_HD Vector3<T> sliding_displacement(double radius_m, const Vector3<T>& n1, const Vector3<T>& n2,
+                                          const Vector3<T>& nc) {
   return radius_m * pointer_difference_perp(n1, n2, nc);
 }
 
 // Factor that makes a shift of a unit pointer n by -alpha c survive the renormalisation with the
 // intended component along c: alpha = 1 / (1 - (n.c)^2 / |c|^2)  (physics.md §3.5).
 DUSTAGG_HD double pointer_shift_factor(const Vec3& n, const Vec3& c) {
-  const double c2 = c.squaredNorm();
-  const double denominator = 1.0 - math::square(n.dot(c)) / c2;
+  const double c2 = squared_norm(c);
+  const double denominator = 1.0 - math::square(dot(n, c)) / c2;
   return denominator > 1e-12 ? 1.0 / denominator : 1.0;
 }
 
 // Whether a spring displacement exceeds its critical length (compared squared: no root needed).
-DUSTAGG_HD bool beyond_critical(const Vec3& xi, double critical_m) { return xi.squaredNorm() > critical_m * critical_m; }
+template <class T>
+DUSTAGG_HD auto beyond_critical(const Vector3<T>& xi, double critical_m) {
+  return squared_norm(xi) > critical_m * critical_m;
+}
 
 // Energy that the inelastic clamp of a spring of stiffness k removes when it brings a displacement
 // of length |xi_before| back to |xi_after|: the saturated force k |xi_after| works over the excess
 // (physics.md §3.5: k xi_crit (|xi| - xi_crit) per event).
-DUSTAGG_HD double clamp_dissipation(double stiffness, double length_before, double length_after) {
+template <class T>
+DUSTAGG_HD T clamp_dissipation(double stiffness, const T& length_before, double length_after) {
   return stiffness * length_after * (length_before - length_after);
 }
 
@@ -51,13 +59,13 @@ DUSTAGG_HD double apply_inelastic_sliding(const ContactLaw& law, double radius_m
                                           const Vec3& nc) {
   const Vec3 xi = sliding_displacement(radius_m, n1, n2, nc);
   if (!beyond_critical(xi, law.xi_slide_crit_m)) return 0.0;
-  const double length = xi.norm();
+  const double length = math::sqrt(squared_norm(xi));
   const Vec3 excess = (1.0 - law.xi_slide_crit_m / length) * xi;
   const double alpha1 = pointer_shift_factor(n1, excess);
   const double alpha2 = pointer_shift_factor(n2, excess);
-  n1 = (n1 - alpha1 * excess / (2.0 * radius_m)).normalized();
-  n2 = (n2 + alpha2 * excess / (2.0 * radius_m)).normalized();
-  const double length_after = sliding_displacement(radius_m, n1, n2, nc).norm();
+  n1 = normalized(n1 - alpha1 * excess / (2.0 * radius_m));
+  n2 = normalized(n2 + alpha2 * excess / (2.0 * radius_m));
+  const double length_after = math::sqrt(squared_norm(sliding_displacement(radius_m, n1, n2, nc)));
   return clamp_dissipation(law.k_slide_N_m, length, length_after);
 }
 
@@ -66,69 +74,78 @@ DUSTAGG_HD double apply_inelastic_sliding(const ContactLaw& law, double radius_m
 DUSTAGG_HD double apply_inelastic_rolling(const ContactLaw& law, Vec3& n1, Vec3& n2) {
   const Vec3 xi = rolling_displacement(law, n1, n2);
   if (!beyond_critical(xi, law.xi_roll_crit_m)) return 0.0;
-  const double length = xi.norm();
+  const double length = math::sqrt(squared_norm(xi));
   const Vec3 excess = (1.0 - law.xi_roll_crit_m / length) * xi;
   const double alpha1 = pointer_shift_factor(n1, excess);
   const double alpha2 = pointer_shift_factor(n2, excess);
   const double pair_radius = 2.0 * law.reduced_radius_m;
-  n1 = (n1 - alpha1 * excess / pair_radius).normalized();
-  n2 = (n2 - alpha2 * excess / pair_radius).normalized();
-  const double length_after = rolling_displacement(law, n1, n2).norm();
+  n1 = normalized(n1 - alpha1 * excess / pair_radius);
+  n2 = normalized(n2 - alpha2 * excess / pair_radius);
+  const double length_after = math::sqrt(squared_norm(rolling_displacement(law, n1, n2)));
   return clamp_dissipation(law.k_roll_N_m, length, length_after);
 }
 
+template <class T>
 struct PairForceTorque {
-  Vec3 force_i;   // on i; j receives -force_i
-  Vec3 torque_i;
-  Vec3 torque_j;
+  Vector3<T> force_i;  // on i; j receives -force_i
+  Vector3<T> torque_i;
+  Vector3<T> torque_j;
 };
 
 // Sliding: F_i = (k_s r^2 / d)(dn . nc) dn_perp, tau_i = -k_s r^2 (n1 x dn_perp),
 // tau_j = +k_s r^2 (n2 x dn_perp)  (physics.md §3.4).
-DUSTAGG_HD PairForceTorque sliding_force_torques(const ContactLaw& law, double radius_m, double distance_m,
-                                                 const Vec3& n1, const Vec3& n2, const Vec3& nc) {
-  const Vec3 dn = n1 - n2;
-  const Vec3 dn_perp = dn - dn.dot(nc) * nc;
+template <class T>
+DUSTAGG_HD PairForceTorque<T> sliding_force_torques(const ContactLaw& law, double radius_m, const T& distance_m,
+                                                    const Vector3<T>& n1, const Vector3<T>& n2, const Vector3<T>& nc) {
+  const Vector3<T> dn = n1 - n2;
+  const T dn_along = dot(dn, nc);
+  const Vector3<T> dn_perp = dn - dn_along * nc;
   const double k_r2 = law.k_slide_N_m * radius_m * radius_m;
-  PairForceTorque out;
-  out.force_i = (k_r2 / distance_m) * dn.dot(nc) * dn_perp;
+  PairForceTorque<T> out;
+  out.force_i = (k_r2 / distance_m) * dn_along * dn_perp;
   out.torque_i = -k_r2 * n1.cross(dn_perp);
   out.torque_j = k_r2 * n2.cross(dn_perp);
   return out;
 }
 
 // Rolling torque on i, tau_i = -k_r R^2 (n1 x n2); j receives -tau_i  (physics.md §3.4).
-DUSTAGG_HD Vec3 rolling_torque(const ContactLaw& law, const Vec3& n1, const Vec3& n2) {
+template <class T>
+DUSTAGG_HD Vector3<T> rolling_torque(const ContactLaw& law, const Vector3<T>& n1, const Vector3<T>& n2) {
   return -law.k_roll_N_m * law.reduced_radius_m * law.reduced_radius_m * n1.cross(n2);
 }
 
 // Twisting angle increment by the trapezoid rule (physics.md §3.3): the relative spin about the
 // old normal with the angular velocities at the start of the step, and about the new normal with
 // those predicted at its end from the old torques.
-DUSTAGG_HD double twisting_increment(double dt_s, double inertia_kg_m2, const Vec3& omega_i, const Vec3& omega_j,
-                                     const Vec3& torque_i_old, const Vec3& torque_j_old, const Vec3& nc_old,
-                                     const Vec3& nc) {
-  const Vec3 relative = omega_i - omega_j;
-  const Vec3 relative_predicted = relative + (dt_s / inertia_kg_m2) * (torque_i_old - torque_j_old);
-  return 0.5 * dt_s * (relative.dot(nc_old) + relative_predicted.dot(nc));
+template <class T>
+DUSTAGG_HD T twisting_increment(double dt_s, double inertia_kg_m2, const Vector3<T>& omega_i, const Vector3<T>& omega_j,
+                                const Vector3<T>& torque_i_old, const Vector3<T>& torque_j_old,
+                                const Vector3<T>& nc_old, const Vector3<T>& nc) {
+  const Vector3<T> relative = omega_i - omega_j;
+  const Vector3<T> relative_predicted = relative + (dt_s / inertia_kg_m2) * (torque_i_old - torque_j_old);
+  return 0.5 * dt_s * (dot(relative, nc_old) + dot(relative_predicted, nc));
 }
 
 // Twisting inelasticity: |phi| is clamped to phi_crit on both sides (physics.md §3.5, §10.3).
 // Returns the dissipated energy.
-DUSTAGG_HD double apply_inelastic_twisting(const ContactLaw& law, double& phi_rad) {
-  const double magnitude = math::fabs(phi_rad);
-  if (!(magnitude > law.phi_twist_crit_rad)) return 0.0;
-  phi_rad = math::sign(phi_rad) * law.phi_twist_crit_rad;
-  return clamp_dissipation(law.k_twist_Nm_rad, magnitude, law.phi_twist_crit_rad);
+template <class T>
+DUSTAGG_HD T apply_inelastic_twisting(const ContactLaw& law, T& phi_rad) {
+  const T magnitude = math::fabs(phi_rad);
+  const auto beyond = magnitude > law.phi_twist_crit_rad;
+  if (!any(beyond)) return T(0.0);
+  phi_rad = select(beyond, math::sign(phi_rad) * law.phi_twist_crit_rad, phi_rad);
+  return select(beyond, clamp_dissipation(law.k_twist_Nm_rad, magnitude, law.phi_twist_crit_rad), T(0.0));
 }
 
 // Twisting torque on i, tau_i = -k_t phi nc; j receives -tau_i.
-DUSTAGG_HD Vec3 twisting_torque(const ContactLaw& law, double phi_rad, const Vec3& nc) {
+template <class T>
+DUSTAGG_HD Vector3<T> twisting_torque(const ContactLaw& law, const T& phi_rad, const Vector3<T>& nc) {
   return -law.k_twist_Nm_rad * phi_rad * nc;
 }
 
 // Elastic energies of the three tangential springs.
-DUSTAGG_HD double spring_energy(double stiffness, double displacement_squared) {
+template <class T>
+DUSTAGG_HD T spring_energy(double stiffness, const T& displacement_squared) {
   return 0.5 * stiffness * displacement_squared;
 }
 

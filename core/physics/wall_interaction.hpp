@@ -72,7 +72,8 @@ DUSTAGG_HD TangentialInteraction wall_tangential(const ContactLaw& law, Tangenti
   }
   if (fx.twisting) {
     if (!first_evaluation) {
-      c.twist_rad += twisting_increment(dt_s, inertia_kg_m2, omega, Vec3::Zero(), torque_old, Vec3::Zero(), nw, nw);
+      const Vec3 wall_still = Vec3::Zero();  // the wall neither turns nor feels a torque
+      c.twist_rad += twisting_increment(dt_s, inertia_kg_m2, omega, wall_still, torque_old, wall_still, nw, nw);
       out.dissipated.twisting_J = apply_inelastic_twisting(law, c.twist_rad);
     }
     out.torque_i += twisting_torque(law, c.twist_rad, nw);
