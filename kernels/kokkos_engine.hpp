@@ -995,7 +995,9 @@ class KokkosEngine final : public Engine {
   // after the first evaluation. Each lane computes what contact_force computes, to the bit, and the
   // energies are added lane by lane in contact order, as contact_force adds them. Returns false, having
   // written nothing, when a spring of the batch slips: the inelastic corrections run per contact.
-  static bool contact_forces_in_lanes(const ForceKernel& k, int c0, const Channels& s) {
+  // Everything it calls is inlined (flatten): the lanes then stay in registers instead of passing
+  // through the stack between the helpers (forces of a 5e4 BAM2 aggregate 10.5 -> 9.4 ms on one core).
+  __attribute__((flatten)) static bool contact_forces_in_lanes(const ForceKernel& k, int c0, const Channels& s) {
     const ContactArrays& a = k.a;
     const auto lanes = [c0](const auto& value_of) { return Lanes([&](auto l) { return double(value_of(c0 + int(l))); }); };
     const auto vector = [&](const View<double* [3]>& v, const auto& index) {
@@ -1221,9 +1223,9 @@ class KokkosEngine final : public Engine {
   View<double*> contact_distance_, contact_radius_;
   View<int**> slot_, slot_partner_, new_partners_, candidates_, free_candidates_;
   View<int*> candidate_count_, free_count_;
-  bool free_candidates_valid_ = false;
+  bool free_candidates_valid_ = false;  // free_candidates_ agree with the candidates and the slots
   double moved_since_search2_ = 0.0;  // the largest squared displacement since the last search, m^2
-  bool geometry_valid_ = false;  // contact_normal_, contact_distance_ and contact_radius_ hold the current positions' values  // free_candidates_ agree with the candidates and the slots
+  bool geometry_valid_ = false;  // contact_normal_, contact_distance_ and contact_radius_ hold the current positions' values
   View<double* [3]> x_at_search_;
   CellHash cell_hash_{};
   View<int*> slot_count_, bucket_start_, bucket_fill_, sorted_, new_pair_count_;
