@@ -780,13 +780,46 @@ class KokkosEngine final : public Engine {
     auto distance = contact_distance_;
     auto radius = contact_radius_;
     int broken = 0;
+    if (contacts_in_lanes()) {
+      broken = measure_contacts_by_batch();
+    } else {
+      Kokkos::parallel_reduce(
+          "dustagg::contact_geometry", Kokkos::RangePolicy<Space>(0, n_contacts_),
+          KOKKOS_LAMBDA(const int c, int& count) {
+            if (jkr_contact_breaks(law, measure(x, a.ci(c), a.cj(c), c, normal, distance, radius, law, r))) ++count;
+          },
+          broken);
+    }
+    geometry_valid_ = true;
+    return broken;
+  }
+
+  // The host form of measure_contacts: batches of lane_count contacts in SIMD lanes, the last,
+  // incomplete one contact by contact.
+  int measure_contacts_by_batch() {
+    int broken = 0;
+#if defined(DUSTAGG_HOST_LANES)
+    const double r = monomer_.radius_m;
+    const ContactLaw law = law_;
+    const ContactArrays a = cur_;
+    const auto x = x_;
+    const auto normal = contact_normal_;
+    const auto distance = contact_distance_;
+    const auto radius = contact_radius_;
+    const int n_contacts = n_contacts_, batches = (n_contacts + lane_count - 1) / lane_count;
     Kokkos::parallel_reduce(
-        "dustagg::contact_geometry", Kokkos::RangePolicy<Space>(0, n_contacts_),
-        KOKKOS_LAMBDA(const int c, int& count) {
-          if (jkr_contact_breaks(law, measure(x, a.ci(c), a.cj(c), c, normal, distance, radius, law, r))) ++count;
+        "dustagg::contact_geometry_in_lanes", Kokkos::RangePolicy<Space>(0, batches),
+        [=](const int b, int& count) {
+          const int c0 = b * lane_count;
+          if (c0 + lane_count <= n_contacts) {
+            count += measure_in_lanes(x, a, c0, normal, distance, radius, law, r);
+            return;
+          }
+          for (int c = c0; c < n_contacts; ++c)
+            if (jkr_contact_breaks(law, measure(x, a.ci(c), a.cj(c), c, normal, distance, radius, law, r))) ++count;
         },
         broken);
-    geometry_valid_ = true;
+#endif
     return broken;
   }
 
@@ -991,6 +1024,42 @@ class KokkosEngine final : public Engine {
   }
 
 #if defined(DUSTAGG_HOST_LANES)
+  // Contacts c0 ... c0 + lane_count - 1 loaded into lanes: a value of each contact, or a row of a view
+  // at an index the contact gives (itself, or one of its particles).
+  struct LaneBatch {
+    int c0;
+    template <class ValueOf>
+    Lanes lanes(const ValueOf& value_of) const {
+      return Lanes([&](auto l) { return double(value_of(c0 + int(l))); });
+    }
+    template <class Index>
+    Vector3<Lanes> vector(const View<double* [3]>& v, const Index& index) const {
+      return Vector3<Lanes>(lanes([&](int c) { return v(index(c), 0); }), lanes([&](int c) { return v(index(c), 1); }),
+                            lanes([&](int c) { return v(index(c), 2); }));
+    }
+  };
+
+  // The geometry of measure() for a batch of contacts in lanes (the contact-radius solve stops lane
+  // by lane where the scalar one stops); returns how many of them are stretched beyond breaking.
+  __attribute__((flatten)) static int measure_in_lanes(const View<double* [3]>& x, const ContactArrays& a, int c0,
+                                                       const View<double* [3]>& normal, const View<double*>& distance,
+                                                       const View<double*>& radius, const ContactLaw& law, double r) {
+    const LaneBatch batch{c0};
+    const Vector3<Lanes> separation = batch.vector(x, [&](int c) { return a.ci(c); }) - batch.vector(x, [&](int c) { return a.cj(c); });
+    const Lanes d = math::sqrt(squared_norm(separation));
+    const Vector3<Lanes> unit = separation / d;
+    const Lanes compression = 2.0 * r - d;
+    const Lanes contact_radius = jkr_contact_radius(law, compression);
+    int broken = 0;
+    for (int l = 0; l < lane_count; ++l) {
+      const int c = c0 + l;
+      for (int k = 0; k < 3; ++k) normal(c, k) = unit[k][l];
+      distance(c) = d[l], radius(c) = contact_radius[l];
+      broken += jkr_contact_breaks(law, compression[l]);
+    }
+    return broken;
+  }
+
   // Contacts c0 ... c0 + lane_count - 1 in the lanes of one register, with stored forces (no atomics) and
   // after the first evaluation. Each lane computes what contact_force computes, to the bit, and the
   // energies are added lane by lane in contact order, as contact_force adds them. Returns false, having
@@ -999,11 +1068,9 @@ class KokkosEngine final : public Engine {
   // through the stack between the helpers (forces of a 5e4 BAM2 aggregate 10.5 -> 9.4 ms on one core).
   __attribute__((flatten)) static bool contact_forces_in_lanes(const ForceKernel& k, int c0, const Channels& s) {
     const ContactArrays& a = k.a;
-    const auto lanes = [c0](const auto& value_of) { return Lanes([&](auto l) { return double(value_of(c0 + int(l))); }); };
-    const auto vector = [&](const View<double* [3]>& v, const auto& index) {
-      return Vector3<Lanes>(lanes([&](int c) { return v(index(c), 0); }), lanes([&](int c) { return v(index(c), 1); }),
-                            lanes([&](int c) { return v(index(c), 2); }));
-    };
+    const LaneBatch batch{c0};
+    const auto lanes = [&](const auto& value_of) { return batch.lanes(value_of); };
+    const auto vector = [&](const View<double* [3]>& v, const auto& index) { return batch.vector(v, index); };
     const auto contact = [](int c) { return c; };
     const auto first = [&](int c) { return a.ci(c); };
     const auto second = [&](int c) { return a.cj(c); };
@@ -1051,8 +1118,8 @@ class KokkosEngine final : public Engine {
   }
 #endif
 
-  // Whether this backend evaluates the contact forces in SIMD lanes: host spaces, host compilers.
-  static constexpr bool forces_in_lanes() {
+  // Whether this backend evaluates contacts (geometry and forces) in SIMD lanes: host spaces, host compilers.
+  static constexpr bool contacts_in_lanes() {
 #if defined(DUSTAGG_HOST_LANES)
     return std::is_same<memory_space, Kokkos::HostSpace>::value;
 #else
@@ -1069,7 +1136,7 @@ class KokkosEngine final : public Engine {
                         monomer_.inertia_kg_m2, first_evaluation, atomics, n_contacts_};
     // The energy channels are summed in the kernel (one pass, no per-contact energy terms stored).
     double sums[n_wall_channels] = {};
-    if (forces_in_lanes() && !atomics && !first_evaluation) {
+    if (contacts_in_lanes() && !atomics && !first_evaluation) {
       contact_forces_by_batch(k, sums);
     } else {
       Kokkos::parallel_reduce(

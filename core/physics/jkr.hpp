@@ -18,24 +18,28 @@ DUSTAGG_HD double jkr_compression(const ContactLaw& law, double a) {
 // law.newton_iterations > 0 exactly that many steps are taken (bench/accuracy measures the trade).
 // Otherwise the iteration stops as soon as the error left after a step is below round-off: Newton's
 // error after a step s is f''/(2 f') s^2 = 6 x^2 s^2 / f'(x), so no extra step is spent confirming it.
-DUSTAGG_HD double jkr_contact_radius(const ContactLaw& law, double delta) {
+// Written for a batch of lanes too: a lane stops where the scalar iteration stops (its `active` mask
+// goes false), and the iteration ends when every lane has stopped.
+template <class T>
+DUSTAGG_HD T jkr_contact_radius(const ContactLaw& law, const T& delta) {
   const int max_iterations = law.newton_iterations > 0 ? law.newton_iterations : 20;
   const double relative_tolerance = law.newton_iterations > 0 ? 0.0 : 1e-16;
-  const double d = math::fmax(delta, -law.delta_c_m);
+  const T d = math::fmax(delta, -law.delta_c_m);
   const double a0_32 = law.a0_32;
-  const double r_delta = law.reduced_radius_m * d;
-  double x = math::sqrt(law.a_break_m + law.newton_start_c2 * math::sqrt(d + law.delta_c_m));
-  for (int it = 0; it < max_iterations; ++it) {
-    const double x3 = x * x * x;
-    const double slope = 4.0 * x3 - (2.0 / 3.0) * a0_32;
+  const T r_delta = law.reduced_radius_m * d;
+  T x = math::sqrt(law.a_break_m + law.newton_start_c2 * math::sqrt(d + law.delta_c_m));
+  auto active = all_lanes(x);
+  for (int it = 0; it < max_iterations && any(active); ++it) {
+    const T x3 = x * x * x;
+    const T slope = 4.0 * x3 - (2.0 / 3.0) * a0_32;
     // At the breaking point the slope vanishes together with the residual: x is already the root
     // (to round-off), and dividing two round-off-sized numbers would only lose it.
-    if (!(slope > 1e-12 * x3)) break;
-    const double x_new = (3.0 * x3 * x + r_delta) / slope;
-    const double step = x_new - x;
-    const bool converged = 6.0 * x * x * step * step < relative_tolerance * x_new * slope;
-    x = x_new;
-    if (converged) break;
+    active = active && slope > 1e-12 * x3;
+    const T x_new = (3.0 * x3 * x + r_delta) / slope;
+    const T step = x_new - x;
+    const auto converged = 6.0 * x * x * step * step < relative_tolerance * x_new * slope;
+    x = select(active, x_new, x);
+    active = active && !converged;
   }
   return x * x;
 }

@@ -31,10 +31,12 @@ inline Lanes select(const LaneMask& m, const Lanes& a, const Lanes& b) {
   return out;
 }
 inline bool any(const LaneMask& m) { return std::experimental::any_of(m); }
+inline LaneMask all_lanes(const Lanes&) { return LaneMask(true); }
 
 namespace math {
 inline Lanes sqrt(const Lanes& x) { return std::experimental::sqrt(x); }
 inline Lanes fabs(const Lanes& x) { return std::experimental::abs(x); }
+inline Lanes fmax(const Lanes& a, double b) { return select(a > b, a, Lanes(b)); }  // as math::fmax: b where a is NaN
 }  // namespace math
 
 }  // namespace dustagg
