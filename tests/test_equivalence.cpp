@@ -171,29 +171,40 @@ TEST_P(Equivalence, BombardedCakeHasTheSameContactsPositionsAndEnergies) {
 }
 
 TEST_P(Equivalence, HostBackendsReproduceTheReferenceToTheBit) {
-  // On the host the force kernel evaluates batches of contacts in SIMD lanes (where the compiler has
-  // them), batch by batch falling back to one contact at a time when a spring slips; every lane does
-  // the scalar operations in the scalar order and the gather sums in the reference's order, so
-  // positions and velocities stay equal to the bit through the bombardment. (The energy sums are
-  // not compared here: the engines store their contacts in different orders.)
+  // On the host the geometry pass and the force kernel evaluate batches of contacts in SIMD lanes
+  // (where the compiler has them), a batch falling back to one contact at a time when a spring slips;
+  // every lane does the scalar operations in the scalar order and the gather sums in the reference's
+  // order, so positions and velocities stay equal to the bit through the bombardment, for every
+  // supported effect set. (The energy sums are not compared here: the engines store their contacts in
+  // different orders.)
   if (GetParam() != "kokkos-serial" && GetParam() != "kokkos-openmp") GTEST_SKIP() << "a GPU may contract multiply-adds";
   const Material mat = silicate();
   const Ensemble cake = bombarded_cake(mat);
-  EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, cake.walls, {}};
-  reference::ReferenceEngine oracle(config, cake.particles);
-  const auto engine = make_kokkos_engine(GetParam(), config, cake.particles);
-  for (int step = 1; step <= 600; ++step) {
-    oracle.step(), engine->step();
-    if (step % 50 != 0) continue;
-    const Particles &a = oracle.particles(), &b = engine->particles();
-    std::size_t differing = 0;
-    for (std::size_t p = 0; p < a.size(); ++p)
-      differing += a.position_m[p] != b.position_m[p] || a.velocity_m_s[p] != b.velocity_m_s[p] ||
-                   a.angular_velocity_rad_s[p] != b.angular_velocity_rad_s[p];
-    ASSERT_EQ(differing, 0u) << "step " << step;
+  const Effects effect_sets[] = {{DampingModel::viscoelastic, true, true, true},
+                                 {DampingModel::constant, true, true, true},
+                                 {DampingModel::none, true, true, true},
+                                 {DampingModel::viscoelastic, false, false, false},
+                                 {DampingModel::none, false, false, false}};
+  for (const Effects& effects : effect_sets) {
+    const EngineConfig config{mat, effects, characteristic_scales(mat).dt_default_s, 12, cake.walls, {}};
+    reference::ReferenceEngine oracle(config, cake.particles);
+    const auto engine = make_kokkos_engine(GetParam(), config, cake.particles);
+    const int steps = effects.rolling ? 600 : 200;  // the full model: long enough for springs to slip
+    for (int step = 1; step <= steps; ++step) {
+      oracle.step(), engine->step();
+      if (step % 50 != 0) continue;
+      const Particles &a = oracle.particles(), &b = engine->particles();
+      std::size_t differing = 0;
+      for (std::size_t p = 0; p < a.size(); ++p)
+        differing += a.position_m[p] != b.position_m[p] || a.velocity_m_s[p] != b.velocity_m_s[p] ||
+                     a.angular_velocity_rad_s[p] != b.angular_velocity_rad_s[p];
+      ASSERT_EQ(differing, 0u) << "step " << step << ", damping " << int(effects.damping) << ", tangential " << effects.rolling;
+    }
+    // The impacts made springs slip, so batches also took the per-contact path.
+    if (effects.rolling) {
+      EXPECT_GT(oracle.energies().dissipated_sliding_J + oracle.energies().dissipated_rolling_J, 0.0);
+    }
   }
-  // The impacts made springs slip, so batches also took the per-contact path.
-  EXPECT_GT(oracle.energies().dissipated_sliding_J + oracle.energies().dissipated_rolling_J, 0.0);
 }
 
 TEST_P(Equivalence, AtomicAccumulationAgreesWithTheReferenceToRoundOff) {

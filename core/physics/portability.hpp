@@ -4,6 +4,8 @@
 // inside Kokkos kernels on host spaces, and under nvcc/hipcc. These headers never include Kokkos:
 // a Kokkos translation unit includes kernels/kokkos_compat.hpp first, which defines
 // DUSTAGG_KOKKOS_COMPAT together with DUSTAGG_KOKKOS_FUNCTION and the dustagg::kokkos_math namespace.
+// The contact formulas are templates on their scalar, so that host kernels can also evaluate a batch of
+// contacts in SIMD lanes (lanes.hpp) with the very same expressions.
 #pragma once
 
 #include <Eigen/Core>
