@@ -1080,6 +1080,7 @@ class KokkosEngine final : public Engine {
     };
     for (int l = 0; l < lane_count; ++l) prefetch_partner(k, c0 + l);
     const Vector3<Lanes> normal = vector(k.normal_now, contact);
+    const Lanes distance = lanes([&](int c) { return k.distance_now(c); });
     TangentialInteractionOf<Lanes> tan;
     Lanes twist(0.0);
     if constexpr (Fx::pointers || Fx::twisting) {
@@ -1091,10 +1092,10 @@ class KokkosEngine final : public Engine {
       }
       if constexpr (Fx::twisting) twist = lanes([&](int c) { return a.twist(c); });
       const SpinStateOf<Lanes> spin{vector(k.w, first), vector(k.w, second), vector(k.t_old, first), vector(k.t_old, second)};
-      add_spring_forces(k.law, k.fx, k.r, k.inertia, k.dt, spin, vector(a.normal_old, contact), normal,
-                        lanes([&](int c) { return k.distance_now(c); }), false, stretch, twist, tan);
+      add_spring_forces(k.law, k.fx, k.r, k.inertia, k.dt, spin, vector(a.normal_old, contact), normal, distance, false,
+                        stretch, twist, tan);
     }
-    const Lanes compression = 2.0 * k.r - lanes([&](int c) { return k.distance_now(c); });
+    const Lanes compression = 2.0 * k.r - distance;
     const Lanes damping_old = Fx::damping_history ? lanes([&](int c) { return a.damping_old(c); }) : Lanes(0.0);
     const LaneMask is_new = lanes([&](int c) { return a.is_new(c); }) != 0.0;
     const NormalInteractionOf<Lanes> nrm =
