@@ -781,7 +781,7 @@ class KokkosEngine final : public Engine {
     auto radius = contact_radius_;
     int broken = 0;
     if (contacts_in_lanes()) {
-      broken = measure_contacts_by_batch();
+      broken = measure_contacts_by_batch(x, a, normal, distance, radius, law, r);
     } else {
       Kokkos::parallel_reduce(
           "dustagg::contact_geometry", Kokkos::RangePolicy<Space>(0, n_contacts_),
@@ -796,16 +796,11 @@ class KokkosEngine final : public Engine {
 
   // The host form of measure_contacts: batches of lane_count contacts in SIMD lanes, the last,
   // incomplete one contact by contact.
-  int measure_contacts_by_batch() {
+  int measure_contacts_by_batch(const View<double* [3]>& x, const ContactArrays& a, const View<double* [3]>& normal,
+                                const View<double*>& distance, const View<double*>& radius, const ContactLaw& law,
+                                double r) {
     int broken = 0;
 #if defined(DUSTAGG_HOST_LANES)
-    const double r = monomer_.radius_m;
-    const ContactLaw law = law_;
-    const ContactArrays a = cur_;
-    const auto x = x_;
-    const auto normal = contact_normal_;
-    const auto distance = contact_distance_;
-    const auto radius = contact_radius_;
     const int n_contacts = n_contacts_, batches = (n_contacts + lane_count - 1) / lane_count;
     Kokkos::parallel_reduce(
         "dustagg::contact_geometry_in_lanes", Kokkos::RangePolicy<Space>(0, batches),
@@ -819,6 +814,8 @@ class KokkosEngine final : public Engine {
             if (jkr_contact_breaks(law, measure(x, a.ci(c), a.cj(c), c, normal, distance, radius, law, r))) ++count;
         },
         broken);
+#else
+    (void)x, (void)a, (void)normal, (void)distance, (void)radius, (void)law, (void)r;
 #endif
     return broken;
   }
@@ -1045,7 +1042,8 @@ class KokkosEngine final : public Engine {
                                                        const View<double* [3]>& normal, const View<double*>& distance,
                                                        const View<double*>& radius, const ContactLaw& law, double r) {
     const LaneBatch batch{c0};
-    const Vector3<Lanes> separation = batch.vector(x, [&](int c) { return a.ci(c); }) - batch.vector(x, [&](int c) { return a.cj(c); });
+    const Vector3<Lanes> separation =
+        batch.vector(x, [&](int c) { return a.ci(c); }) - batch.vector(x, [&](int c) { return a.cj(c); });
     const Lanes d = math::sqrt(squared_norm(separation));
     const Vector3<Lanes> unit = separation / d;
     const Lanes compression = 2.0 * r - d;
@@ -1069,38 +1067,37 @@ class KokkosEngine final : public Engine {
   __attribute__((flatten)) static bool contact_forces_in_lanes(const ForceKernel& k, int c0, const Channels& s) {
     const ContactArrays& a = k.a;
     const LaneBatch batch{c0};
-    const auto lanes = [&](const auto& value_of) { return batch.lanes(value_of); };
-    const auto vector = [&](const View<double* [3]>& v, const auto& index) { return batch.vector(v, index); };
     const auto contact = [](int c) { return c; };
     const auto first = [&](int c) { return a.ci(c); };
     const auto second = [&](int c) { return a.cj(c); };
     const auto orientation = [&](const auto& index) {
-      return Eigen::Quaternion<Lanes>(lanes([&](int c) { return k.q(index(c), 0); }), lanes([&](int c) { return k.q(index(c), 1); }),
-                                      lanes([&](int c) { return k.q(index(c), 2); }), lanes([&](int c) { return k.q(index(c), 3); }));
+      const auto component = [&](int d) { return batch.lanes([&](int c) { return k.q(index(c), d); }); };
+      return Eigen::Quaternion<Lanes>(component(0), component(1), component(2), component(3));
     };
     for (int l = 0; l < lane_count; ++l) prefetch_partner(k, c0 + l);
-    const Vector3<Lanes> normal = vector(k.normal_now, contact);
-    const Lanes distance = lanes([&](int c) { return k.distance_now(c); });
+    const Vector3<Lanes> normal = batch.vector(k.normal_now, contact);
+    const Lanes distance = batch.lanes([&](int c) { return k.distance_now(c); });
     TangentialInteractionOf<Lanes> tan;
     Lanes twist(0.0);
     if constexpr (Fx::pointers || Fx::twisting) {
       SpringStretch<Lanes> stretch{Vector3<Lanes>::Zero(), Vector3<Lanes>::Zero()};
       if constexpr (Fx::pointers) {
-        stretch = spring_stretch(k.law, k.fx, k.r, rotate(orientation(first), vector(a.b1, contact)),
-                                 rotate(orientation(second), vector(a.b2, contact)), normal);
+        stretch = spring_stretch(k.law, k.fx, k.r, rotate(orientation(first), batch.vector(a.b1, contact)),
+                                 rotate(orientation(second), batch.vector(a.b2, contact)), normal);
         if (any(slips(k.law, stretch))) return false;
       }
-      if constexpr (Fx::twisting) twist = lanes([&](int c) { return a.twist(c); });
-      const SpinStateOf<Lanes> spin{vector(k.w, first), vector(k.w, second), vector(k.t_old, first), vector(k.t_old, second)};
-      add_spring_forces(k.law, k.fx, k.r, k.inertia, k.dt, spin, vector(a.normal_old, contact), normal, distance, false,
+      if constexpr (Fx::twisting) twist = batch.lanes([&](int c) { return a.twist(c); });
+      const SpinStateOf<Lanes> spin{batch.vector(k.w, first), batch.vector(k.w, second), batch.vector(k.t_old, first),
+                                    batch.vector(k.t_old, second)};
+      add_spring_forces(k.law, k.fx, k.r, k.inertia, k.dt, spin, batch.vector(a.normal_old, contact), normal, distance, false,
                         stretch, twist, tan);
     }
     const Lanes compression = 2.0 * k.r - distance;
-    const Lanes damping_old = Fx::damping_history ? lanes([&](int c) { return a.damping_old(c); }) : Lanes(0.0);
-    const LaneMask is_new = lanes([&](int c) { return a.is_new(c); }) != 0.0;
+    const Lanes damping_old = Fx::damping_history ? batch.lanes([&](int c) { return a.damping_old(c); }) : Lanes(0.0);
+    const LaneMask is_new = batch.lanes([&](int c) { return a.is_new(c); }) != 0.0;
     const NormalInteractionOf<Lanes> nrm =
-        normal_interaction_at(k.law, Fx::damping, k.dt, lanes([&](int c) { return k.radius(c); }), compression,
-                              lanes([&](int c) { return a.delta_old(c); }), is_new, damping_old);
+        normal_interaction_at(k.law, Fx::damping, k.dt, batch.lanes([&](int c) { return k.radius(c); }), compression,
+                              batch.lanes([&](int c) { return a.delta_old(c); }), is_new, damping_old);
     const Vector3<Lanes> force = nrm.force_N * normal + tan.force_i;
     for (int l = 0; l < lane_count; ++l) {
       const int c = c0 + l;
