@@ -45,6 +45,15 @@ Sample body_after(const ExperimentResult& r) {
   return s;
 }
 
+// A before/after sample, replaced atomically (a run interrupted after its pictures but before its result
+// file is redone on resume). A body destroyed down to nothing has no picture.
+void write_picture_sample(const fs::path& path, const Sample& sample, const Material& mat) {
+  if (sample.position_m.empty()) return;
+  StagedFile staged(path, /*overwrite=*/true);
+  write_sample(staged.staging().string(), sample, mat);
+  staged.commit();
+}
+
 void run_sweep(const ErodeOptions& o) {
   const bool resuming = !o.resume.empty();
   if (resuming && (!o.sweep.empty() || !o.output.empty() || !o.backend.empty()))
@@ -113,8 +122,8 @@ void run_sweep(const ErodeOptions& o) {
       const ExperimentResult& result = results[k];
       if (run.seed == sweep.seeds.front()) {  // pictures of the first seed of each point
         const Material& mat = sweep.variants[run.variant].material;
-        write_sample((runs_dir / (run.id + ".before.h5")).string(), result.before, mat);
-        write_sample((runs_dir / (run.id + ".after.h5")).string(), body_after(result), mat);
+        write_picture_sample(runs_dir / (run.id + ".before.h5"), result.before, mat);
+        write_picture_sample(runs_dir / (run.id + ".after.h5"), body_after(result), mat);
       }
       const std::vector<ResultRow> new_rows = result_rows(sweep, run, result, backend);
       write_run_file((runs_dir / (run.id + ".json")).string(), new_rows);  // last: a run counts as finished only with its file

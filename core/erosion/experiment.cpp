@@ -79,7 +79,7 @@ void prepare_barrage(const Sweep& sweep, Series& s, int b) {
 
 // Books barrage b's result; the next barrage hits what is left of the body (eroded fragments and free
 // projectiles removed).
-void record_barrage(const Sweep& sweep, Series& s, int b, const ErosionRunResult& r, std::size_t launch_size,
+void record_barrage(Series& s, int b, const ErosionRunResult& r, std::size_t launch_size,
                     const ProgressReport& progress) {
   BarrageResult row;
   row.barrage = b;
@@ -98,12 +98,11 @@ void record_barrage(const Sweep& sweep, Series& s, int b, const ErosionRunResult
                          r.stopped_by_rule ? "stopping rule" : "maximum duration", r.steps, r.wall_time_s));
   s.state = select_particles(r.final_state, r.in_body, s.walls.walls.size());
   s.body.position_m = s.state->particles.position_m;
-  if (b == sweep.barrages) {
-    s.out.after.kind = "eroded";
-    s.out.after.position_m = r.final_state.particles.position_m;
-    s.out.after.floor_y_m = s.body.floor_y_m;
-    s.out.after_in_body = r.in_body;
-  }
+  // The body after the last barrage it took (a destroyed body takes no more).
+  s.out.after.kind = "eroded";
+  s.out.after.position_m = r.final_state.particles.position_m;
+  s.out.after.floor_y_m = s.body.floor_y_m;
+  s.out.after_in_body = r.in_body;
 }
 
 }  // namespace
@@ -113,9 +112,13 @@ std::vector<ExperimentResult> run_experiments(const Sweep& sweep, const std::vec
   std::vector<Series> series;
   for (const SweepRun& run : runs) series.push_back(start_series(sweep, run));
   for (int b = 1; b <= sweep.barrages; ++b) {
-    for (Series& s : series) prepare_barrage(sweep, s, b);
-    // Runs of one variant (material and effects) with the same walls share a launch.
+    // A passivation series ends early when its body was eroded to nothing: no further barrage can hit it.
     std::vector<char> launched(series.size(), 0);
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      if (series[k].body.position_m.empty()) launched[k] = 1;
+      else prepare_barrage(sweep, series[k], b);
+    }
+    // Runs of one variant (material and effects) with the same walls share a launch.
     for (std::size_t first = 0; first < series.size(); ++first) {
       if (launched[first]) continue;
       std::vector<std::size_t> members;
@@ -128,7 +131,7 @@ std::vector<ExperimentResult> run_experiments(const Sweep& sweep, const std::vec
       for (std::size_t k : members) inputs.push_back(series[k].input), rules.push_back(series[k].rule);
       const std::vector<ErosionRunResult> results = run_erosion_launch(inputs, make_engine, rules, progress);
       for (std::size_t m = 0; m < members.size(); ++m)
-        record_barrage(sweep, series[members[m]], b, results[m], members.size(), progress);
+        record_barrage(series[members[m]], b, results[m], members.size(), progress);
     }
   }
   std::vector<ExperimentResult> out;

@@ -24,7 +24,7 @@ struct BarrageResult {
 };
 
 struct ExperimentResult {
-  std::vector<BarrageResult> barrages;
+  std::vector<BarrageResult> barrages;  // fewer than the sweep's barrages when the body was eroded to nothing
   Sample before, after;   // the target before the first barrage, everything after the last
   std::vector<char> after_in_body;
 };
