@@ -156,15 +156,8 @@ void run_scene(const RunOptions& o) {
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::vector<double> frame_times;
   writer->close();
-  // Frame f holds step f * output_every, the last one the final step.
-  const std::uint64_t frames = writer->frames();
-  for (std::uint64_t f = 0; f < frames; ++f) {
-    const std::int64_t step = std::min<std::int64_t>(static_cast<std::int64_t>(f) * scene.output_every, scene.steps);
-    frame_times.push_back(static_cast<double>(step) * scene.dt_s);
-  }
-  write_xdmf((staged->staging() / "trajectory.xdmf").string(), "trajectory.h5", particles.size(), frame_times);
+  write_xdmf((staged->staging() / "trajectory.h5").string(), (staged->staging() / "trajectory.xdmf").string());
   fs::remove(snapshot);
   fs::remove(staged->staging() / "checkpoint.h5");
 
@@ -204,7 +197,7 @@ void run_scene(const RunOptions& o) {
       // the run's initial energy; the residual is measured over this invocation.
       {"energy_J", {{"at_start_of_this_invocation", energy_report(initial)}, {"final", energy_report(final_energy)},
                     {"balance_residual", (final_energy.total() - initial.total()) / std::max(1e-300, std::fabs(initial.total()))}}},
-      {"frames", frames}, {"members", members}};
+      {"frames", writer->frames()}, {"members", members}};
   std::ofstream(staged->staging() / "summary.json") << summary.dump(2) << "\n";
   staged->commit();
   fmt::print("{}: {} steps of {} particles on {} in {:.3g} s ({:.3g} particle-steps/s); output in {}\n", scene.name,

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "io/h5md_writer.hpp"
+#include "io/hdf5_util.hpp"
 #include "version.hpp"
 
 namespace dustagg {
@@ -25,38 +26,9 @@ void write_sample(const std::string& path, const Sample& sample, const Material&
   writer.close();
 }
 
-namespace {
-
-// Closes an HDF5 identifier when it goes out of scope.
-struct Handle {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  ~Handle() {
-    if (id >= 0) close(id);
-  }
-};
-
-std::optional<std::string> string_attribute(hid_t object, const char* name) {
-  if (H5Aexists(object, name) <= 0) return std::nullopt;
-  Handle attr{H5Aopen(object, name, H5P_DEFAULT), H5Aclose};
-  Handle type{H5Aget_type(attr.id), H5Tclose};
-  if (H5Tget_class(type.id) != H5T_STRING) return std::nullopt;
-  std::vector<char> buffer(H5Tget_size(type.id) + 1, '\0');
-  Handle memory{H5Tcopy(H5T_C_S1), H5Tclose};
-  H5Tset_size(memory.id, buffer.size());
-  if (H5Aread(attr.id, memory.id, buffer.data()) < 0) return std::nullopt;
-  return std::string(buffer.data());
-}
-
-std::optional<double> number_attribute(hid_t object, const char* name) {
-  if (H5Aexists(object, name) <= 0) return std::nullopt;
-  Handle attr{H5Aopen(object, name, H5P_DEFAULT), H5Aclose};
-  double value = 0.0;
-  if (H5Aread(attr.id, H5T_NATIVE_DOUBLE, &value) < 0) return std::nullopt;
-  return value;
-}
-
-}  // namespace
+using hdf5::Handle;
+using hdf5::number_attribute;
+using hdf5::string_attribute;
 
 Sample read_sample(const std::string& path, std::optional<long> frame) {
   const auto fail = [&](const std::string& why) { return std::runtime_error(fmt::format("'{}': {}", path, why)); };

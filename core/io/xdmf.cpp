@@ -1,28 +1,125 @@
 #include "io/xdmf.hpp"
 
+#include <array>
+#include <filesystem>
+#include <fmt/format.h>
 #include <fmt/os.h>
+#include <stdexcept>
+#include <vector>
+
+#include "io/hdf5_util.hpp"
 
 namespace dustagg {
 
-void write_xdmf(const std::string& xdmf_path, const std::string& h5, std::size_t n, const std::vector<double>& times) {
+namespace {
+
+using hdf5::Handle;
+
+struct Trajectory {
+  hsize_t frames = 0, particles = 0;
+  std::vector<double> times_s;
+};
+
+Trajectory read_extent(hid_t file, const std::string& path) {
+  Handle set{H5Dopen2(file, "particles/all/position/value", H5P_DEFAULT), H5Dclose};
+  if (set.id < 0) throw std::runtime_error(fmt::format("'{}' has no particles/all/position", path));
+  Handle space{H5Dget_space(set.id), H5Sclose};
+  std::array<hsize_t, 3> dims{};
+  if (H5Sget_simple_extent_ndims(space.id) != 3 || H5Sget_simple_extent_dims(space.id, dims.data(), nullptr) < 0 || dims[2] != 3)
+    throw std::runtime_error(fmt::format("'{}': particles/all/position/value is not [frames, particles, 3]", path));
+  Trajectory t{dims[0], dims[1], std::vector<double>(dims[0])};
+  Handle times{H5Dopen2(file, "particles/all/position/time", H5P_DEFAULT), H5Dclose};
+  if (times.id < 0 || H5Dread(times.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.times_s.data()) < 0)
+    throw std::runtime_error(fmt::format("'{}': cannot read particles/all/position/time", path));
+  return t;
+}
+
+// Objects carry no creation times, so the same run writes the same bytes (reproducible files).
+Handle untimed(hid_t class_id) {
+  Handle props{H5Pcreate(class_id), H5Pclose};
+  H5Pset_obj_track_times(props.id, false);
+  return props;
+}
+
+void check(herr_t status, const std::string& path, const char* what) {
+  if (status < 0) throw std::runtime_error(fmt::format("'{}': cannot write {}", path, what));
+}
+
+template <class T>
+void write_dataset(hid_t group, const char* name, hid_t type, const std::vector<hsize_t>& dims, const std::vector<T>& values,
+                   const std::string& path) {
+  Handle space{H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose};
+  const Handle props = untimed(H5P_DATASET_CREATE);
+  Handle set{H5Dcreate2(group, name, type, space.id, H5P_DEFAULT, props.id, H5P_DEFAULT), H5Dclose};
+  check(set.id < 0 ? -1 : H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), path, name);
+}
+
+// Frame `frame` of the time series `source` ([frames, n, 3] values) as a virtual [n, 3] dataset.
+void write_frame_view(hid_t group, const char* name, const char* source, const Trajectory& t, hsize_t frame, const std::string& path) {
+  const std::vector<hsize_t> source_dims{t.frames, t.particles, 3}, view_dims{t.particles, 3};
+  Handle source_space{H5Screate_simple(3, source_dims.data(), nullptr), H5Sclose};
+  const std::array<hsize_t, 3> start{frame, 0, 0}, count{1, t.particles, 3};
+  check(H5Sselect_hyperslab(source_space.id, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), path, name);
+  Handle view_space{H5Screate_simple(2, view_dims.data(), nullptr), H5Sclose};
+  const Handle props = untimed(H5P_DATASET_CREATE);
+  check(H5Pset_virtual(props.id, view_space.id, ".", source, source_space.id), path, name);  // ".": this file
+  Handle set{H5Dcreate2(group, name, H5T_IEEE_F64LE, view_space.id, H5P_DEFAULT, props.id, H5P_DEFAULT), H5Dclose};
+  check(set.id, path, name);
+}
+
+void write_views(hid_t file, const Trajectory& t, double radius_m, const std::string& path) {
+  if (H5Lexists(file, "xdmf", H5P_DEFAULT) > 0) check(H5Ldelete(file, "xdmf", H5P_DEFAULT), path, "xdmf");
+  const Handle group_props = untimed(H5P_GROUP_CREATE);
+  Handle views{H5Gcreate2(file, "xdmf", H5P_DEFAULT, group_props.id, H5P_DEFAULT), H5Gclose};
+  check(views.id, path, "xdmf");
+  std::vector<long long> vertices(t.particles);
+  for (hsize_t p = 0; p < t.particles; ++p) vertices[p] = static_cast<long long>(p);
+  write_dataset(views.id, "vertices", H5T_NATIVE_LLONG, {t.particles, 1}, vertices, path);
+  write_dataset(views.id, "radius", H5T_NATIVE_DOUBLE, {t.particles}, std::vector<double>(t.particles, radius_m), path);
+  for (hsize_t f = 0; f < t.frames; ++f) {
+    const std::string name = fmt::format("frame{}", f);
+    Handle frame{H5Gcreate2(views.id, name.c_str(), H5P_DEFAULT, group_props.id, H5P_DEFAULT), H5Gclose};
+    check(frame.id, path, "xdmf frame");
+    write_frame_view(frame.id, "position", "/particles/all/position/value", t, f, path);
+    write_frame_view(frame.id, "velocity", "/particles/all/velocity/value", t, f, path);
+  }
+}
+
+}  // namespace
+
+void write_xdmf(const std::string& h5_path, const std::string& xdmf_path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as exceptions
+  Trajectory t;
+  {
+    Handle file{H5Fopen(h5_path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose};
+    if (file.id < 0) throw std::runtime_error(fmt::format("'{}': cannot be opened for writing", h5_path));
+    t = read_extent(file.id, h5_path);
+    Handle parameters{H5Gopen2(file.id, "parameters", H5P_DEFAULT), H5Gclose};
+    const std::optional<double> radius_m = parameters.id < 0 ? std::nullopt : hdf5::number_attribute(parameters.id, "radius_m");
+    if (!radius_m) throw std::runtime_error(fmt::format("'{}' has no parameters/radius_m", h5_path));
+    write_views(file.id, t, *radius_m, h5_path);
+  }
+  const std::string h5 = std::filesystem::path(h5_path).filename().string();
   auto out = fmt::output_file(xdmf_path);
   out.print("<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n");
   out.print("  <Grid Name=\"trajectory\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
-  const std::size_t frames = times.size();
-  for (std::size_t f = 0; f < frames; ++f) {
-    out.print("   <Grid Name=\"frame{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.17g}\"/>\n", f, times[f]);
-    out.print("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n", n);
-    for (const char* field : {"position", "velocity"}) {
-      const bool geometry = field[0] == 'p';
-      out.print(geometry ? "    <Geometry GeometryType=\"XYZ\">\n" : "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n");
-      // Hyperslab: start (f, 0, 0), stride (1, 1, 1), count (1, n, 3) of the [frames, n, 3] dataset.
-      out.print("     <DataItem ItemType=\"HyperSlab\" Dimensions=\"{} 3\" Type=\"HyperSlab\">\n", n);
-      out.print("      <DataItem Dimensions=\"3 3\" Format=\"XML\">{} 0 0 1 1 1 1 {} 3</DataItem>\n", f, n);
-      out.print("      <DataItem Dimensions=\"{} {} 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{}:/particles/all/{}/value</DataItem>\n",
-                frames, n, h5, field);
-      out.print("     </DataItem>\n");
-      out.print(geometry ? "    </Geometry>\n" : "    </Attribute>\n");
-    }
+  const auto item = [&](const std::string& dims, const char* number_type, int precision, const std::string& dataset) {
+    return fmt::format("<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" Format=\"HDF\">{}:{}</DataItem>", dims,
+                       number_type, precision, h5, dataset);
+  };
+  const std::size_t n = t.particles;
+  for (hsize_t f = 0; f < t.frames; ++f) {
+    const std::string frame = fmt::format("/xdmf/frame{}", f), vectors = fmt::format("{} 3", n);
+    out.print("   <Grid Name=\"frame{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.17g}\"/>\n", f, t.times_s[f]);
+    out.print("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\">\n     {}\n    </Topology>\n", n,
+              item(fmt::format("{} 1", n), "Int", 8, "/xdmf/vertices"));
+    out.print("    <Geometry GeometryType=\"XYZ\">\n     {}\n    </Geometry>\n", item(vectors, "Float", 8, frame + "/position"));
+    // Positions once more as a field: time-series readers (meshio) take only fields, not geometry, per frame.
+    for (const char* field : {"position", "velocity"})
+      out.print("    <Attribute Name=\"{}\" AttributeType=\"Vector\" Center=\"Node\">\n     {}\n    </Attribute>\n", field,
+                item(vectors, "Float", 8, frame + "/" + field));
+    out.print("    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n     {}\n    </Attribute>\n",
+              item(std::to_string(n), "Float", 8, "/xdmf/radius"));
     out.print("   </Grid>\n");
   }
   out.print("  </Grid>\n </Domain>\n</Xdmf>\n");
