@@ -9,7 +9,7 @@
 // radius; the contact-radius solver itself (Newton, fixed steps, a tabulated inverse, float); the
 // Verlet skin; the effect sets. Cost: time per step of the full model on a 1e4-monomer BAM2 aggregate
 // (the fastest backend of the build), times the steps one simulated microsecond takes.
-// Writes DIR/accuracy.json, DIR/accuracy_dt.png, DIR/accuracy_newton.png, DIR/accuracy_solver.png.
+// Writes DIR/accuracy.json; `dustagg plot DIR` draws its figures (accuracy_dt, accuracy_newton, accuracy_solver).
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -24,7 +24,6 @@
 #include "physics/characteristic.hpp"
 #include "physics/jkr.hpp"
 #include "reference/reference_engine.hpp"
-#include "render/plot.hpp"
 
 using namespace dustagg;
 using Clock = std::chrono::steady_clock;
@@ -278,10 +277,6 @@ SolverPoint time_solver(const std::string& name, const ContactLaw& law, Solve so
   return {name, worst, 1e9 * seconds_since(t0) / n};
 }
 
-void save_plot(const std::filesystem::path& path, const std::vector<PlotSeries>& series, const PlotOptions& options) {
-  write_png(path.string(), plot(series, options));
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -390,38 +385,8 @@ int main(int argc, char** argv) {
     out["solvers"].push_back({{"solver", s.name}, {"max_relative_error", s.max_error}, {"ns_per_solve", s.ns_per_solve}});
   }
 
-  // Figures: error against cost.
-  const auto series_of = [&](const std::string& knob, const std::string& column) {
-    PlotSeries s;
-    s.label = column;
-    for (const auto& p : out["points"])
-      if (p["knob"] == knob) s.x.push_back(p["cost_s_per_simulated_us"].get<double>()), s.y.push_back(p[column].get<double>());
-    return s;
-  };
-  std::vector<PlotSeries> dt_series;
-  for (const char* column : {"error_restitution_1", "error_restitution_10", "error_restitution_60", "error_sticking_velocity", "energy_residual"})
-    dt_series.push_back(series_of("dt", column));
-  // The defaults, drawn once more in their own colour.
-  PlotSeries defaults;
-  defaults.label = "default (P_s/40)";
-  for (const auto& p : out["points"])
-    if (p["knob"] == "dt" && p["default"].get<bool>())
-      for (const char* column : {"error_restitution_1", "error_restitution_10", "error_restitution_60", "error_sticking_velocity", "energy_residual"})
-        defaults.x.push_back(p["cost_s_per_simulated_us"].get<double>()), defaults.y.push_back(p[column].get<double>());
-  dt_series.push_back(defaults);
-  save_plot(dir / "accuracy_dt.png", dt_series,
-            {"Time step: error against cost (P_s/10 ... P_s/320)", "s per simulated us (BAM2 1e4)", "relative error", true, true, 900, 600});
-  std::vector<PlotSeries> newton_series;
-  for (const char* column : {"error_restitution_1", "error_restitution_10", "error_restitution_60", "error_sticking_velocity"})
-    newton_series.push_back(series_of("newton", column));
-  save_plot(dir / "accuracy_newton.png", newton_series,
-            {"Newton iterations (1, 2, 3, converged)", "s per simulated us (BAM2 1e4)", "relative error", true, true, 900, 600});
-  std::vector<PlotSeries> solver_series;
-  for (const SolverPoint& s : solvers) solver_series.push_back({s.name, {s.ns_per_solve}, {std::max(s.max_error, 1e-17)}, {}, {}});
-  save_plot(dir / "accuracy_solver.png", solver_series, {"Contact-radius solvers", "ns per solve", "max relative error in a", true, true, 900, 600});
-
   out["wall_time_s"] = seconds_since(started);
   std::ofstream(dir / "accuracy.json") << out.dump(2) << "\n";
-  fmt::print("\n{:.0f} s; accuracy.json and three PNG figures in {}\n", seconds_since(started), dir.string());
+  fmt::print("\n{:.0f} s; accuracy.json in {} (figures: dustagg plot {})\n", seconds_since(started), dir.string(), dir.string());
   return 0;
 }

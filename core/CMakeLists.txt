@@ -23,7 +23,6 @@ add_library(dustagg_core STATIC
   io/sample_io.cpp
   io/xdmf.cpp
   material/material_file.cpp
-  render/plot.cpp
   render/sphere_renderer.cpp
   scene/scene.cpp
 )

@@ -37,3 +37,4 @@ set_tests_properties(stability.long PROPERTIES ENVIRONMENT DUSTAGG_LONG_STABILIT
 
 # The command line: bad input gives a one-line error, a non-zero exit and no output left behind.
 add_subdirectory(cli)
+add_subdirectory(python)

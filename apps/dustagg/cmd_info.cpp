@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "kokkos/kokkos_info.hpp"
 #include "physics/characteristic.hpp"
+#include "python_tool.hpp"
 #include "version.hpp"
 
 namespace dustagg::app {
@@ -50,25 +51,39 @@ nlohmann::json material_constants(const Material& mat) {
           {"wall_pull_off_force_N", wall.pull_off_force_N}};
 }
 
+// The interpreter `dustagg plot` would use, or why there is none.
+nlohmann::json python_info() {
+  const PythonSearch search = find_python();
+  if (!search.found) return {{"interpreter", nullptr}, {"problem", search.problem()}};
+  return {{"interpreter", search.found->executable}, {"chosen_by", search.found->chosen_by}, {"package", search.package_dir}};
+}
+
 void run_info(const InfoOptions& o) {
   const KokkosBuildInfo kokkos = kokkos_build_info();
   const nlohmann::json j{{"version", version_string},
                          {"build_type", build_type},
                          {"compiler", compiler},
+                         {"native_build", native_build},
                          {"precision", "double"},
                          {"units", "SI"},
                          {"kokkos_version", kokkos.version},
                          {"kokkos_spaces", kokkos.spaces},
                          {"backends", available_backends()},
+                         {"python", python_info()},
                          {"material", material_constants(material_from_option(o.material_file))}};
   if (o.json) {
     std::cout << j.dump(2) << "\n";
     return;
   }
-  fmt::print("dustagg {} ({} build, {})\n", version_string, build_type, compiler);
+  fmt::print("dustagg {} ({} build, {}{})\n", version_string, build_type, compiler, native_build ? ", -march=native" : "");
   fmt::print("Kokkos {} with execution spaces: {}\n", kokkos.version, fmt::join(kokkos.spaces, ", "));
   fmt::print("backends: {}\n", fmt::join(available_backends(), ", "));
   fmt::print("units: SI; precision: double\n");
+  const nlohmann::json& python = j["python"];
+  if (python["interpreter"].is_null()) fmt::print("python for figures: none ({})\n", python["problem"].get<std::string>());
+  else
+    fmt::print("python for figures: {} (by {}; dustagg package from {})\n", python["interpreter"].get<std::string>(),
+               python["chosen_by"].get<std::string>(), python["package"].get<std::string>());
   fmt::print("material '{}':\n", j["material"]["name"].get<std::string>());
   for (const auto& [key, value] : j["material"].items())
     if (value.is_number()) fmt::print("  {:<36}{:.6g}\n", key, value.get<double>());

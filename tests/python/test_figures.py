@@ -1,0 +1,131 @@
+"""Each figure function on small real sweeps, checked through matplotlib's objects (not pixels): labels,
+the number of points and their values (the seed mean, recomputed here from the table), the fitted lines
+(from fits.json) and the v_AE marks."""
+import numpy as np
+import pytest
+
+import dustagg
+from dustagg import figures
+
+
+def artists(figure, gid):
+    (axes,) = figure.axes
+    return [line for line in axes.get_lines() if line.get_gid() == gid]
+
+
+def legend_texts(figure):
+    return [t.get_text() for t in figure.axes[0].get_legend().get_texts()]
+
+
+@pytest.fixture(scope="module")
+def sweep(aggregate_sweep):
+    return dustagg.read_sweep(aggregate_sweep)
+
+
+def test_epsilon_vs_velocity_points_fits_and_v_AE(sweep):
+    fig = figures.epsilon_vs_velocity(sweep)
+    (axes,) = fig.axes
+    assert "varepsilon" in axes.get_ylabel() and "m s" in axes.get_xlabel()
+    (data,) = artists(fig, "data")  # one target, one variant
+    rows = sweep.results.select(barrage=1.0, projectile_size=1.0)
+    v = sorted(set(rows["velocity_m_s"]))
+    np.testing.assert_array_equal(data.get_xdata(), v)
+    np.testing.assert_allclose(data.get_ydata(), [rows.select(velocity_m_s=x)["epsilon"].mean() for x in v])
+    fit = sweep.fits.epsilon_fit("pca", "viscoelastic", 1)
+    (line,) = artists(fig, "fit")
+    np.testing.assert_allclose(line.get_ydata(), fit.a_per_m_s * line.get_xdata() + fit.b)
+    (mark,) = artists(fig, "v_AE")
+    assert mark.get_xdata()[0] == pytest.approx(fit.v_AE_m_s) and mark.get_ydata()[0] == 0.0
+    texts = legend_texts(fig)
+    assert any(t.startswith(r"$\varepsilon = (") for t in texts)
+    assert any("A\\to E" in t and f"{fit.v_AE_m_s:.3g}" in t for t in texts)
+
+
+def test_error_bars_are_standard_errors_of_the_seed_mean(sweep):
+    rows = sweep.results.select(barrage=1.0, projectile_size=8.0, velocity_m_s=10.0)
+    v, mean, err = figures.mean_and_error(rows["velocity_m_s"], rows["epsilon"])
+    assert len(rows["epsilon"]) == 2 and v.tolist() == [10.0]
+    assert err[0] == pytest.approx(abs(rows["epsilon"][0] - rows["epsilon"][1]) / 2)  # two seeds: |a - b| / 2
+
+
+def test_epsilon_vs_velocity_by_size(sweep):
+    fig = figures.epsilon_vs_velocity_by_size(sweep)
+    sizes = [1, 2, 4, 8]
+    assert len(artists(fig, "data")) == len(sizes)
+    assert len(artists(fig, "fit")) == sum(sweep.fits.epsilon_fit("pca", "viscoelastic", n).has_line for n in sizes)
+    assert [t for t in legend_texts(fig) if t.startswith("N = ")] == [f"N = {n}" for n in sizes]
+
+
+def test_passivation_series(sweep):
+    fig = figures.passivation(sweep)
+    series = sweep.results.unique("target", "variant", "projectile_size", "velocity_m_s")
+    data = artists(fig, "data")
+    assert len(data) == len(series) == 12
+    assert "cumulative projectile mass" in fig.axes[0].get_xlabel()
+    # Monomers at 2 m/s: two barrages of 2 projectiles, so 2 then 4 monomer masses.
+    (first,) = [d for d, key in zip(data, series) if key[2:] == (1.0, 2.0)]
+    np.testing.assert_array_equal(first.get_xdata(), [2.0, 4.0])
+
+
+def test_crossover_vs_size_with_power_law(sweep):
+    fig = figures.crossover_vs_size(sweep)
+    (data,) = artists(fig, "data")
+    rising = [f for f in sweep.fits.epsilon if f.has_line and f.a_per_m_s > 0]
+    np.testing.assert_array_equal(data.get_xdata(), [f.projectile_size for f in rising])
+    np.testing.assert_allclose(data.get_ydata(), [f.v_AE_m_s for f in rising])
+    assert fig.axes[0].get_xscale() == "log"
+    power = sweep.fits.crossover[0]
+    lines = artists(fig, "fit")
+    assert len(lines) == (1 if power.has_power_law else 0)
+    if power.has_power_law:
+        n = lines[0].get_xdata()
+        np.testing.assert_allclose(lines[0].get_ydata(), power.c_m_s * n ** power.p + power.d_m_s)
+        assert any("N^{" in t for t in legend_texts(fig))
+
+
+def test_cake_figure(cake_sweep):
+    sweep = dustagg.read_sweep(cake_sweep)
+    fig = figures.epsilon_vs_velocity(sweep)
+    assert "cake" in fig.axes[0].get_title()
+    (data,) = artists(fig, "data")
+    assert len(data.get_xdata()) == 2  # 10 and 30 m/s
+    assert len(artists(fig, "fit")) == int(sweep.fits.epsilon[0].has_line)
+
+
+def test_a_sweep_without_fits_draws_points_only(aggregate_sweep, copy_of):
+    partial = copy_of(aggregate_sweep)
+    (partial / "fits.json").unlink()
+    fig = figures.epsilon_vs_velocity(dustagg.read_sweep(partial))
+    assert len(artists(fig, "data")) == 1 and artists(fig, "fit") == [] and artists(fig, "v_AE") == []
+
+
+def test_accuracy_figures():
+    # The benchmark's format (bench/accuracy.cpp: knob_point, solvers), with two dt points, one of them the
+    # default, one Newton point whose sticking error is missing (null), and an exact solver (error 0).
+    point = dict(error_restitution_1=1e-3, error_restitution_10=2e-3, error_restitution_60=3e-3,
+                 error_sticking_velocity=4e-3, energy_residual=5e-4)
+    accuracy = {"points": [dict(point, knob="dt", value="P_s/20", default=False, cost_s_per_simulated_us=1.0),
+                           dict(point, knob="dt", value="P_s/40", default=True, cost_s_per_simulated_us=2.0),
+                           dict(point, knob="newton", value="1", default=False, cost_s_per_simulated_us=1.5,
+                                error_sticking_velocity=None)],
+                "solvers": [{"solver": "newton", "max_relative_error": 0.0, "ns_per_solve": 30.0},
+                            {"solver": "table N=64", "max_relative_error": 1e-4, "ns_per_solve": 5.0}]}
+    dt = figures.accuracy_dt(accuracy)
+    assert [len(d.get_xdata()) for d in artists(dt, "data")] == [2] * 5
+    assert "default (P_s/40)" in legend_texts(dt)
+    newton = figures.accuracy_newton(accuracy)
+    assert len(artists(newton, "data")) == 3  # restitution at three speeds; no sticking point to draw
+    solvers = figures.accuracy_solvers(accuracy)
+    assert [d.get_ydata()[0] for d in artists(solvers, "data")] == [1e-17, 1e-4]
+
+
+def test_save_figure_writes_every_format_atomically(sweep, tmp_path):
+    paths = figures.save_figure(figures.epsilon_vs_velocity(sweep), tmp_path / "figures", "eps")
+    assert [p.name for p in paths] == ["eps.pdf", "eps.svg", "eps.png"]
+    assert paths[0].read_bytes().startswith(b"%PDF")
+    assert b"<svg" in paths[1].read_bytes()[:2000]
+    assert paths[2].read_bytes().startswith(b"\x89PNG")
+    assert sorted(p.name for p in (tmp_path / "figures").iterdir()) == ["eps.pdf", "eps.png", "eps.svg"]  # no staging left
+    # The same figure gives the same bytes (no dates in the files).
+    again = figures.save_figure(figures.epsilon_vs_velocity(sweep), tmp_path / "again", "eps", formats=("pdf", "svg"))
+    assert [p.read_bytes() for p in again] == [p.read_bytes() for p in paths[:2]]
