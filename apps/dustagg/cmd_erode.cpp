@@ -79,7 +79,9 @@ void run_sweep(const ErodeOptions& o) {
     const std::vector<std::string> available = available_backends();
     backend = !o.backend.empty() ? o.backend : !sweep.backend.empty() ? sweep.backend : available.back();
     engine_factory(backend);  // refuses an unknown backend now
-    staged.emplace(StagedDirectory::resumable(o.output.empty() ? sweep.name + "-erosion" : o.output, o.overwrite));
+    std::vector<fs::path> inputs{o.sweep};
+    for (const SweepTarget& t : sweep.targets) inputs.emplace_back(t.sample.file);
+    staged.emplace(StagedDirectory::resumable(o.output.empty() ? sweep.name + "-erosion" : o.output, o.overwrite, inputs));
     fs::copy_file(o.sweep, staged->staging() / "sweep.toml", fs::copy_options::overwrite_existing);
     write_text(staged->staging() / "sweep_info.json",
                nlohmann::json{{"source", fs::absolute(o.sweep).string()},
@@ -127,6 +129,7 @@ void run_sweep(const ErodeOptions& o) {
       }
       const std::vector<ResultRow> new_rows = result_rows(sweep, run, result, backend);
       write_run_file((runs_dir / (run.id + ".json")).string(), new_rows);  // last: a run counts as finished only with its file
+      staged->mark_resumable();
       rows.insert(rows.end(), new_rows.begin(), new_rows.end());
     }
     done_now += batch.size();

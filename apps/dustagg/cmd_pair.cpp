@@ -127,7 +127,7 @@ void run_pair(const PairOptions& o) {
   std::unique_ptr<H5mdWriter> writer;
   StepObserver observe;
   if (!o.output_dir.empty()) {
-    staged = std::make_unique<StagedDirectory>(o.output_dir, o.overwrite);
+    staged = std::make_unique<StagedDirectory>(o.output_dir, o.overwrite, std::vector<std::filesystem::path>{o.material_file});
     writer = std::make_unique<H5mdWriter>((staged->staging() / "trajectory.h5").string(), 2, run_parameters(o, setup));
     observe = [&writer, every = o.output_every](const Engine& engine) {
       if (engine.step_count() % every == 0)

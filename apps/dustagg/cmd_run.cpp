@@ -88,7 +88,9 @@ void run_scene(const RunOptions& o) {
   if (!resuming) info.scene_text = file_text(o.scene);
   const EngineFactory factory = engine_factory(scene.backend);  // refuses an unknown backend before any work
   info.backend = scene.backend;
-  if (!resuming) staged.emplace(StagedDirectory::resumable(o.output.empty() ? scene.name + "-output" : o.output, o.overwrite));
+  if (!resuming)
+    staged.emplace(StagedDirectory::resumable(o.output.empty() ? scene.name + "-output" : o.output, o.overwrite,
+                                              {fs::path(o.scene), fs::path(scene.sample_file)}));
   const fs::path trajectory = staged->staging() / "trajectory.h5", snapshot = staged->staging() / "trajectory.h5.at-checkpoint";
   const std::int64_t checkpoint_every = o.checkpoint_every > 0 ? o.checkpoint_every : std::max<std::int64_t>(1, scene.steps / 10);
 
@@ -117,6 +119,7 @@ void run_scene(const RunOptions& o) {
     fs::rename(copy, snapshot);
     info.frames_written = writer->frames();
     write_checkpoint((staged->staging() / "checkpoint.h5").string(), engine->state(), info);
+    if (engine->step_count() > 0) staged->mark_resumable();  // resuming from step 0 would only start again
   };
   if (!restored) {
     write_frame();

@@ -1,20 +1,58 @@
 #include "io/atomic_output.hpp"
 
+#include <cstdio>
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <sys/file.h>
 #include <unistd.h>
+
+#include "version.hpp"
 
 namespace dustagg {
 
 namespace fs = std::filesystem;
 
-StagedDirectory::StagedDirectory(fs::path target, bool overwrite)
+namespace {
+
+// Whether `inner` is `outer` or lies inside it (both as the file system resolves them).
+bool lies_within(const fs::path& inner, const fs::path& outer) {
+  const fs::path a = fs::weakly_canonical(fs::absolute(inner)), b = fs::weakly_canonical(fs::absolute(outer));
+  auto i = a.begin();
+  for (auto j = b.begin(); j != b.end(); ++j, ++i)
+    if (i == a.end() || *i != *j) return false;
+  return true;
+}
+
+// The checks of an output target before any work: an existing one is replaced only with --overwrite and
+// only when replacing it loses nothing of the user's.
+void check_target(const fs::path& target, bool overwrite, const std::vector<fs::path>& inputs) {
+  if (!fs::exists(target)) return;
+  const std::string name = target.string();
+  if (!overwrite) throw std::runtime_error(fmt::format("output directory '{}' exists; choose another or pass --overwrite", name));
+  if (!fs::is_directory(target))
+    throw std::runtime_error(fmt::format("--overwrite: '{}' is a file, not an output directory of dustagg; refusing to replace it", name));
+  if (lies_within(fs::current_path(), target))
+    throw std::runtime_error(fmt::format("--overwrite: '{}' is the current directory or holds it; refusing to replace it", name));
+  for (const fs::path& input : inputs)
+    if (!input.empty() && lies_within(input, target))
+      throw std::runtime_error(fmt::format("--overwrite: '{}' holds '{}', an input of this run; refusing to replace it", name, input.string()));
+  if (!fs::is_regular_file(target / output_marker))
+    throw std::runtime_error(fmt::format("--overwrite: '{}' was not written by dustagg (it has no {}); refusing to remove it: "
+                                         "choose another output or remove it yourself", name, output_marker));
+}
+
+void write_marker(const fs::path& staging) {
+  std::ofstream(staging / output_marker) << nlohmann::json{{"written_by", "dustagg"}, {"version", version_string}}.dump() << "\n";
+}
+
+}  // namespace
+
+StagedDirectory::StagedDirectory(fs::path target, bool overwrite, const std::vector<fs::path>& inputs)
     : target_(std::move(target)), overwrite_(overwrite) {
-  if (fs::exists(target_) && !overwrite_)
-    throw std::runtime_error(
-        fmt::format("output directory '{}' exists; choose another or pass --overwrite", target_.string()));
+  check_target(target_, overwrite_, inputs);
   const fs::path parent = fs::absolute(target_).parent_path();
   staging_ = parent / fmt::format(".{}.partial-{}", target_.filename().string(), ::getpid());
   std::error_code err;
@@ -22,6 +60,7 @@ StagedDirectory::StagedDirectory(fs::path target, bool overwrite)
   if (!fs::create_directories(staging_, err) || err)
     throw std::runtime_error(fmt::format("cannot create output directory under '{}': {}", parent.string(),
                                          err ? err.message() : "unknown error"));
+  write_marker(staging_);
 }
 
 namespace {
@@ -42,38 +81,59 @@ int lock_staging(const fs::path& staging, const fs::path& target) {
 }
 }  // namespace
 
-StagedDirectory StagedDirectory::resumable(fs::path target, bool overwrite) {
+namespace {
+// Present in a resumable staging directory once it holds something to resume from.
+constexpr const char* resumable_marker = ".resumable";
+}  // namespace
+
+// The static constructors fill in the object's staging path only once the directory is theirs: an
+// object that throws before then must not remove what its destructor would otherwise clean up.
+StagedDirectory StagedDirectory::resumable(fs::path target, bool overwrite, const std::vector<fs::path>& inputs) {
+  check_target(target, overwrite, inputs);
+  const fs::path staging = resumable_staging(target);
+  if (fs::exists(staging)) {
+    if (!overwrite && fs::exists(staging / resumable_marker))
+      throw std::runtime_error(fmt::format("an interrupted run of '{}' exists ({}): continue it with --resume {}, or pass --overwrite",
+                                           target.string(), staging.string(), target.string()));
+    ::close(lock_staging(staging, target));  // never remove what another process is writing
+    fs::remove_all(staging);  // nothing to resume from (a run killed before its first checkpoint), or --overwrite
+  }
+  std::error_code err;
+  if (!fs::create_directories(staging, err) || err)
+    throw std::runtime_error(fmt::format("cannot create output directory '{}': {}", staging.string(), err ? err.message() : "unknown error"));
   StagedDirectory d;
   d.target_ = std::move(target);
   d.overwrite_ = overwrite;
-  d.keep_on_failure_ = true;
-  if (fs::exists(d.target_) && !overwrite)
-    throw std::runtime_error(fmt::format("output directory '{}' exists; choose another or pass --overwrite", d.target_.string()));
-  d.staging_ = resumable_staging(d.target_);
-  if (fs::exists(d.staging_)) {
-    if (!overwrite)
-      throw std::runtime_error(fmt::format("an interrupted run of '{}' exists ({}): continue it with --resume {}, or pass --overwrite",
-                                           d.target_.string(), d.staging_.string(), d.target_.string()));
-    ::close(lock_staging(d.staging_, d.target_));  // never remove what another process is writing
-    fs::remove_all(d.staging_);
-  }
-  std::error_code err;
-  if (!fs::create_directories(d.staging_, err) || err)
-    throw std::runtime_error(fmt::format("cannot create output directory '{}': {}", d.staging_.string(), err ? err.message() : "unknown error"));
+  d.staging_ = staging;
   d.lock_fd_ = lock_staging(d.staging_, d.target_);
+  write_marker(d.staging_);
   return d;
 }
 
 StagedDirectory StagedDirectory::resume(fs::path target) {
+  const fs::path staging = resumable_staging(target);
+  if (!fs::is_directory(staging))
+    throw std::runtime_error(fmt::format("no interrupted run of '{}' to resume (no {})", target.string(), staging.string()));
+  if (fs::exists(target)) throw std::runtime_error(fmt::format("'{}' exists already: that run has finished", target.string()));
+  const int lock = lock_staging(staging, target);
+  if (!fs::exists(staging / resumable_marker)) {
+    fs::remove_all(staging);
+    ::close(lock);
+    throw std::runtime_error(fmt::format("nothing to resume in '{}': the run stopped before its first checkpoint; start it again",
+                                         staging.string()));
+  }
   StagedDirectory d;
   d.target_ = std::move(target);
+  d.staging_ = staging;
+  d.lock_fd_ = lock;
   d.keep_on_failure_ = true;
-  d.staging_ = resumable_staging(d.target_);
-  if (!fs::is_directory(d.staging_))
-    throw std::runtime_error(fmt::format("no interrupted run of '{}' to resume (no {})", d.target_.string(), d.staging_.string()));
-  if (fs::exists(d.target_)) throw std::runtime_error(fmt::format("'{}' exists already: that run has finished", d.target_.string()));
-  d.lock_fd_ = lock_staging(d.staging_, d.target_);
   return d;
+}
+
+void StagedDirectory::mark_resumable() {
+  if (keep_on_failure_ || lock_fd_ < 0) return;  // once; only resumable directories
+  std::ofstream(staging_ / resumable_marker) << "";
+  keep_on_failure_ = true;
 }
 
 StagedDirectory::StagedDirectory(StagedDirectory&& other) noexcept
@@ -84,7 +144,7 @@ StagedDirectory::StagedDirectory(StagedDirectory&& other) noexcept
 }
 
 StagedDirectory::~StagedDirectory() {
-  if (!committed_ && !keep_on_failure_) {
+  if (!committed_ && !keep_on_failure_ && !staging_.empty()) {
     std::error_code err;
     fs::remove_all(staging_, err);
   }
@@ -92,9 +152,23 @@ StagedDirectory::~StagedDirectory() {
 }
 
 void StagedDirectory::commit() {
-  if (overwrite_ && fs::exists(target_)) fs::remove_all(target_);
-  if (lock_fd_ >= 0) fs::remove(staging_ / ".lock");  // still held through the descriptor until closed
-  fs::rename(staging_, target_);
+  std::error_code err;
+  fs::remove(staging_ / resumable_marker, err);
+  if (lock_fd_ >= 0) fs::remove(staging_ / ".lock", err);  // still held through the descriptor until closed
+  // An output being replaced stays whole until the new one is: the two are exchanged in one step, then
+  // the old one (now at the staging path) is removed.
+  const bool replacing = overwrite_ && fs::exists(target_);
+  if (replacing && ::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0) {
+    fs::remove_all(staging_, err);
+  } else {
+    if (replacing) fs::remove_all(target_, err);  // a file system without the exchange: a brief gap
+    fs::rename(staging_, target_, err);
+    if (err) {
+      keep_on_failure_ = true;  // the finished output stays where it was written
+      throw std::runtime_error(fmt::format("cannot move the finished output to '{}' ({}); it is in '{}'", target_.string(),
+                                           err.message(), staging_.string()));
+    }
+  }
   committed_ = true;
   if (lock_fd_ >= 0) ::close(lock_fd_), lock_fd_ = -1;
 }
@@ -102,6 +176,8 @@ void StagedDirectory::commit() {
 StagedFile::StagedFile(fs::path target, bool overwrite) : target_(std::move(target)) {
   if (fs::exists(target_) && !overwrite)
     throw std::runtime_error(fmt::format("output file '{}' exists; choose another or pass --overwrite", target_.string()));
+  if (fs::is_directory(target_))
+    throw std::runtime_error(fmt::format("output file '{}' is a directory; refusing to replace it", target_.string()));
   const fs::path parent = fs::absolute(target_).parent_path();
   if (!fs::is_directory(parent) || ::access(parent.c_str(), W_OK) != 0)
     throw std::runtime_error(fmt::format("cannot write '{}': directory '{}' is missing or not writable",

@@ -4,19 +4,32 @@
 #pragma once
 
 #include <filesystem>
+#include <vector>
 
 namespace dustagg {
 
+// Every output directory dustagg writes holds this file, so that --overwrite replaces only what dustagg
+// wrote and never a directory of the user's.
+inline constexpr const char* output_marker = ".dustagg-output";
+
 class StagedDirectory {
  public:
-  // Throws std::runtime_error if `target` exists and overwrite is false, or if its parent cannot
-  // be written.
-  StagedDirectory(std::filesystem::path target, bool overwrite);
-  // A resumable run stages into .NAME.partial (no process id), which survives a failure or a kill with
-  // its last checkpoint; `resume` reopens it. Both hold an exclusive lock while the object lives, so a
-  // second process working on the same directory is refused.
-  static StagedDirectory resumable(std::filesystem::path target, bool overwrite);
+  // Throws std::runtime_error if `target` exists and overwrite is false, or if its parent cannot be
+  // written. With overwrite, an existing target is replaced (when the new output is complete, atomically)
+  // only if dustagg wrote it (it holds output_marker), it is neither the current directory nor one of
+  // its ancestors, and none of the run's `inputs` lies inside it; otherwise the constructor throws,
+  // naming the target and the reason, before any work is done.
+  StagedDirectory(std::filesystem::path target, bool overwrite, const std::vector<std::filesystem::path>& inputs = {});
+  // A resumable run stages into .NAME.partial (no process id), which survives a failure or a kill once
+  // it holds something to resume from (mark_resumable: a checkpoint, a finished run); before that a
+  // failure leaves nothing, and a staging directory left by a kill is not an interrupted run: the next
+  // run replaces it and `resume` refuses it. `resume` reopens a resumable one. Both hold an exclusive
+  // lock while the object lives, so a second process working on the same directory is refused.
+  static StagedDirectory resumable(std::filesystem::path target, bool overwrite,
+                                   const std::vector<std::filesystem::path>& inputs = {});
   static StagedDirectory resume(std::filesystem::path target);
+  // The staging directory now holds what a resumed run continues from: keep it if this run fails.
+  void mark_resumable();
   StagedDirectory(StagedDirectory&& other) noexcept;
   ~StagedDirectory();
   StagedDirectory(const StagedDirectory&) = delete;
@@ -31,15 +44,15 @@ class StagedDirectory {
   std::filesystem::path target_, staging_;
   bool overwrite_ = false;
   bool committed_ = false;
-  bool keep_on_failure_ = false;
+  bool keep_on_failure_ = false;  // resumable directories, once mark_resumable was called
   int lock_fd_ = -1;  // resumable directories: the lock on .lock inside the staging directory
 };
 
 // The same for a single file: written as a hidden file beside the target, renamed by commit().
 class StagedFile {
  public:
-  // Throws std::runtime_error if `target` exists and overwrite is false, or if its directory is missing
-  // or not writable.
+  // Throws std::runtime_error if `target` exists and overwrite is false, if it is a directory, or if its
+  // directory is missing or not writable.
   StagedFile(std::filesystem::path target, bool overwrite);
   ~StagedFile();
   StagedFile(const StagedFile&) = delete;

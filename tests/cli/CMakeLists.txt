@@ -89,3 +89,7 @@ add_test(NAME cli.nan_stops_the_run_and_keeps_the_checkpoint
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_nan.sh $<TARGET_FILE:dustagg> ${out}/nan ${examples}/cake_bombardment.toml)
 add_test(NAME cli.killed_run_resumes_bit_identically
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_kill.sh $<TARGET_FILE:dustagg> ${out}/kill ${examples}/cake_bombardment.toml)
+# --overwrite never destroys what dustagg did not write; failed runs leave nothing that blocks the next.
+add_test(NAME cli.overwrite_replaces_only_dustagg_outputs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_overwrite.sh $<TARGET_FILE:dustagg> ${out}/overwrite
+                 ${examples}/aggregate_at_rest.toml ${sweeps}/tiny.toml)
