@@ -4,6 +4,7 @@
 
 #include "analysis_report.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "io/sample_io.hpp"
 
 namespace dustagg::app {
@@ -30,7 +31,7 @@ void add_analyze_command(CLI::App& app) {
   auto o = std::make_shared<AnalyzeOptions>();
   CLI::App* cmd = app.add_subcommand("analyze", "Structure of a sample or trajectory frame (HDF5, H5MD)");
   cmd->add_option("file", o->file, "Sample or trajectory file")->required();
-  cmd->add_option("--frame", o->frame, "Frame to analyse (default: the last)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--frame", o->frame, "Frame to analyse (default: the last)")->check(non_negative_whole_number);
   cmd->add_option("--material", o->material_file, "Material file (TOML with units); default: silicate");
   cmd->add_flag("--json", o->json, "Print as one JSON object");
   cmd->callback([o] { run_analyze(*o); });

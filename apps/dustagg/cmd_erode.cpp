@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "erosion/results.hpp"
 #include "io/atomic_output.hpp"
 #include "io/sample_io.hpp"
@@ -167,9 +168,9 @@ void add_erode_command(CLI::App& app) {
   cmd->add_flag("--dry-run", o->dry_run, "Check the sweep file and list its runs without running them");
   cmd->add_option("--members-per-launch", o->members_per_launch,
                  "Runs advanced together by one engine (default: the sweep's run.members_per_launch); results do not change")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_whole_number);
   cmd->add_option("--stop-after-runs", o->stop_after_runs, "Stop after this many runs as if interrupted (for testing resume)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_whole_number);
   cmd->callback([o] { run_sweep(*o); });
 }
 

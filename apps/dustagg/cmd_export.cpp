@@ -5,6 +5,7 @@
 
 #include "analysis/structure.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "io/atomic_output.hpp"
 #include "io/sample_io.hpp"
 
@@ -52,7 +53,7 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("file", o->file, "Sample or trajectory file (HDF5, H5MD)")->required();
   cmd->add_option("--format", o->format, "csv or xyz (extended XYZ)")->check(CLI::IsMember({"csv", "xyz"}));
   cmd->add_option("--output", o->output, "File to write")->required();
-  cmd->add_option("--frame", o->frame, "Frame (default: the last)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--frame", o->frame, "Frame (default: the last)")->check(non_negative_whole_number);
   cmd->add_option("--material", o->material_file, "Material file (for the monomer radius); default: silicate");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing file");
   cmd->callback([o] { run_export(*o); });

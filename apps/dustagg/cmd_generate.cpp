@@ -6,6 +6,7 @@
 
 #include "analysis_report.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "generators/generators.hpp"
 #include "io/atomic_output.hpp"
 #include "io/sample_io.hpp"
@@ -76,7 +77,7 @@ void add_generate_command(CLI::App& app) {
   cmd->add_option("--cut-sphere-um", o->cut_sphere_um, "aggregates: keep a sphere of this radius about the centre of mass");
   cmd->add_option("--cut-box-um", o->cut_box_um, "aggregates: keep a box with these edges (X Y Z, um) about the centre of mass")
       ->expected(3);
-  cmd->add_option("--seed", o->seed, "Random seed (every draw comes from it)");
+  cmd->add_option("--seed", o->seed, "Random seed (every draw comes from it)")->check(non_negative_whole_number);
   cmd->add_option("--migration", o->migration, "bam1/bam2: which valid migration to take")
       ->check(CLI::IsMember({"random", "closest", "interior"}));
   cmd->add_option("--material", o->material_file, "Material file (TOML with units); default: silicate");

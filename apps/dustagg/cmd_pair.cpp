@@ -7,6 +7,7 @@
 
 #include "analysis_report.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "io/atomic_output.hpp"
 #include "io/h5md_writer.hpp"
 #include "physics/characteristic.hpp"
@@ -20,7 +21,7 @@ struct PairOptions {
   bool speed_given = false;
   double offset = 0.0;
   std::string damping = "viscoelastic";
-  double dt_s = 0.0;  // 0: P_s / 40
+  std::optional<double> dt_s;  // default P_s / 40
   std::string material_file;
   std::string output_dir;
   bool overwrite = false;
@@ -41,7 +42,7 @@ PairCollisionSetup make_setup(const PairOptions& o) {
   setup.engine.effects.rolling = !o.no_rolling;
   setup.engine.effects.sliding = !o.no_sliding;
   setup.engine.effects.twisting = !o.no_twisting;
-  setup.engine.dt_s = o.dt_s > 0.0 ? o.dt_s : characteristic_scales(setup.engine.material).dt_default_s;
+  setup.engine.dt_s = o.dt_s.value_or(characteristic_scales(setup.engine.material).dt_default_s);
   setup.speed_m_s = o.sticking_velocity ? 1.0 : o.speed_m_s;
   setup.offset = o.offset;
   return setup;
@@ -126,17 +127,30 @@ void run_pair(const PairOptions& o) {
   std::unique_ptr<StagedDirectory> staged;
   std::unique_ptr<H5mdWriter> writer;
   StepObserver observe;
+  // Every output_every-th step, and the final state whatever its step (kept from the last step seen).
+  struct Frame {
+    std::int64_t step = -1;
+    double time_s = 0.0;
+    Particles particles;
+    EnergyLedger energy;
+  } last_seen;
+  std::int64_t last_written = -1;
+  const auto write = [&](const Frame& f) {
+    writer->write_frame(f.step, f.time_s, f.particles, f.energy);
+    last_written = f.step;
+  };
   if (!o.output_dir.empty()) {
     staged = std::make_unique<StagedDirectory>(o.output_dir, o.overwrite, std::vector<std::filesystem::path>{o.material_file});
     writer = std::make_unique<H5mdWriter>((staged->staging() / "trajectory.h5").string(), 2, run_parameters(o, setup));
-    observe = [&writer, every = o.output_every](const Engine& engine) {
-      if (engine.step_count() % every == 0)
-        writer->write_frame(engine.step_count(), engine.time_s(), engine.particles(), engine.energies());
+    observe = [&, every = o.output_every](const Engine& engine) {
+      last_seen = {engine.step_count(), engine.time_s(), engine.particles(), engine.energies()};
+      if (last_seen.step % every == 0) write(last_seen);
     };
   }
   const PairCollisionResult result = run_pair_collision(setup, factory, observe);
   const nlohmann::json j = report(o, setup, result);
   if (staged) {
+    if (last_written != last_seen.step) write(last_seen);
     writer->close();
     std::ofstream(staged->staging() / "summary.json") << j.dump(2) << "\n";
     staged->commit();
@@ -159,7 +173,7 @@ void add_pair_command(CLI::App& app) {
   cmd->add_option("--output", options->output_dir, "Write trajectory.h5 (H5MD) and summary.json into this new directory");
   cmd->add_flag("--overwrite", options->overwrite, "Replace an existing --output directory");
   cmd->add_option("--output-every", options->output_every, "Steps between trajectory frames")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_whole_number);
   cmd->add_flag("--json", options->json, "Print the report as one JSON object");
   cmd->add_flag("--sticking-velocity", options->sticking_velocity,
                 "Find the highest relative speed at which the pair sticks (bisection to 0.1 %)");

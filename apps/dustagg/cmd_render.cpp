@@ -5,6 +5,7 @@
 
 #include "analysis/structure.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "io/atomic_output.hpp"
 #include "io/sample_io.hpp"
 #include "render/sphere_renderer.hpp"
@@ -66,7 +67,7 @@ void add_render_command(CLI::App& app) {
       ->check(CLI::IsMember({"x", "y", "z", "iso"}));
   cmd->add_option("--color-by", o->color_by, "Colour of each monomer")->check(CLI::IsMember({"depth", "coordination", "fragment"}));
   cmd->add_option("--width", o->width_px, "Picture width in pixels")->check(CLI::Range(16, 16384));
-  cmd->add_option("--frame", o->frame, "Frame (default: the last)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--frame", o->frame, "Frame (default: the last)")->check(non_negative_whole_number);
   cmd->add_option("--material", o->material_file, "Material file (for the monomer radius); default: silicate");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing picture");
   cmd->callback([o] { run_render(*o); });

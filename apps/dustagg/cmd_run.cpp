@@ -14,6 +14,7 @@
 
 #include "analysis_report.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "io/atomic_output.hpp"
 #include "io/checkpoint.hpp"
 #include "io/h5md_writer.hpp"
@@ -105,7 +106,10 @@ void run_scene(const RunOptions& o) {
     fs::copy_file(snapshot, trajectory, fs::copy_options::overwrite_existing);
     writer.emplace(H5mdWriter::append(trajectory.string(), info.frames_written));
   } else {
-    RunParameters params{{{"command", "run"}, {"scene", scene.source}, {"name", scene.name}, {"backend", engine->name()},
+    std::string overrides;
+    for (const std::string& assignment : scene.overrides) overrides += assignment + "\n";
+    RunParameters params{{{"command", "run"}, {"scene", scene.source}, {"scene_toml", scene.effective_toml},
+                          {"overrides", overrides}, {"name", scene.name}, {"backend", engine->name()},
                           {"precision", "double"}, {"version", version_string}, {"units", "SI"}, {"seed", std::to_string(scene.seed)}},
                          {{"dt_s", scene.dt_s}, {"steps", static_cast<double>(scene.steps)},
                           {"output_every", static_cast<double>(scene.output_every)}, {"radius_m", scene.material.radius_m}}};
@@ -122,14 +126,14 @@ void run_scene(const RunOptions& o) {
     if (engine->step_count() > 0) staged->mark_resumable();  // resuming from step 0 would only start again
   };
   if (!restored) {
+    info.initial_energy = engine->energies();
+    info.max_contacts = engine->contact_count();
+    info.max_compression_m = engine->max_compression_m();
     write_frame();
     checkpoint();
   }
-  const EnergyLedger initial = engine->energies();
   Progress progress(scene.steps);
-  std::size_t max_contacts = engine->contact_count();
-  double max_compression = engine->max_compression_m();
-  double contact_updates = 0.0;
+  double contact_updates = 0.0;  // of this invocation, for its throughput
   const std::int64_t first_step = engine->step_count();
   const auto start = std::chrono::steady_clock::now();
   while (engine->step_count() < scene.steps) {
@@ -146,8 +150,8 @@ void run_scene(const RunOptions& o) {
     }
     const std::size_t contacts = engine->contact_count();
     contact_updates += static_cast<double>(contacts);
-    max_contacts = std::max(max_contacts, contacts);
-    max_compression = std::max(max_compression, engine->max_compression_m());
+    info.max_contacts = std::max(info.max_contacts, contacts);
+    info.max_compression_m = std::max(info.max_compression_m, engine->max_compression_m());
     const std::int64_t step = engine->step_count();
     if (step % scene.output_every == 0 || step == scene.steps) write_frame();
     if (step % checkpoint_every == 0 && step < scene.steps) checkpoint();
@@ -186,22 +190,28 @@ void run_scene(const RunOptions& o) {
   }
   const std::int64_t steps_here = engine->step_count() - first_step;
   const nlohmann::json summary{
-      {"scene", scene.source}, {"name", scene.name}, {"backend", engine->name()},
+      {"scene", scene.source}, {"overrides", scene.overrides}, {"name", scene.name}, {"backend", engine->name()},
       {"device", engine->name() == "kokkos-cuda" || engine->name() == "kokkos-hip" ? "GPU" : "host CPU"},
       {"precision", "double"}, {"version", version_string}, {"seed", scene.seed},
       {"particles", particles.size()}, {"steps", engine->step_count()}, {"resumed_from_step", restored ? restored->step : 0},
       {"dt_s", scene.dt_s}, {"simulated_time_s", engine->time_s()}, {"wall_time_s", wall},
       {"particle_steps_per_s", particles.size() * static_cast<double>(steps_here) / wall},
       {"contact_updates_per_s", contact_updates / wall},
-      {"contacts", {{"final", engine->contact_count()}, {"max", max_contacts}, {"max_compression_m", max_compression},
-                    {"max_compression_over_delta0", max_compression / engine_sphere_law(config).delta0_m}}},
+      {"contacts", {{"final", engine->contact_count()}, {"max", info.max_contacts}, {"max_compression_m", info.max_compression_m},
+                    {"max_compression_over_delta0", info.max_compression_m / engine_sphere_law(config).delta0_m}}},
       {"walls", config.walls.size()}, {"bytes_per_particle", engine->bytes_per_particle()}, {"bytes_per_contact", engine->bytes_per_contact()},
-      // The ledger carries the dissipation since the run began (through resumes), so its total stays
-      // the run's initial energy; the residual is measured over this invocation.
-      {"energy_J", {{"at_start_of_this_invocation", energy_report(initial)}, {"final", energy_report(final_energy)},
-                    {"balance_residual", (final_energy.total() - initial.total()) / std::max(1e-300, std::fabs(initial.total()))}}},
+      // Over the whole run, through resumes: the ledger carries the dissipation since step 0, so its total
+      // stays the initial energy up to the integrator's error.
+      {"energy_J", {{"at_start", energy_report(info.initial_energy)}, {"final", energy_report(final_energy)},
+                    {"balance_residual", (final_energy.total() - info.initial_energy.total()) /
+                                             std::max(1e-300, std::fabs(info.initial_energy.total()))}}},
       {"frames", writer->frames()}, {"members", members}};
   std::ofstream(staged->staging() / "summary.json") << summary.dump(2) << "\n";
+  // The scene as run: the file with every --set applied, to rerun it as it was.
+  std::ofstream(staged->staging() / "scene.toml")
+      << fmt::format("# The scene of this run: {} with {} --set override(s) applied; relative paths in it are relative to\n# {}\n",
+                     scene.source, scene.overrides.size(), fs::absolute(scene.source).parent_path().string())
+      << scene.effective_toml << "\n";
   staged->commit();
   fmt::print("{}: {} steps of {} particles on {} in {:.3g} s ({:.3g} particle-steps/s); output in {}\n", scene.name,
              steps_here, particles.size(), engine->name(), wall, summary["particle_steps_per_s"].get<double>(),
@@ -220,9 +230,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing output directory (or interrupted run)");
   cmd->add_option("--resume", o->resume, "Continue the interrupted run whose output directory this was");
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "Steps between checkpoints (default: a tenth of the run)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_whole_number);
   cmd->add_option("--stop-after", o->stop_after, "Stop after this many steps as if interrupted (for testing resume)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_whole_number);
   cmd->add_option("--inject-nan", o->inject_nan, "Testing: make PARTICLE's velocity NaN after STEP (STEP PARTICLE)")
       ->expected(2);
   cmd->callback([o] { run_scene(*o); });

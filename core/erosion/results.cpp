@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "io/atomic_output.hpp"
+#include "io/hdf5_util.hpp"
 
 namespace dustagg {
 
@@ -142,6 +143,7 @@ void write_results_h5(const std::string& path, const std::vector<ResultRow>& row
   // One dataset per column in /results: doubles, or variable-length strings.
   StagedFile staged(path, /*overwrite=*/true);
   {
+    hdf5::report_errors_as_exceptions();
     const hid_t file = H5Fcreate(staged.staging().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (file < 0) throw std::runtime_error(fmt::format("cannot create '{}'", path));
     const hid_t group = H5Gcreate2(file, "results", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);

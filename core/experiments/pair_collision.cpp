@@ -15,6 +15,13 @@ void validate(const PairCollisionSetup& setup) {
     throw std::invalid_argument(fmt::format("offset must lie in [0, 1) (units of 2r), got {}", setup.offset));
   if (!std::isfinite(setup.max_duration_s) || setup.max_duration_s < 0.0)
     throw std::invalid_argument(fmt::format("max duration must be >= 0 s, got {}", setup.max_duration_s));
+  // The run lasts at most 2000 normal periods (about 3900 P_s): at P_s/1e4 that is 4e7 steps already, 125 times
+  // finer than the finest step of the accuracy study (P_s/320); finer steps only make the loop endless.
+  const CharacteristicScales scales = characteristic_scales(setup.engine.material);
+  const double dt_min_s = scales.sliding_period_s / 1e4;
+  if (!(setup.engine.dt_s >= dt_min_s))
+    throw std::invalid_argument(fmt::format("dt must lie in [P_s/1e4, 0.05 P_s] = [{:.4g}, {:.4g}] s, got {} s", dt_min_s,
+                                            scales.dt_max_s, setup.engine.dt_s));
   validate(setup.engine, 2);
 }
 

@@ -1,6 +1,8 @@
 #include "io/atomic_output.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <fstream>
@@ -183,6 +185,11 @@ StagedFile::StagedFile(fs::path target, bool overwrite) : target_(std::move(targ
     throw std::runtime_error(fmt::format("cannot write '{}': directory '{}' is missing or not writable",
                                          target_.string(), parent.string()));
   staging_ = parent / fmt::format(".{}.partial-{}", target_.filename().string(), ::getpid());
+  // Create the staging file once, so that an unwritable place is reported now, naming the user's path
+  // (not later by a library, naming the hidden staging file); the writer then creates it anew.
+  const int fd = ::open(staging_.c_str(), O_CREAT | O_WRONLY | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(fmt::format("cannot write '{}': {}", target_.string(), std::strerror(errno)));
+  ::close(fd);
   std::error_code err;
   fs::remove(staging_, err);
 }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "io/atomic_output.hpp"
+#include "io/hdf5_util.hpp"
 #include "version.hpp"
 
 namespace dustagg {
@@ -63,6 +64,15 @@ std::string read_text(hid_t object, const char* name, const std::string& path) {
   return buffer.data();
 }
 
+// 3: the run's initial energy and its maxima, for summaries of resumed runs.
+constexpr const char* checkpoint_format = "dustagg-checkpoint-3";
+
+void write_ledger(hid_t file, const char* name, const EnergyLedger& ledger) {
+  std::vector<double> values;
+  for (const auto& [channel, value] : ledger.channels()) values.push_back(value);
+  write_table(file, name, values, values.size());
+}
+
 void put(std::vector<double>& out, const Vec3& v) { out.insert(out.end(), {v.x(), v.y(), v.z()}); }
 Vec3 vec(const std::vector<double>& a, std::size_t row, std::size_t columns, std::size_t first) {
   return Vec3(a[row * columns + first], a[row * columns + first + 1], a[row * columns + first + 2]);
@@ -77,9 +87,10 @@ constexpr hsize_t wall_columns = 1 + 3 + 3 + 1 + 1 + 1 + 3;  // active, n1, anch
 void write_checkpoint(const std::string& path, const EngineState& s, const CheckpointInfo& info) {
   StagedFile staged(path, /*overwrite=*/true);
   {
+    hdf5::report_errors_as_exceptions();
     const hid_t file = H5Fcreate(staged.staging().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (file < 0) throw std::runtime_error(fmt::format("cannot create checkpoint '{}'", path));
-    write_text(file, "format", "dustagg-checkpoint-2");
+    write_text(file, "format", checkpoint_format);
     write_text(file, "version", version_string);
     write_text(file, "step", std::to_string(s.step));
     write_text(file, "scene_path", info.scene_path);
@@ -120,9 +131,10 @@ void write_checkpoint(const std::string& path, const EngineState& s, const Check
                                  w.springs_old.sliding_J, w.springs_old.twisting_J});
     }
     write_table(file, "wall_contacts", walls, wall_columns);
-    std::vector<double> ledger;
-    for (const auto& [name, value] : s.ledger.channels()) ledger.push_back(value);
-    write_table(file, "ledger", ledger, ledger.size());
+    write_ledger(file, "ledger", s.ledger);
+    write_ledger(file, "initial_ledger", info.initial_energy);
+    write_text(file, "max_contacts", std::to_string(info.max_contacts));
+    write_text(file, "max_compression_m", fmt::format("{:.17g}", info.max_compression_m));
     if (H5Fclose(file) < 0) throw std::runtime_error(fmt::format("cannot write checkpoint '{}'", path));
   }
   staged.commit();
@@ -131,13 +143,15 @@ void write_checkpoint(const std::string& path, const EngineState& s, const Check
 EngineState read_checkpoint(const std::string& path, CheckpointInfo& info) {
   const auto fail = [&](const std::string& why) { return std::runtime_error(fmt::format("checkpoint '{}': {}", path, why)); };
   if (!std::filesystem::exists(path)) throw fail("no such file");
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hdf5::report_errors_as_exceptions();
   if (H5Fis_hdf5(path.c_str()) <= 0) throw fail("not an HDF5 file (or truncated)");
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file < 0) throw fail("cannot be opened (corrupt?)");
   try {
-    if (H5Aexists(file, "format") <= 0 || read_text(file, "format", path) != "dustagg-checkpoint-2")
-      throw fail("not a dustagg checkpoint");
+    if (H5Aexists(file, "format") <= 0) throw fail("not a dustagg checkpoint");
+    if (const std::string format = read_text(file, "format", path); format != checkpoint_format)
+      throw fail(fmt::format("format '{}', this dustagg reads '{}': continue the run with the dustagg that started it, or start again",
+                             format, checkpoint_format));
     EngineState s;
     s.step = std::stoll(read_text(file, "step", path));
     info.scene_path = read_text(file, "scene_path", path);
@@ -190,12 +204,20 @@ EngineState read_checkpoint(const std::string& path, CheckpointInfo& info) {
       wc.springs_old = {row[10], row[11], row[12]};
       s.wall_contacts.push_back(wc);
     }
-    const std::vector<double> ledger = read_table(file, "ledger", 11, 1, path);
-    double* channel[] = {&s.ledger.kinetic_translational_J, &s.ledger.kinetic_rotational_J, &s.ledger.elastic_normal_J,
-                         &s.ledger.elastic_rolling_J, &s.ledger.elastic_sliding_J, &s.ledger.elastic_twisting_J,
-                         &s.ledger.dissipated_damping_J, &s.ledger.dissipated_rolling_J, &s.ledger.dissipated_sliding_J,
-                         &s.ledger.dissipated_twisting_J, &s.ledger.dissipated_contact_J};
-    for (int k = 0; k < 11; ++k) *channel[k] = ledger[k];
+    const auto read_ledger = [&](const char* name) {
+      const std::vector<double> values = read_table(file, name, 11, 1, path);
+      EnergyLedger ledger;
+      double* channel[] = {&ledger.kinetic_translational_J, &ledger.kinetic_rotational_J, &ledger.elastic_normal_J,
+                           &ledger.elastic_rolling_J, &ledger.elastic_sliding_J, &ledger.elastic_twisting_J,
+                           &ledger.dissipated_damping_J, &ledger.dissipated_rolling_J, &ledger.dissipated_sliding_J,
+                           &ledger.dissipated_twisting_J, &ledger.dissipated_contact_J};
+      for (int k = 0; k < 11; ++k) *channel[k] = values[k];
+      return ledger;
+    };
+    s.ledger = read_ledger("ledger");
+    info.initial_energy = read_ledger("initial_ledger");
+    info.max_contacts = std::stoull(read_text(file, "max_contacts", path));
+    info.max_compression_m = std::stod(read_text(file, "max_compression_m", path));
     H5Fclose(file);
     return s;
   } catch (...) {

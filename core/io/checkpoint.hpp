@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "state/energy.hpp"
+
 #include "engine/engine_state.hpp"
 
 namespace dustagg {
@@ -16,6 +18,10 @@ struct CheckpointInfo {
   std::vector<std::string> overrides; // --set assignments, in order
   std::string backend;
   std::uint64_t frames_written = 0;   // trajectory frames up to and including this state
+  // Carried through resumes, so that the run's summary covers the whole run, not its last invocation.
+  EnergyLedger initial_energy;        // at step 0
+  std::size_t max_contacts = 0;       // the most contacts at any step so far
+  double max_compression_m = 0.0;     // the largest compression of any contact at any step so far
 };
 
 void write_checkpoint(const std::string& path, const EngineState& state, const CheckpointInfo& info);

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <fmt/format.h>
 
+#include "io/hdf5_util.hpp"
 #include "version.hpp"
 
 namespace dustagg {
@@ -85,6 +86,7 @@ void append_frame(hid_t dataset, hid_t type, hsize_t frame, const std::vector<hs
 
 H5mdWriter::H5mdWriter(const std::string& path, std::size_t n_particles, const RunParameters& parameters)
     : n_particles_(n_particles) {
+  hdf5::report_errors_as_exceptions();
   file_ = H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
   if (file_ < 0) throw std::runtime_error(fmt::format("cannot create HDF5 file '{}'", path));
 
@@ -156,6 +158,7 @@ H5mdWriter::Series H5mdWriter::open_series(std::int64_t file, const std::string&
 
 H5mdWriter H5mdWriter::append(const std::string& path, std::uint64_t keep_frames) {
   H5mdWriter w;
+  hdf5::report_errors_as_exceptions();
   w.file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   if (w.file_ < 0) throw std::runtime_error(fmt::format("cannot reopen trajectory '{}'", path));
   for (const char* name : {"position", "velocity", "angular_velocity", "orientation"})

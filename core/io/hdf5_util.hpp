@@ -22,6 +22,10 @@ struct Handle {
   }
 };
 
+// dustagg reports HDF5 failures as exceptions naming the file: HDF5's own error stack (many lines
+// about internal calls) is not printed.
+inline void report_errors_as_exceptions() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
 inline std::optional<std::string> string_attribute(hid_t object, const char* name) {
   if (H5Aexists(object, name) <= 0) return std::nullopt;
   Handle attr{H5Aopen(object, name, H5P_DEFAULT), H5Aclose};

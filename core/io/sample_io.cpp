@@ -33,7 +33,7 @@ using hdf5::string_attribute;
 Sample read_sample(const std::string& path, std::optional<long> frame) {
   const auto fail = [&](const std::string& why) { return std::runtime_error(fmt::format("'{}': {}", path, why)); };
   if (!std::filesystem::exists(path)) throw fail("no such file");
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as exceptions below
+  hdf5::report_errors_as_exceptions();
   if (H5Fis_hdf5(path.c_str()) <= 0) throw fail("not an HDF5 file (or truncated)");
   Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (file.id < 0) throw fail("cannot be opened as HDF5 (corrupt?)");

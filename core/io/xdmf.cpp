@@ -88,7 +88,7 @@ void write_views(hid_t file, const Trajectory& t, double radius_m, const std::st
 }  // namespace
 
 void write_xdmf(const std::string& h5_path, const std::string& xdmf_path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as exceptions
+  hdf5::report_errors_as_exceptions();
   Trajectory t;
   {
     Handle file{H5Fopen(h5_path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose};

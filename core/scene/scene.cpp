@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <fmt/format.h>
 #include <map>
 #include <set>
@@ -75,6 +76,10 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 
     Scene s;
     s.source = path;
+    s.overrides = overrides;
+    std::ostringstream effective;
+    effective << root;
+    s.effective_toml = effective.str();
     s.name = r.choice("name", std::filesystem::path(path).stem().string(), {});
     s.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
     s.material = r.find("material.file") ? load_material_file(relative(r.choice("material.file", std::nullopt, {}))) : silicate();

@@ -22,6 +22,8 @@ struct ProjectileSpec {
 
 struct Scene {
   std::string source;        // the file it came from
+  std::vector<std::string> overrides;  // --set assignments applied to it, in order
+  std::string effective_toml;          // the file's table with the overrides applied (TOML)
   std::string name;
   std::uint64_t seed = 1;    // projectile placement (the generator has its own seed)
   Material material;

@@ -93,3 +93,11 @@ add_test(NAME cli.killed_run_resumes_bit_identically
 add_test(NAME cli.overwrite_replaces_only_dustagg_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_overwrite.sh $<TARGET_FILE:dustagg> ${out}/overwrite
                  ${examples}/aggregate_at_rest.toml ${sweeps}/tiny.toml)
+# Values out of range are refused with the range in words, whatever the option's type.
+dustagg_cli_error(dt_zero "dt must lie in [P_s/1e4, 0.05 P_s]" pair --speed 1 --dt 0 --output ${out}/dt_zero)
+dustagg_cli_error(dt_negative "dt must lie in" pair --speed 1 --dt -1e-10 --output ${out}/dt_negative)
+dustagg_cli_error(dt_nan "dt must lie in" pair --speed 1 --dt nan --output ${out}/dt_nan)
+dustagg_cli_error(dt_endless "dt must lie in" pair --speed 1 --dt 1e-18 --output ${out}/dt_endless)
+dustagg_cli_error(output_every_zero "--output-every: must be a whole number >= 1, got '0'" pair --speed 1 --output-every 0 --output ${out}/output_every_zero)
+dustagg_cli_error(seed_negative "--seed: must be a whole number >= 0, got '-1'" generate pca --n 10 --seed -1 --output ${out}/seed_negative.h5)
+dustagg_cli_error(unwritable_sample "cannot write '/proc/dustagg-test.h5'" generate pca --n 10 --output /proc/dustagg-test.h5)

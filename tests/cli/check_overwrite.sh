@@ -34,13 +34,13 @@ ls -a | grep -q partial && fail "a refused run left a staging directory: $(ls -a
 # dustagg's own output is replaced, whole, by the new one; an input inside it is refused.
 "$dustagg" run scene.toml "${short[@]}" --output out > /dev/null 2>&1 || fail "the first run failed"
 [ -f out/.dustagg-output ] || fail "the output has no marker"
-cp scene.toml out/scene.toml
-refused "an input of this run" "$dustagg" run out/scene.toml "${short[@]}" --output out --overwrite
-[ -f out/scene.toml ] || fail "the refused overwrite removed the scene inside the output"
+cp scene.toml out/input.toml
+refused "an input of this run" "$dustagg" run out/input.toml "${short[@]}" --output out --overwrite
+[ -f out/input.toml ] || fail "the refused overwrite removed the scene inside the output"
 "$dustagg" run scene.toml --set run.steps=20 --set run.output_every=5 --output out --overwrite > /dev/null 2>&1 ||
   fail "overwriting dustagg's own output failed"
 grep -q '"steps": 20' out/summary.json || fail "the output was not replaced by the new run"
-[ -e out/scene.toml ] && fail "the replaced output kept a file of the old one"
+[ -e out/input.toml ] && fail "the replaced output kept a file of the old one"
 ls -a | grep -q partial && fail "the overwrite left a staging directory: $(ls -a)"
 
 # A run that fails before its first checkpoint leaves nothing; the next run is not blocked.

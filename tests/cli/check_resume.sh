@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A run stopped part-way and resumed from its checkpoint writes the same trajectory, bit for bit, as
-# the uninterrupted run, on every host backend of the build; a second fresh run into the same output
+# the uninterrupted run, on every host backend of the build, and the same summary of the whole run (its
+# initial energy, maxima and energy balance; all but the timings); a second fresh run into the same output
 # is refused while the interrupted one waits for --resume.
 set -eu
 dustagg=$1; work=$2; scene=$3
@@ -29,6 +30,10 @@ for backend in $backends; do
   "$dustagg" run --resume "cut-$backend" > /dev/null 2>&1 || fail "$backend: resume failed"
   [ -e ".cut-$backend.partial" ] && fail "$backend: the partial directory remains after the resumed run"
   same_frames "whole-$backend" "cut-$backend" 7 || fail "$backend: resumed trajectory differs from the uninterrupted one"
+  for key in '"max"' '"max_compression_m"' '"balance_residual"' '"total"' '"elastic_normal"' '"dissipated_damping"'; do
+    cmp -s <(grep "$key" "whole-$backend/summary.json") <(grep "$key" "cut-$backend/summary.json") ||
+      fail "$backend: the resumed run's summary differs in $key: $(grep "$key" "cut-$backend/summary.json" | head -2)"
+  done
   echo "resume reproduces the uninterrupted run on $backend"
 done
 "$dustagg" run --resume nothing-here > /dev/null 2> err && fail "resuming nothing succeeded"

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# dustagg run writes trajectory.h5, trajectory.xdmf and summary.json; refuses an existing directory;
+# dustagg run writes trajectory.h5, trajectory.xdmf, summary.json and the scene as run (scene.toml, its
+# --set overrides applied, which reruns the same run); refuses an existing directory;
 # the Kokkos backends follow the reference's trajectory to the bit (they sum forces in the same order),
 # so the final positions and velocities are identical. (Energies may differ in the last digit: they are
 # parallel reductions, whose order depends on the threads.)
@@ -7,8 +8,14 @@ set -eu
 dustagg=$1; work=$2; examples=$3
 rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
-"$dustagg" run "$examples/cake_bombardment.toml" --set run.steps=40 --output "$work/ref" > /dev/null 2>&1
-for f in trajectory.h5 trajectory.xdmf summary.json; do [ -s "$work/ref/$f" ] || fail "no $f"; done
+"$dustagg" run "$examples/cake_bombardment.toml" --set run.steps=40 --set projectiles.speed_m_s=20.0 --output "$work/ref" > /dev/null 2>&1
+for f in trajectory.h5 trajectory.xdmf summary.json scene.toml; do [ -s "$work/ref/$f" ] || fail "no $f"; done
+grep -q '"projectiles.speed_m_s=20.0"' "$work/ref/summary.json" || fail "summary does not record the --set overrides"
+grep -q '^speed_m_s = 20' "$work/ref/scene.toml" || fail "scene.toml does not hold the overridden value"
+# The recorded scene reruns the run: the same final state, to the bit.
+cp "$work/ref/scene.toml" "$work/again.toml"
+"$dustagg" run "$work/again.toml" --output "$work/again" > /dev/null 2>&1 || fail "the recorded scene does not run"
+"$dustagg" export "$work/again/trajectory.h5" --format csv --output "$work/again.csv"
 grep -q '"backend": "reference"' "$work/ref/summary.json" || fail "summary does not name the backend"
 grep -q 'particle_steps_per_s' "$work/ref/summary.json" || fail "summary has no throughput"
 grep -q '"max_compression_over_delta0"' "$work/ref/summary.json" || fail "summary has no largest compression"
@@ -16,8 +23,9 @@ grep -q 'Polyvertex' "$work/ref/trajectory.xdmf" || fail "XDMF has no point topo
 if "$dustagg" run "$examples/cake_bombardment.toml" --set run.steps=5 --output "$work/ref" 2> "$work/err"; then fail "existing output overwritten"; fi
 grep -q "exists" "$work/err" || fail "refusal does not say why"
 "$dustagg" export "$work/ref/trajectory.h5" --format csv --output "$work/ref.csv"
+cmp -s <(tail -n +2 "$work/ref.csv") <(tail -n +2 "$work/again.csv") || fail "the recorded scene gives another run"
 for backend in $("$dustagg" info --json | grep -o '"kokkos-[a-z]*"' | tr -d '"' | grep -v cuda | grep -v hip); do
-  "$dustagg" run "$examples/cake_bombardment.toml" --set run.steps=40 --backend "$backend" --output "$work/$backend" > /dev/null 2>&1
+  "$dustagg" run "$examples/cake_bombardment.toml" --set run.steps=40 --set projectiles.speed_m_s=20.0 --backend "$backend" --output "$work/$backend" > /dev/null 2>&1
   "$dustagg" export "$work/$backend/trajectory.h5" --format csv --output "$work/$backend.csv"
   cmp -s <(tail -n +2 "$work/ref.csv") <(tail -n +2 "$work/$backend.csv") || fail "$backend final positions differ from the reference"
   echo "compared $backend with reference"

@@ -58,7 +58,7 @@ def cake_run(dustagg_exe, outputs) -> Path:
 @pytest.fixture(scope="session")
 def pair_run(dustagg_exe, outputs) -> Path:
     out = outputs / "pair"
-    run_dustagg(dustagg_exe, "pair", "--speed", "5", "--offset", "0.3", "--output", out)
+    run_dustagg(dustagg_exe, "pair", "--speed", "5", "--offset", "0.3", "--output-every", "1000", "--output", out)
     return out
 
 

@@ -106,6 +106,10 @@ def test_pair_summary_and_trajectory(pair_run):
     summary = dustagg.read_summary(pair_run / "summary.json")
     t = dustagg.read_trajectory(pair_run / "trajectory.h5")
     assert summary["outcome"] in ("stick", "bounce") and t.particles == 2
+    # Frames every 1000 steps and the final state, which is what the summary describes.
+    assert t.step.tolist() == [0, summary["steps"]] and 0 < summary["steps"] < 1000
+    relative_speed = np.linalg.norm(t.velocity_m_s[-1, 0] - t.velocity_m_s[-1, 1])
+    assert relative_speed == pytest.approx(summary["restitution"] * 5.0, rel=1e-12)
     assert t.parameters["speed_m_s"] == 5.0 and t.parameters["offset"] == pytest.approx(0.3)
     assert t.parameters["material"] == "silicate"
 
