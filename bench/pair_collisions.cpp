@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
       const auto start = std::chrono::steady_clock::now();
       const PairCollisionResult r = run_pair_collision(s, factory);
       const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-      const double residual = (r.energy.total() - r.initial_energy_J) / r.initial_energy_J;
+      const double residual = energy_residual(r);
       fmt::print("{:10.4g} {:7.3g} {:12.6f} {:14.6g} {:14.3e} {:10.3f}\n", dt, v, r.restitution.value_or(0.0),
                  r.contact_duration_s.value_or(0.0), residual, wall_ms);
       out["runs"].push_back({{"dt_s", dt}, {"speed_m_s", v}, {"outcome", r.stuck ? "stick" : "bounce"},

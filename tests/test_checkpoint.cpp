@@ -30,11 +30,18 @@ TEST(Checkpoint, RoundTripIsExactAndTheEngineContinuesIdentically) {
   const EngineState state = some_state();
   ASSERT_FALSE(state.contacts.empty());
   const std::string path = temp("dustagg_checkpoint.h5");
-  write_checkpoint(path, state, {"scene.toml", "text", {"run.steps=5"}, "reference", 3});
+  EnergyLedger initial;
+  initial.kinetic_translational_J = 1.0 / 3.0, initial.elastic_normal_J = -2e-15, initial.dissipated_contact_J = 7e-19;
+  write_checkpoint(path, state, {"scene.toml", "text", {"run.steps=5"}, "reference", 3, initial, 17, 1.0 / 7.0 * 1e-9});
   CheckpointInfo info;
   const EngineState back = read_checkpoint(path, info);
   EXPECT_EQ(info.overrides, std::vector<std::string>{"run.steps=5"});
   EXPECT_EQ(info.frames_written, 3u);
+  // What a resumed run's summary covers since step 0, to the bit.
+  for (std::size_t c = 0; c < initial.channels().size(); ++c)
+    EXPECT_EQ(info.initial_energy.channels()[c].second, initial.channels()[c].second) << initial.channels()[c].first;
+  EXPECT_EQ(info.max_contacts, 17u);
+  EXPECT_EQ(info.max_compression_m, 1.0 / 7.0 * 1e-9);
   EXPECT_EQ(back.step, state.step);
   EXPECT_EQ(back.particles.position_m, state.particles.position_m);
   EXPECT_EQ(back.force_N, state.force_N);
@@ -66,7 +73,7 @@ std::string error_reading(const std::string& path) {
 TEST(Checkpoint, TruncatedCorruptAndForeignFilesAreRefused) {
   const std::string good = temp("dustagg_checkpoint_good.h5"), cut = temp("dustagg_checkpoint_cut.h5"),
                     text = temp("dustagg_checkpoint_text.h5"), sample = temp("dustagg_checkpoint_sample.h5");
-  write_checkpoint(good, some_state(), {"s", "t", {}, "reference", 1});
+  write_checkpoint(good, some_state(), {"s", "t", {}, "reference", 1, {}, 0, 0.0});
   std::filesystem::copy_file(good, cut, std::filesystem::copy_options::overwrite_existing);
   std::filesystem::resize_file(cut, std::filesystem::file_size(good) * 2 / 3);
   EXPECT_NE(error_reading(cut), "");

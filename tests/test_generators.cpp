@@ -195,11 +195,13 @@ TEST(Generators, SameSeedSameFileOtherSeedOtherSample) {
 }
 
 TEST(Generators, BadOptionsAreRefusedWithTheReason) {
-  const auto reason = [](GeneratorOptions o) -> std::string {
+  // The key the error names (as scenes spell it), and its message.
+  const auto reason = [](GeneratorOptions o, std::vector<std::string> given = {}) -> std::string {
     try {
+      check_options_given(o, given);
       validate(o, mat);
-    } catch (const std::invalid_argument& e) {
-      return e.what();
+    } catch (const GeneratorOptionError& e) {
+      return e.key + " " + e.what();
     }
     return "";
   };
@@ -211,13 +213,22 @@ TEST(Generators, BadOptionsAreRefusedWithTheReason) {
   EXPECT_NE(reason(o).find("unknown generator kind 'dla'"), std::string::npos);
   o.kind = "pca";
   o.n = 0;
-  EXPECT_NE(reason(o).find("--n"), std::string::npos);
+  EXPECT_EQ(reason(o).rfind("n must be a positive number of monomers", 0), 0u) << reason(o);
   o.kind = "bcca";
   o.n = 1000;
-  EXPECT_NE(reason(o).find("power of two"), std::string::npos);
+  EXPECT_EQ(reason(o).rfind("n must be a power of two", 0), 0u) << reason(o);
   o.kind = "rbd";
   o.base_x_m = 1e-6;
-  EXPECT_NE(reason(o).find("base"), std::string::npos);
+  EXPECT_EQ(reason(o).rfind("base_um", 0), 0u) << reason(o);
+  // Options given to a generator that would ignore them, or given as "none".
+  o = GeneratorOptions{};
+  o.kind = "pca", o.n = 10;
+  EXPECT_EQ(reason(o, {"base_um"}), "base_um is not used by the pca generator (only by rbd)");
+  EXPECT_EQ(reason(o, {"migration"}).rfind("migration is not used by the pca generator", 0), 0u);
+  EXPECT_EQ(reason(o, {"cut_sphere_um"}).rfind("cut_sphere_um must be positive when given", 0), 0u);
+  o.kind = "rbd", o.target_height_m = 5e-6;
+  EXPECT_EQ(reason(o, {"n", "height_um"}).rfind("height_um is a second size", 0), 0u);
+  EXPECT_EQ(reason(o, {"height_um"}), "");
 }
 
 }  // namespace

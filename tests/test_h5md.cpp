@@ -41,7 +41,7 @@ TEST(H5md, LayoutAndValuesRoundTrip) {
   p.add(Vec3(1, 2, 3), Vec3(4, 5, 6), Vec3(7, 8, 9));
   p.add(Vec3(-1, -2, -3), Vec3(0, 0, 0));
   {
-    H5mdWriter writer(path.string(), 2, {{{"damping", "viscoelastic"}}, {{"dt_s", 1.5e-10}}});
+    H5mdWriter writer(path.string(), 2, {{{"damping", "viscoelastic"}}, {{"dt_s", 1.5e-10}}, {{"steps", 20}}});
     for (int frame = 0; frame < 3; ++frame) {
       EnergyLedger e;
       e.kinetic_translational_J = frame;

@@ -27,10 +27,6 @@ PairCollisionSetup setup_for(double speed, double offset, DampingModel damping, 
   return s;
 }
 
-double energy_residual(const PairCollisionResult& r) {
-  return (r.energy.total() - r.initial_energy_J) / r.initial_energy_J;
-}
-
 TEST(PairCollision, HeadOnStickingVelocityWithoutDampingIsTheEnergyBalance) {
   // Sticking below v = sqrt(2 (U(-delta_c) - U(0)) / mu), mu = m/2 (physics.md §9 #5): 11.0 cm/s.
   const Material mat = silicate();

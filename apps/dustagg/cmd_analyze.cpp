@@ -4,8 +4,8 @@
 
 #include "analysis_report.hpp"
 #include "commands.hpp"
-#include "option_checks.hpp"
 #include "io/sample_io.hpp"
+#include "option_checks.hpp"
 
 namespace dustagg::app {
 namespace {

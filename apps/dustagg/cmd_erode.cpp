@@ -12,11 +12,11 @@
 #include <tuple>
 
 #include "commands.hpp"
-#include "option_checks.hpp"
 #include "erosion/results.hpp"
 #include "io/atomic_output.hpp"
 #include "io/sample_io.hpp"
 #include "version.hpp"
+#include "option_checks.hpp"
 
 namespace dustagg::app {
 namespace {
@@ -55,6 +55,18 @@ void write_picture_sample(const fs::path& path, const Sample& sample, const Mate
   staged.commit();
 }
 
+// Each target built once (its first seed), as its runs will build it, before any run: what only the
+// sample can tell (a cut that leaves too little) is found at once, not hours into the sweep.
+std::vector<std::pair<std::string, std::size_t>> build_targets(const Sweep& sweep, const std::vector<SweepRun>& runs) {
+  std::vector<std::pair<std::string, std::size_t>> sizes;
+  for (std::size_t t = 0; t < sweep.targets.size(); ++t) {
+    const auto first = std::find_if(runs.begin(), runs.end(), [t](const SweepRun& r) { return r.target == static_cast<int>(t); });
+    sizes.emplace_back(fmt::format("{} (seed {})", sweep.targets[t].name, first->seed),
+                       sweep_target_sample(sweep, *first).position_m.size());
+  }
+  return sizes;
+}
+
 void run_sweep(const ErodeOptions& o) {
   const bool resuming = !o.resume.empty();
   if (resuming && (!o.sweep.empty() || !o.output.empty() || !o.backend.empty()))
@@ -74,9 +86,11 @@ void run_sweep(const ErodeOptions& o) {
       const std::vector<SweepRun> runs = sweep_runs(sweep);
       fmt::print("{}: {} runs ({} barrage{} each), protocol {}\n", sweep.name, runs.size(), sweep.barrages,
                  sweep.barrages == 1 ? "" : "s", protocol_name(sweep.protocol));
+      for (const auto& [name, size] : build_targets(sweep, runs)) fmt::print("  target {}: {} monomers\n", name, size);
       for (const SweepRun& run : runs) fmt::print("  {}\n", run.id);
       return;
     }
+    build_targets(sweep, sweep_runs(sweep));
     const std::vector<std::string> available = available_backends();
     backend = !o.backend.empty() ? o.backend : !sweep.backend.empty() ? sweep.backend : available.back();
     engine_factory(backend);  // refuses an unknown backend now
@@ -148,7 +162,14 @@ void run_sweep(const ErodeOptions& o) {
   rows = std::move(ordered);
   write_results_csv((staged->staging() / "results.csv").string(), rows);
   write_results_h5((staged->staging() / "results.h5").string(), rows);
-  write_fits((staged->staging() / "fits.json").string(), (staged->staging() / "fits.csv").string(), fit_sweep(rows));
+  const SweepFits fits = fit_sweep(rows, sweep.fit_unresolved);
+  std::size_t left_out = 0;
+  for (const EpsilonFit& f : fits.epsilon) left_out += f.left_out;
+  if (left_out > 0)
+    std::fprintf(stderr, "dustagg erode: warning: %zu barrage(s) left out of the fits: they ended at run.max_duration with projectiles "
+                 "that never reached the target (column unresolved_projectile_monomers); lengthen the runs, or set "
+                 "run.fit_unresolved = true to fit them anyway\n", left_out);
+  write_fits((staged->staging() / "fits.json").string(), (staged->staging() / "fits.csv").string(), fits);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   staged->commit();
   fmt::print("{}: {} runs ({} rows) on {}, {:.3g} s in this invocation; results in {}\n", sweep.name, runs.size(), rows.size(),

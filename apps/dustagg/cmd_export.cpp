@@ -5,9 +5,9 @@
 
 #include "analysis/structure.hpp"
 #include "commands.hpp"
-#include "option_checks.hpp"
 #include "io/atomic_output.hpp"
 #include "io/sample_io.hpp"
+#include "option_checks.hpp"
 
 namespace dustagg::app {
 namespace {
@@ -26,19 +26,26 @@ void run_export(const ExportOptions& o) {
   const Fragments f = find_fragments(s.position_m.size(), find_contacts(s, mat), s.floor_y_m.has_value());
   {
     auto out = fmt::output_file(staged.staging().string());
+    // Velocities as stored (a generated sample's are zero); ids are the particles' indices in the file.
+    const auto velocity = [&](std::size_t i) { return i < s.velocity_m_s.size() ? s.velocity_m_s[i] : Vec3(Vec3::Zero()); };
     if (o.format == "csv") {
-      out.print("# dustagg export of {} ({}, seed {}); SI units\nx_m,y_m,z_m,radius_m,fragment\n", o.file, s.kind, s.seed);
+      out.print("# dustagg export of {} ({}, seed {}), frame at t = {:.17g} s; SI units\nid,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,radius_m,fragment\n",
+                o.file, s.kind, s.seed, s.time_s);
       for (std::size_t i = 0; i < s.position_m.size(); ++i) {
-        const Vec3& p = s.position_m[i];
-        out.print("{:.17g},{:.17g},{:.17g},{:.17g},{}\n", p.x(), p.y(), p.z(), mat.radius_m, f.label[i]);
+        const Vec3 &p = s.position_m[i], v = velocity(i);
+        out.print("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", i, p.x(), p.y(), p.z(), v.x(), v.y(), v.z(),
+                  mat.radius_m, f.label[i]);
       }
     } else {
-      // Extended XYZ (read by OVITO, ASE): positions in metres, a radius and a fragment per monomer.
-      out.print("{}\nProperties=species:S:1:pos:R:3:radius:R:1:fragment:I:1 units=m kind={} seed={}\n",
-                s.position_m.size(), s.kind, s.seed);
+      // Extended XYZ (read by OVITO, ASE): positions in metres (units=m: ASE would assume angstrom), velocities
+      // in m/s, a radius, an id and a fragment per monomer, the frame's time in seconds.
+      out.print("{}\nProperties=species:S:1:pos:R:3:velo:R:3:radius:R:1:id:I:1:fragment:I:1 units=m velocity_units=m/s "
+                "Time={:.17g} time_units=s kind={} seed={}\n",
+                s.position_m.size(), s.time_s, s.kind, s.seed);
       for (std::size_t i = 0; i < s.position_m.size(); ++i) {
-        const Vec3& p = s.position_m[i];
-        out.print("Si {:.17g} {:.17g} {:.17g} {:.17g} {}\n", p.x(), p.y(), p.z(), mat.radius_m, f.label[i]);
+        const Vec3 &p = s.position_m[i], v = velocity(i);
+        out.print("Si {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {} {}\n", p.x(), p.y(), p.z(), v.x(), v.y(), v.z(),
+                  mat.radius_m, i, f.label[i]);
       }
     }
   }

@@ -1,4 +1,5 @@
 // `dustagg generate KIND`: build a sample, write it, print its structure.
+#include <algorithm>
 #include <chrono>
 #include <fmt/format.h>
 #include <iostream>
@@ -6,10 +7,10 @@
 
 #include "analysis_report.hpp"
 #include "commands.hpp"
-#include "option_checks.hpp"
 #include "generators/generators.hpp"
 #include "io/atomic_output.hpp"
 #include "io/sample_io.hpp"
+#include "option_checks.hpp"
 
 namespace dustagg::app {
 namespace {
@@ -28,7 +29,14 @@ struct GenerateOptions {
   std::string output;
   bool overwrite = false;
   bool json = false;
+  std::vector<std::string> given;  // the generator options on the command line, as scene keys (n, base_um, ...)
 };
+
+// A generator option's scene key ("base_um") as the command line spells it ("--base-um").
+std::string option_name(std::string key) {
+  std::replace(key.begin(), key.end(), '_', '-');
+  return "--" + key;
+}
 
 void run_generate(const GenerateOptions& o) {
   GeneratorOptions g;
@@ -44,7 +52,12 @@ void run_generate(const GenerateOptions& o) {
   g.migration = o.migration == "closest" ? MigrationChoice::closest
                 : o.migration == "interior" ? MigrationChoice::interior : MigrationChoice::random;
   const Material mat = material_from_option(o.material_file);
-  validate(g, mat);
+  try {
+    check_options_given(g, o.given);
+    validate(g, mat);
+  } catch (const GeneratorOptionError& e) {
+    throw std::invalid_argument(e.key == "generator" ? e.what() : option_name(e.key) + " " + e.what());
+  }
   std::unique_ptr<StagedFile> staged;
   if (!o.output.empty()) staged = std::make_unique<StagedFile>(o.output, o.overwrite);  // refuse early
   const auto start = std::chrono::steady_clock::now();
@@ -84,7 +97,11 @@ void add_generate_command(CLI::App& app) {
   cmd->add_option("--output", o->output, "Write the sample here (HDF5, H5MD layout)");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing --output file");
   cmd->add_flag("--json", o->json, "Print the analysis as one JSON object");
-  cmd->callback([o] { run_generate(*o); });
+  cmd->callback([o, cmd] {
+    for (const char* key : {"n", "base_um", "height_um", "slice_top", "cut_sphere_um", "cut_box_um", "migration"})
+      if (cmd->get_option(option_name(key))->count() > 0) o->given.emplace_back(key);
+    run_generate(*o);
+  });
 }
 
 }  // namespace dustagg::app

@@ -1,4 +1,5 @@
 // `dustagg pair`: a two-monomer collision in the centre-of-mass frame, or the sticking velocity.
+#include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
@@ -7,11 +8,11 @@
 
 #include "analysis_report.hpp"
 #include "commands.hpp"
-#include "option_checks.hpp"
 #include "io/atomic_output.hpp"
 #include "io/h5md_writer.hpp"
 #include "physics/characteristic.hpp"
 #include "version.hpp"
+#include "option_checks.hpp"
 
 namespace dustagg::app {
 namespace {
@@ -69,6 +70,9 @@ nlohmann::json report(const PairOptions& o, const PairCollisionSetup& setup, con
           {"settled", r.settled},
           {"peak_compression_m", r.peak_compression_m},
           {"steps", r.steps},
+          {"steps_in_contact", r.steps_in_contact},
+          {"energy_residual", energy_residual(r)},
+          {"warnings", resolution_warnings(r)},
           {"simulated_time_s", r.duration_s},
           {"version", version_string}};
 }
@@ -92,15 +96,15 @@ RunParameters run_parameters(const PairOptions& o, const PairCollisionSetup& set
   const Material& m = setup.engine.material;
   return {{{"command", "pair"}, {"damping", o.damping}, {"backend", o.backend}, {"material", m.name},
            {"precision", "double"}, {"version", version_string}, {"units", "SI"}},
-          {{"speed_m_s", setup.speed_m_s}, {"offset", setup.offset}, {"dt_s", setup.engine.dt_s},
-           {"rolling", setup.engine.effects.rolling}, {"sliding", setup.engine.effects.sliding},
-           {"twisting", setup.engine.effects.twisting}, {"radius_m", m.radius_m},
+          {{"speed_m_s", setup.speed_m_s}, {"offset", setup.offset}, {"dt_s", setup.engine.dt_s}, {"radius_m", m.radius_m},
            {"density_kg_m3", m.density_kg_m3}, {"surface_energy_J_m2", m.surface_energy_J_m2},
            {"youngs_modulus_Pa", m.youngs_modulus_Pa}, {"poisson_ratio", m.poisson_ratio},
            {"critical_rolling_displacement_m", m.critical_rolling_displacement_m},
            {"viscoelastic_time_s", m.viscoelastic_time_s}, {"constant_damping_kg_s", m.constant_damping_kg_s},
            {"rolling_modifier", m.rolling_modifier}, {"sliding_modifier", m.sliding_modifier},
-           {"twisting_modifier", m.twisting_modifier},
+           {"twisting_modifier", m.twisting_modifier}},
+          {{"rolling", setup.engine.effects.rolling}, {"sliding", setup.engine.effects.sliding},
+           {"twisting", setup.engine.effects.twisting},
            {"twisting_stiffness_half_shear", m.twisting_stiffness == TwistingStiffness::half_shear}}};
 }
 
@@ -155,6 +159,7 @@ void run_pair(const PairOptions& o) {
     std::ofstream(staged->staging() / "summary.json") << j.dump(2) << "\n";
     staged->commit();
   }
+  for (const std::string& warning : resolution_warnings(result)) std::fprintf(stderr, "dustagg: warning: %s\n", warning.c_str());
   if (o.json) std::cout << j.dump() << "\n";
   else print_text(j);
 }

@@ -5,10 +5,10 @@
 
 #include "analysis/structure.hpp"
 #include "commands.hpp"
-#include "option_checks.hpp"
 #include "io/atomic_output.hpp"
 #include "io/sample_io.hpp"
 #include "render/sphere_renderer.hpp"
+#include "option_checks.hpp"
 
 namespace dustagg::app {
 namespace {

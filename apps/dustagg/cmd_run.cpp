@@ -14,11 +14,12 @@
 
 #include "analysis_report.hpp"
 #include "commands.hpp"
-#include "option_checks.hpp"
+#include "experiments/pair_collision.hpp"
 #include "io/atomic_output.hpp"
 #include "io/checkpoint.hpp"
 #include "io/h5md_writer.hpp"
 #include "io/xdmf.hpp"
+#include "option_checks.hpp"
 #include "physics/contact_law.hpp"
 #include "scene/scene.hpp"
 #include "version.hpp"
@@ -110,9 +111,17 @@ void run_scene(const RunOptions& o) {
     for (const std::string& assignment : scene.overrides) overrides += assignment + "\n";
     RunParameters params{{{"command", "run"}, {"scene", scene.source}, {"scene_toml", scene.effective_toml},
                           {"overrides", overrides}, {"name", scene.name}, {"backend", engine->name()},
-                          {"precision", "double"}, {"version", version_string}, {"units", "SI"}, {"seed", std::to_string(scene.seed)}},
-                         {{"dt_s", scene.dt_s}, {"steps", static_cast<double>(scene.steps)},
-                          {"output_every", static_cast<double>(scene.output_every)}, {"radius_m", scene.material.radius_m}}};
+                          {"precision", "double"}, {"version", version_string}, {"units", "SI"}},
+                         {{"dt_s", scene.dt_s}, {"radius_m", scene.material.radius_m}},
+                         {{"projectile_seed", static_cast<std::int64_t>(scene.seed)}, {"steps", scene.steps},
+                          {"output_every", scene.output_every}}};
+    // What analyze and a scene's [sample] file need to read the trajectory as the sample it is: its kind
+    // and, for cakes, the bottom wall (the first wall, normal +y, when the scene has walls).
+    params.text.emplace_back("kind", scene.generator ? scene.generator->kind : "loaded");
+    if (scene.generator) params.integers.emplace_back("seed", static_cast<std::int64_t>(scene.generator->seed));  // the sample's
+    params.integers.emplace_back("walls", static_cast<std::int64_t>(ensemble.walls.size()));
+    if (!ensemble.walls.empty() && ensemble.walls.front().normal == Vec3::UnitY())
+      params.numbers.emplace_back("floor_y_m", ensemble.walls.front().point_m.y());
     writer.emplace(trajectory.string(), particles.size(), params);
   }
   const auto write_frame = [&] { writer->write_frame(engine->step_count(), engine->time_s(), engine->particles(), engine->energies()); };
@@ -189,6 +198,11 @@ void run_scene(const RunOptions& o) {
     }
   }
   const std::int64_t steps_here = engine->step_count() - first_step;
+  const double residual = (final_energy.total() - info.initial_energy.total()) / std::max(1e-300, std::fabs(info.initial_energy.total()));
+  std::vector<std::string> warnings;
+  if (std::fabs(residual) > max_energy_residual)  // the bound of pair collisions (experiments/pair_collision.hpp)
+    warnings.push_back(fmt::format("under-resolved: the energy balance is off by {:.3g} % of the initial energy (more than {:g} %); "
+                                   "lower run.dt_s", 100.0 * std::fabs(residual), 100.0 * max_energy_residual));
   const nlohmann::json summary{
       {"scene", scene.source}, {"overrides", scene.overrides}, {"name", scene.name}, {"backend", engine->name()},
       {"device", engine->name() == "kokkos-cuda" || engine->name() == "kokkos-hip" ? "GPU" : "host CPU"},
@@ -203,9 +217,10 @@ void run_scene(const RunOptions& o) {
       // Over the whole run, through resumes: the ledger carries the dissipation since step 0, so its total
       // stays the initial energy up to the integrator's error.
       {"energy_J", {{"at_start", energy_report(info.initial_energy)}, {"final", energy_report(final_energy)},
-                    {"balance_residual", (final_energy.total() - info.initial_energy.total()) /
-                                             std::max(1e-300, std::fabs(info.initial_energy.total()))}}},
+                    {"balance_residual", residual}}},
+      {"warnings", warnings},
       {"frames", writer->frames()}, {"members", members}};
+  for (const std::string& warning : warnings) std::fprintf(stderr, "dustagg: warning: %s\n", warning.c_str());
   std::ofstream(staged->staging() / "summary.json") << summary.dump(2) << "\n";
   // The scene as run: the file with every --set applied, to rerun it as it was.
   std::ofstream(staged->staging() / "scene.toml")

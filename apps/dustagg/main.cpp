@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   CLI::App app{"dustagg: collisions of adhesive dust aggregates (JKR contacts, rolling, sliding, twisting)"};
   app.set_version_flag("--version", std::string("dustagg ") + dustagg::version_string);
   app.require_subcommand(1);
+  app.option_defaults()->always_capture_default();  // --help shows every option's default
   dustagg::app::add_info_command(app);
   dustagg::app::add_pair_command(app);
   dustagg::app::add_generate_command(app);

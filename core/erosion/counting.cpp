@@ -55,6 +55,7 @@ ErosionCount count_erosion(const ErosionGraph& g, int size_threshold, std::vecto
     const bool body = in_body[c.label[p]];
     if (p < g.n_target) out.eroded_target += !body;
     else if (body) ++out.accreted_projectile;
+    else if (!g.unresolved.empty() && g.unresolved[p]) ++out.unresolved_projectile;
     else out.bounced_projectile += !has_target[c.label[p]];
   }
   if (in_body_out) {

@@ -1,6 +1,6 @@
 // Erosion efficiency (physics.md §7.5) from the particle-particle contact graph: for cakes what is no
 // longer bound to the wall-held body, for aggregates what is not in a fragment of at least `threshold`
-// monomers; accreted, eroded and bounced monomers reported separately.
+// monomers; accreted, eroded, bounced and unresolved (never arrived) monomers reported separately.
 #pragma once
 
 #include <cstddef>
@@ -14,6 +14,7 @@ struct ErosionGraph {
   std::size_t n_target = 0;
   std::vector<std::pair<int, int>> contacts;  // particle-particle contacts
   std::vector<int> wall_held;           // monomers in contact with a wall that holds the cake (cakes only)
+  std::vector<char> unresolved;         // per monomer, if given: of a projectile that neither hit nor missed yet
   bool cake = false;
 };
 
@@ -25,7 +26,8 @@ struct ErosionCount {
   std::size_t fragments = 0;      // connected components apart from the body
   std::size_t eroded_target = 0;       // target monomers outside the body
   std::size_t accreted_projectile = 0; // projectile monomers in the body
-  std::size_t bounced_projectile = 0;  // projectile monomers in fragments without any target monomer
+  std::size_t bounced_projectile = 0;  // projectile monomers that hit and left in fragments without target monomers
+  std::size_t unresolved_projectile = 0;  // projectile monomers that never reached the target (still on their way)
 };
 
 // Component label per monomer (union-find over the contacts), and for cakes the label of the walls

@@ -143,6 +143,9 @@ class MemberRun {
     ErosionGraph g = graph_of(out);  // frozen fragments keep their internal contacts
     g.n_target = in_.n_target;
     g.contacts.insert(g.contacts.end(), frozen_contacts_.begin(), frozen_contacts_.end());
+    g.unresolved.assign(g.n_monomers, 0);
+    for (std::size_t k = 0; k < resolved_.size(); ++k)
+      if (!resolved_[k]) std::fill(g.unresolved.begin() + in_.projectile_first[k], g.unresolved.begin() + in_.projectile_first[k + 1], 1);
     result.count = count_erosion(g, in_.size_threshold, &result.in_body);
     return result;
   }

@@ -14,8 +14,11 @@
 namespace dustagg {
 
 double ResultRow::number(const std::string& column) const {
-  for (const auto& [name, cell] : cells)
-    if (name == column && std::holds_alternative<double>(cell)) return std::get<double>(cell);
+  for (const auto& [name, cell] : cells) {
+    if (name != column) continue;
+    if (std::holds_alternative<double>(cell)) return std::get<double>(cell);
+    if (std::holds_alternative<std::int64_t>(cell)) return static_cast<double>(std::get<std::int64_t>(cell));
+  }
   throw std::out_of_range(fmt::format("result column '{}' is missing or not a number", column));
 }
 
@@ -32,7 +35,8 @@ std::vector<ResultRow> result_rows(const Sweep& s, const SweepRun& run, const Ex
                                                                               : "none";
   std::vector<ResultRow> rows;
   for (const BarrageResult& b : result.barrages) {
-    const auto n = [](auto v) { return Cell(static_cast<double>(v)); };
+    const auto n = [](auto v) { return Cell(static_cast<double>(v)); };          // a measured value
+    const auto count = [](auto v) { return Cell(static_cast<std::int64_t>(v)); };  // a count, seed or index
     ResultRow row;
     row.cells = {{"sweep", s.name},
                  {"run", run.id},
@@ -43,27 +47,28 @@ std::vector<ResultRow> result_rows(const Sweep& s, const SweepRun& run, const Ex
                  {"damping", std::string(damping)},
                  {"constant_damping_g_s", n(variant.material.constant_damping_kg_s * 1e3)},
                  {"velocity_m_s", n(run.speed_m_s)},
-                 {"projectile_size", n(run.projectile_size)},
-                 {"projectiles", n(s.projectiles)},
-                 {"seed", n(run.seed)},
-                 {"barrage", n(b.barrage)},
-                 {"n_target", n(b.n_target)},
-                 {"projectile_monomers", n(b.projectile_monomers)},
-                 {"cumulative_projectile_monomers", n(b.cumulative_projectile_monomers)},
+                 {"projectile_size", count(run.projectile_size)},
+                 {"projectiles", count(s.projectiles)},
+                 {"seed", count(run.seed)},
+                 {"barrage", count(b.barrage)},
+                 {"n_target", count(b.n_target)},
+                 {"projectile_monomers", count(b.projectile_monomers)},
+                 {"cumulative_projectile_monomers", count(b.cumulative_projectile_monomers)},
                  {"epsilon", n(b.count.epsilon)},
                  {"epsilon_max", n(b.count.epsilon_max)},
-                 {"n_body", n(b.count.n_body)},
-                 {"n_largest", n(b.count.n_largest)},
-                 {"fragments", n(b.count.fragments)},
-                 {"eroded_target_monomers", n(b.count.eroded_target)},
-                 {"accreted_projectile_monomers", n(b.count.accreted_projectile)},
-                 {"bounced_projectile_monomers", n(b.count.bounced_projectile)},
+                 {"n_body", count(b.count.n_body)},
+                 {"n_largest", count(b.count.n_largest)},
+                 {"fragments", count(b.count.fragments)},
+                 {"eroded_target_monomers", count(b.count.eroded_target)},
+                 {"accreted_projectile_monomers", count(b.count.accreted_projectile)},
+                 {"bounced_projectile_monomers", count(b.count.bounced_projectile)},
+                 {"unresolved_projectile_monomers", count(b.count.unresolved_projectile)},
                  {"ended_by", std::string(b.stopped_by_rule ? "stopping_rule" : "max_duration")},
-                 {"steps", n(b.steps)},
+                 {"steps", count(b.steps)},
                  {"simulated_time_s", n(b.simulated_time_s)},
                  {"wall_time_s", n(b.wall_time_s)},
-                 {"frozen_monomers", n(b.frozen_monomers)},
-                 {"launch_size", n(b.launch_size)},
+                 {"frozen_monomers", count(b.frozen_monomers)},
+                 {"launch_size", count(b.launch_size)},
                  {"dt_s", n(s.dt_s)},
                  {"backend", backend}};
     rows.push_back(row);
@@ -71,15 +76,13 @@ std::vector<ResultRow> result_rows(const Sweep& s, const SweepRun& run, const Ex
   return rows;
 }
 
+// A run file: {"rows": [{column: value, ...}, ...]}, columns in table order (an ordered JSON object).
 void write_run_file(const std::string& path, const std::vector<ResultRow>& rows) {
-  nlohmann::json out = nlohmann::json::array();
+  nlohmann::ordered_json out{{"rows", nlohmann::ordered_json::array()}};
   for (const ResultRow& row : rows) {
-    nlohmann::json object = nlohmann::json::array();  // an array of pairs keeps the column order
-    for (const auto& [name, cell] : row.cells) {
-      if (std::holds_alternative<double>(cell)) object.push_back({name, std::get<double>(cell)});
-      else object.push_back({name, std::get<std::string>(cell)});
-    }
-    out.push_back(object);
+    nlohmann::ordered_json object = nlohmann::ordered_json::object();
+    for (const auto& [name, cell] : row.cells) std::visit([&object, &name = name](const auto& v) { object[name] = v; }, cell);
+    out["rows"].push_back(object);
   }
   StagedFile staged(path, /*overwrite=*/true);
   {
@@ -95,13 +98,13 @@ std::vector<ResultRow> read_run_file(const std::string& path) {
   if (!file) throw std::runtime_error(fmt::format("run result '{}': cannot be opened", path));
   std::vector<ResultRow> rows;
   try {
-    const nlohmann::json in = nlohmann::json::parse(file);
-    for (const auto& object : in) {
+    const nlohmann::ordered_json in = nlohmann::ordered_json::parse(file);
+    for (const auto& object : in.at("rows")) {
       ResultRow row;
-      for (const auto& pair : object) {
-        const std::string name = pair.at(0).get<std::string>();
-        if (pair.at(1).is_number()) row.cells.emplace_back(name, pair.at(1).get<double>());
-        else row.cells.emplace_back(name, pair.at(1).get<std::string>());
+      for (const auto& [name, value] : object.items()) {
+        if (value.is_number_integer()) row.cells.emplace_back(name, value.get<std::int64_t>());
+        else if (value.is_number()) row.cells.emplace_back(name, value.get<double>());
+        else row.cells.emplace_back(name, value.get<std::string>());
       }
       rows.push_back(row);
     }
@@ -114,6 +117,7 @@ std::vector<ResultRow> read_run_file(const std::string& path) {
 
 namespace {
 std::string csv_cell(const Cell& cell) {
+  if (std::holds_alternative<std::int64_t>(cell)) return std::to_string(std::get<std::int64_t>(cell));
   if (std::holds_alternative<double>(cell)) return fmt::format("{:.10g}", std::get<double>(cell));
   const std::string& t = std::get<std::string>(cell);
   if (t.find_first_of(",\"\n") == std::string::npos) return t;
@@ -140,7 +144,7 @@ void write_results_csv(const std::string& path, const std::vector<ResultRow>& ro
 }
 
 void write_results_h5(const std::string& path, const std::vector<ResultRow>& rows) {
-  // One dataset per column in /results: doubles, or variable-length strings.
+  // One dataset per column in /results: 64-bit integers (counts, seeds), doubles, or variable-length strings.
   StagedFile staged(path, /*overwrite=*/true);
   {
     hdf5::report_errors_as_exceptions();
@@ -152,12 +156,17 @@ void write_results_h5(const std::string& path, const std::vector<ResultRow>& row
     for (std::size_t c = 0; ok && !rows.empty() && c < rows.front().cells.size(); ++c) {
       const std::string& name = rows.front().cells[c].first;
       const hid_t space = H5Screate_simple(1, &n, nullptr);
-      if (std::holds_alternative<double>(rows.front().cells[c].second)) {
-        std::vector<double> values;
-        for (const ResultRow& row : rows) values.push_back(row.number(name));
-        const hid_t set = H5Dcreate2(group, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        ok = set >= 0 && H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) >= 0;
+      const auto write_numbers = [&](auto zero, hid_t type) {
+        std::vector<decltype(zero)> values;
+        for (const ResultRow& row : rows) values.push_back(static_cast<decltype(zero)>(row.number(name)));
+        const hid_t set = H5Dcreate2(group, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        ok = set >= 0 && H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) >= 0;
         H5Dclose(set);
+      };
+      if (std::holds_alternative<std::int64_t>(rows.front().cells[c].second)) {
+        write_numbers(std::int64_t{0}, H5T_NATIVE_INT64);
+      } else if (std::holds_alternative<double>(rows.front().cells[c].second)) {
+        write_numbers(0.0, H5T_NATIVE_DOUBLE);
       } else {
         std::vector<const char*> values;
         for (const ResultRow& row : rows) values.push_back(row.text(name).c_str());
@@ -176,19 +185,31 @@ void write_results_h5(const std::string& path, const std::vector<ResultRow>& row
   staged.commit();
 }
 
-SweepFits fit_sweep(const std::vector<ResultRow>& rows) {
-  // (target, variant, size) -> (v, eps) of the first barrages.
-  std::map<std::tuple<std::string, std::string, int>, std::pair<std::vector<double>, std::vector<double>>> points;
+bool unresolved_barrage(const ResultRow& row) {
+  return row.text("ended_by") == "max_duration" && row.number("unresolved_projectile_monomers") > 0.0;
+}
+
+SweepFits fit_sweep(const std::vector<ResultRow>& rows, bool include_unresolved) {
+  // (target, variant, size) -> (v, eps) of the first barrages, and the barrages left out.
+  struct Points {
+    std::vector<double> v, eps;
+    std::size_t left_out = 0;
+  };
+  std::map<std::tuple<std::string, std::string, int>, Points> points;
   for (const ResultRow& row : rows) {
     if (row.number("barrage") != 1.0) continue;
-    auto& p = points[{row.text("target"), row.text("variant"), static_cast<int>(row.number("projectile_size"))}];
-    p.first.push_back(row.number("velocity_m_s"));
-    p.second.push_back(row.number("epsilon"));
+    Points& p = points[{row.text("target"), row.text("variant"), static_cast<int>(row.number("projectile_size"))}];
+    if (!include_unresolved && unresolved_barrage(row)) {
+      ++p.left_out;
+      continue;
+    }
+    p.v.push_back(row.number("velocity_m_s"));
+    p.eps.push_back(row.number("epsilon"));
   }
   SweepFits out;
   std::map<std::pair<std::string, std::string>, CrossoverFit> crossover;
-  for (const auto& [key, xy] : points) {
-    EpsilonFit f{std::get<0>(key), std::get<1>(key), std::get<2>(key), fit_line(xy.first, xy.second)};
+  for (const auto& [key, p] : points) {
+    EpsilonFit f{std::get<0>(key), std::get<1>(key), std::get<2>(key), fit_line(p.v, p.eps), p.left_out};
     out.epsilon.push_back(f);
     if (f.line && f.line->slope > 0.0) {
       CrossoverFit& c = crossover[{f.target, f.variant}];
@@ -204,22 +225,38 @@ SweepFits fit_sweep(const std::vector<ResultRow>& rows) {
   return out;
 }
 
+namespace {
+// A number for the fits' files; a value that is not finite (a line of slope 0 has no crossing) is left
+// empty (null in JSON) and the note says why.
+nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string(); }
+}  // namespace
+
 void write_fits(const std::string& json_path, const std::string& csv_path, const SweepFits& fits) {
   nlohmann::json out;
   out["epsilon_vs_velocity"] = nlohmann::json::array();
-  std::string csv = "target,variant,projectile_size,points,a_per_m_s,a_error,b,b_error,v_AE_m_s,v_AE_error_m_s\n";
+  std::string csv = "target,variant,projectile_size,points,a_per_m_s,a_error,b,b_error,v_AE_m_s,v_AE_error_m_s,left_out,note\n";
   for (const EpsilonFit& f : fits.epsilon) {
-    nlohmann::json j{{"target", f.target}, {"variant", f.variant}, {"projectile_size", f.projectile_size}};
+    nlohmann::json j{{"target", f.target}, {"variant", f.variant}, {"projectile_size", f.projectile_size}, {"rows_left_out", f.left_out}};
+    std::string note = f.line ? (f.line->slope != 0.0 ? "" : "epsilon does not change with v: no crossing")
+                              : "no fit: needs 3 runs at 2 or more velocities";
+    if (f.left_out > 0)
+      note += fmt::format("{}{} barrage(s) left out: ended by max_duration with projectiles that never arrived "
+                          "(run.fit_unresolved = true fits them too)", note.empty() ? "" : "; ", f.left_out);
     if (f.line) {
       const LineFit& l = *f.line;
-      j.update({{"points", l.points}, {"a_per_m_s", l.slope}, {"a_error", l.slope_error}, {"b", l.intercept},
-                {"b_error", l.intercept_error}, {"v_AE_m_s", l.zero_crossing()}, {"v_AE_error_m_s", l.zero_crossing_error()}});
-      csv += fmt::format("{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", f.target, f.variant, f.projectile_size, l.points,
-                         l.slope, l.slope_error, l.intercept, l.intercept_error, l.zero_crossing(), l.zero_crossing_error());
+      const bool crossing = l.slope != 0.0;
+      const double v_AE = crossing ? l.zero_crossing() : std::nan(""), v_AE_error = crossing ? l.zero_crossing_error() : std::nan("");
+      j.update({{"points", l.points}, {"a_per_m_s", json_number(l.slope)}, {"a_error", json_number(l.slope_error)},
+                {"b", json_number(l.intercept)}, {"b_error", json_number(l.intercept_error)}, {"v_AE_m_s", json_number(v_AE)},
+                {"v_AE_error_m_s", json_number(v_AE_error)}});
+      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.target, f.variant, f.projectile_size, l.points, csv_number(l.slope),
+                         csv_number(l.slope_error), csv_number(l.intercept), csv_number(l.intercept_error), csv_number(v_AE),
+                         csv_number(v_AE_error), f.left_out, csv_cell(note));
     } else {
-      j["note"] = "no fit: needs 3 runs at 2 or more velocities";
-      csv += fmt::format("{},{},{},,,,,,,\n", f.target, f.variant, f.projectile_size);
+      csv += fmt::format("{},{},{},,,,,,,,{},{}\n", f.target, f.variant, f.projectile_size, f.left_out, csv_cell(note));
     }
+    if (!note.empty()) j["note"] = note;
     out["epsilon_vs_velocity"].push_back(j);
   }
   out["crossover_vs_size"] = nlohmann::json::array();

@@ -2,6 +2,7 @@
 // JSON (so an interrupted sweep keeps what finished) and together as CSV and HDF5 tables; and the fits.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <variant>
@@ -12,11 +13,12 @@
 
 namespace dustagg {
 
-using Cell = std::variant<double, std::string>;
+// A table cell: a count or seed (whole number), a measured value, or text.
+using Cell = std::variant<std::int64_t, double, std::string>;
 
 struct ResultRow {
   std::vector<std::pair<std::string, Cell>> cells;  // in column order
-  double number(const std::string& column) const;   // throws if absent or not a number
+  double number(const std::string& column) const;   // a whole number or a value; throws if absent or text
   const std::string& text(const std::string& column) const;
 };
 
@@ -34,6 +36,7 @@ struct EpsilonFit {
   std::string target, variant;
   int projectile_size = 1;
   std::optional<LineFit> line;
+  std::size_t left_out = 0;  // barrages ended by max_duration with projectiles that never arrived
 };
 struct CrossoverFit {
   std::string target, variant;
@@ -44,7 +47,10 @@ struct SweepFits {
   std::vector<EpsilonFit> epsilon;
   std::vector<CrossoverFit> crossover;
 };
-SweepFits fit_sweep(const std::vector<ResultRow>& rows);
+// A barrage that ran out of time with projectiles still on their way did not measure what it was set up
+// to: it is left out of the fits (counted in left_out) unless include_unresolved.
+bool unresolved_barrage(const ResultRow& row);
+SweepFits fit_sweep(const std::vector<ResultRow>& rows, bool include_unresolved = false);
 void write_fits(const std::string& json_path, const std::string& csv_path, const SweepFits& fits);
 
 }  // namespace dustagg

@@ -1,5 +1,6 @@
 #include "erosion/sweep.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
@@ -19,7 +20,7 @@ const TomlSchema sweep_schema{
     {"material", {"file"}},
     {"effects", {"rolling", "sliding", "twisting"}},
     {"placement", {"edge_margin_um", "injection_um", "impact_parameter", "min_vertical"}},
-    {"run", {"dt_s", "backend", "max_duration_s", "quiet_time_s", "check_every_s", "members_per_launch"}},
+    {"run", {"dt_s", "backend", "max_duration_s", "quiet_time_s", "check_every_s", "members_per_launch", "fit_unresolved"}},
 };
 const std::set<std::string> target_keys{"name", "file", "generator", "n", "base_um", "seed", "migration", "cut_sphere_um"};
 const std::set<std::string> variant_keys{"name", "damping", "constant_damping_g_s", "viscoelastic_time_s"};
@@ -162,11 +163,13 @@ Sweep load_sweep(const std::string& path, const std::string& base_dir) {
     s.stopping.quiet_time_s = r.number("run.quiet_time_s", 5e-6, 0.0, 1.0, "s");
     s.stopping.check_every_s = r.number("run.check_every_s", 1e-7, s.dt_s, 1.0, "s, at least one step");
     s.members_per_launch = static_cast<int>(r.integer("run.members_per_launch", 1, 1, 100000));
+    s.fit_unresolved = r.boolean("run.fit_unresolved", false);
 
     // Projectiles larger than 10 % of a target are fragmentation, not erosion: refused up front.
     for (std::size_t k = 0; k < s.targets.size(); ++k) {
       const SweepTarget& t = s.targets[k];
-      const std::size_t n_target = t.sample.generator ? static_cast<std::size_t>(t.sample.generator->n) : read_sample(t.sample.file).position_m.size();
+      const std::size_t n_target = t.sample.generator ? static_cast<std::size_t>(t.sample.generator->n)
+                                                      : read_sample_for_run(t.sample.file, material).position_m.size();
       for (int n : s.projectile_sizes)
         if (static_cast<double>(n) > 0.1 * static_cast<double>(n_target))
           throw SceneError(fmt::format("projectiles of {} monomers are larger than 10 % of target '{}' ({} monomers)", n, t.name, n_target));
@@ -203,10 +206,16 @@ Sample sweep_target_sample(const Sweep& s, const SweepRun& run) {
     g.seed += static_cast<std::uint64_t>(run.seed - 1);
     sample = generate(g, mat);
   } else {
-    sample = read_sample(t.sample.file);
+    sample = read_sample_for_run(t.sample.file, mat);
   }
   keep_largest_component(sample, mat);
   if (t.cut_sphere_m > 0.0) cut_sphere(sample, mat, t.cut_sphere_m);
+  const std::size_t largest = static_cast<std::size_t>(*std::max_element(s.projectile_sizes.begin(), s.projectile_sizes.end()));
+  if (sample.position_m.size() < 10 * largest)  // the 10 % rule of load_sweep, on the target as cut
+    throw SceneError(fmt::format("target '{}' (seed {}) keeps {} monomers{}: too few for projectiles of {} (at most 10 % of the target)",
+                                 t.name, run.seed, sample.position_m.size(),
+                                 t.cut_sphere_m > 0.0 ? fmt::format(" within its cut_sphere_um = {:g}", t.cut_sphere_m * 1e6) : "",
+                                 largest));
   return sample;
 }
 

@@ -41,6 +41,7 @@ struct Sweep {
   double dt_s = 0.0;
   std::string backend;          // empty: the fastest available
   int members_per_launch = 1;   // runs advanced by one engine together (GPU ensembles; results do not change)
+  bool fit_unresolved = false;  // fit also the barrages ended by max_duration with projectiles still on their way
 };
 
 struct SweepRun {

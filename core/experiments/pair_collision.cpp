@@ -23,6 +23,25 @@ void validate(const PairCollisionSetup& setup) {
     throw std::invalid_argument(fmt::format("dt must lie in [P_s/1e4, 0.05 P_s] = [{:.4g}, {:.4g}] s, got {} s", dt_min_s,
                                             scales.dt_max_s, setup.engine.dt_s));
   validate(setup.engine, 2);
+  const double closing_m = setup.speed_m_s * setup.engine.dt_s, r = setup.engine.material.radius_m;
+  if (closing_m > 0.1 * r)
+    throw std::invalid_argument(fmt::format("speed {} m/s closes {:.3g} m per step of {:.4g} s, more than a tenth of the radius "
+                                            "({:.3g} m): at this dt the speed may be at most {:.4g} m/s (or lower --dt)",
+                                            setup.speed_m_s, closing_m, setup.engine.dt_s, 0.1 * r, 0.1 * r / setup.engine.dt_s));
+}
+
+double energy_residual(const PairCollisionResult& r) {
+  return (r.energy.total() - r.initial_energy_J) / std::fabs(r.initial_energy_J);
+}
+
+std::vector<std::string> resolution_warnings(const PairCollisionResult& r) {
+  std::vector<std::string> out;
+  if (!r.stuck && r.steps_in_contact < min_steps_in_contact)
+    out.push_back(fmt::format("under-resolved: {} steps in contact (fewer than {}); lower --dt", r.steps_in_contact, min_steps_in_contact));
+  if (std::fabs(energy_residual(r)) > max_energy_residual)
+    out.push_back(fmt::format("under-resolved: the energy balance is off by {:.3g} % of the initial energy (more than {:g} %); lower --dt",
+                              100.0 * std::fabs(energy_residual(r)), 100.0 * max_energy_residual));
+  return out;
 }
 
 Particles pair_collision_particles(const PairCollisionSetup& setup) {
@@ -73,6 +92,7 @@ PairCollisionResult run_pair_collision(const PairCollisionSetup& setup, const En
     if (observe) observe(*engine);
     const std::vector<ContactSnapshot> contacts = engine->contacts();
     if (!contacts.empty()) {
+      ++result.steps_in_contact;
       if (!contact_start_s) contact_start_s = engine->time_s() - setup.engine.dt_s;
       result.peak_compression_m = std::max(result.peak_compression_m, contacts.front().compression_m);
       if (engine->time_s() - *contact_start_s >= settle_time &&

@@ -5,6 +5,8 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "engine/engine.hpp"
 
@@ -22,7 +24,9 @@ struct PairCollisionSetup {
   double max_duration_s = 0.0;
 };
 
-// Throws std::invalid_argument naming the problem (speed, offset, dt, material).
+// Throws std::invalid_argument naming the problem (speed, offset, dt, material). The speed may close at
+// most a tenth of a radius per step (speed * dt <= 0.1 r): faster grains interpenetrate deeply within one
+// step, far outside JKR's small-compression range, or pass through each other.
 void validate(const PairCollisionSetup& setup);
 
 // The two monomers, just out of contact, approaching along x with impact parameter offset * 2r.
@@ -38,8 +42,18 @@ struct PairCollisionResult {
   double initial_energy_J = 0.0;
   EnergyLedger energy;                          // at the end
   std::int64_t steps = 0;
+  std::int64_t steps_in_contact = 0;
   double duration_s = 0.0;
 };
+
+// What makes a collision under-resolved, reported beside its result (not refused): fewer than
+// min_steps_in_contact steps in contact, or an energy balance off by more than max_energy_residual of the
+// initial energy. At the default dt a head-on collision has 27 steps in contact and a residual of 0.5 %
+// at 1 m/s, 12 steps and 2 % at 60 m/s (the paper's fastest), 9 steps and 5 % at 500 m/s.
+inline constexpr std::int64_t min_steps_in_contact = 10;
+inline constexpr double max_energy_residual = 0.05;
+double energy_residual(const PairCollisionResult& r);  // (E_end - E_start) / |E_start|
+std::vector<std::string> resolution_warnings(const PairCollisionResult& r);
 
 // Runs until the grains separate, or stick and settle (normal vibration energy below 1e-3 E_break
 // after at least 10 T_n in contact), or max_duration_s passes.

@@ -19,31 +19,50 @@ const std::vector<std::string>& generator_kinds() {
 void validate(const GeneratorOptions& o, const Material& mat) {
   const auto& kinds = generator_kinds();
   if (std::find(kinds.begin(), kinds.end(), o.kind) == kinds.end())
-    throw std::invalid_argument(fmt::format("unknown generator kind '{}' (allowed: {})", o.kind, fmt::join(kinds, ", ")));
+    throw GeneratorOptionError("generator", fmt::format("unknown generator kind '{}' (allowed: {})", o.kind, fmt::join(kinds, ", ")));
   const bool by_height = o.kind == "rbd" && o.target_height_m > 0.0;
-  if (!by_height && o.n <= 0) throw std::invalid_argument(fmt::format("--n must be a positive number of monomers, got {}", o.n));
-  if (o.n > 100'000'000) throw std::invalid_argument(fmt::format("--n = {} is more than 1e8 monomers", o.n));
+  if (!by_height && o.n <= 0) throw GeneratorOptionError("n", fmt::format("must be a positive number of monomers, got {}", o.n));
+  if (o.n > 100'000'000) throw GeneratorOptionError("n", fmt::format("= {} is more than 1e8 monomers", o.n));
   if (o.kind == "bcca" && (o.n & (o.n - 1)) != 0)
-    throw std::invalid_argument(fmt::format("bcca joins equal clusters: --n must be a power of two, got {}", o.n));
+    throw GeneratorOptionError("n", fmt::format("must be a power of two for bcca (it joins equal clusters), got {}", o.n));
   if (o.kind == "rbd") {
     for (double side : {o.base_x_m, o.base_z_m})
       if (!std::isfinite(side) || side < 2.0 * mat.radius_m)
-        throw std::invalid_argument(fmt::format("the cake base ({:.4g} x {:.4g} um) must be at least one monomer diameter ({:.4g} um) wide",
-                                                o.base_x_m * 1e6, o.base_z_m * 1e6, 2e6 * mat.radius_m));
+        throw GeneratorOptionError("base_um", fmt::format("({:.4g} x {:.4g} um) must be at least one monomer diameter ({:.4g} um) wide",
+                                                          o.base_x_m * 1e6, o.base_z_m * 1e6, 2e6 * mat.radius_m));
     if (!std::isfinite(o.target_height_m) || o.target_height_m < 0.0)
-      throw std::invalid_argument("the target height must be a positive length");
+      throw GeneratorOptionError("height_um", "must be a positive length");
   }
   if (!(o.slice_top_fraction >= 0.0 && o.slice_top_fraction < 1.0))
-    throw std::invalid_argument(fmt::format("the top slice must be a fraction in [0, 1), got {}", o.slice_top_fraction));
+    throw GeneratorOptionError("slice_top", fmt::format("must be a fraction in [0, 1), got {}", o.slice_top_fraction));
   if (!o.cut_box_m.allFinite() || (o.cut_box_m.array() < 0.0).any() ||
       (o.cut_box_m != Vec3::Zero() && (o.cut_box_m.array() <= 0.0).any()))
-    throw std::invalid_argument("the cut box needs three positive edges");
-  if (o.cut_box_m != Vec3::Zero() && o.cut_sphere_radius_m > 0.0) throw std::invalid_argument("cut a sphere or a box, not both");
+    throw GeneratorOptionError("cut_box_um", "needs three positive edges");
+  if (o.cut_box_m != Vec3::Zero() && o.cut_sphere_radius_m > 0.0)
+    throw GeneratorOptionError("cut_box_um", "cut a sphere or a box, not both");
   if (!std::isfinite(o.cut_sphere_radius_m) || o.cut_sphere_radius_m < 0.0)
-    throw std::invalid_argument("the cut sphere radius must be a positive length");
+    throw GeneratorOptionError("cut_sphere_um", "must be a positive length");
   if (o.kind == "rbd" && (o.cut_sphere_radius_m > 0.0 || o.cut_box_m != Vec3::Zero()))
-    throw std::invalid_argument("a cake is cut with its base and slices, not to a sphere or box");
-  if (o.kind != "rbd" && o.slice_top_fraction > 0.0) throw std::invalid_argument("only a cake (rbd) can be sliced from the top");
+    throw GeneratorOptionError(o.cut_sphere_radius_m > 0.0 ? "cut_sphere_um" : "cut_box_um",
+                               "applies to aggregates: a cake (rbd) is cut with its base and slices");
+  if (o.kind != "rbd" && o.slice_top_fraction > 0.0) throw GeneratorOptionError("slice_top", "applies only to a cake (rbd)");
+}
+
+void check_options_given(const GeneratorOptions& o, const std::vector<std::string>& given) {
+  const auto has = [&](const char* key) { return std::find(given.begin(), given.end(), key) != given.end(); };
+  // Which generators use each option; any other generator would ignore it.
+  const std::vector<std::pair<const char*, std::vector<std::string>>> users{
+      {"base_um", {"rbd"}}, {"height_um", {"rbd"}}, {"slice_top", {"rbd"}}, {"migration", {"bam1", "bam2"}},
+      {"cut_sphere_um", {"pca", "bpca", "bam1", "bam2", "bcca"}}, {"cut_box_um", {"pca", "bpca", "bam1", "bam2", "bcca"}}};
+  for (const auto& [key, kinds] : users)
+    if (has(key) && std::find(kinds.begin(), kinds.end(), o.kind) == kinds.end())
+      throw GeneratorOptionError(key, fmt::format("is not used by the {} generator (only by {})", o.kind, fmt::join(kinds, ", ")));
+  if (has("n") && has("height_um")) throw GeneratorOptionError(
+        "height_um", "is a second size for the cake besides the number of monomers: give one of the two");
+  for (const auto& [key, value] : {std::pair<const char*, double>{"height_um", o.target_height_m},
+                                   {"cut_sphere_um", o.cut_sphere_radius_m}, {"slice_top", o.slice_top_fraction}})
+    if (has(key) && !(value > 0.0))
+      throw GeneratorOptionError(key, fmt::format("must be positive when given, got {} (leave it out for none)", value));
 }
 
 namespace detail {
@@ -143,16 +162,17 @@ Sample generate(const GeneratorOptions& o, const Material& mat) {
   if (o.cut_sphere_radius_m > 0.0) cut_sphere(sample, mat, o.cut_sphere_radius_m);
   if (o.cut_box_m != Vec3::Zero()) cut_box(sample, mat, o.cut_box_m);
   if (sample.position_m.empty()) throw std::runtime_error("the generated sample is empty after filtering");
-  sample.parameters = {{"n_requested", static_cast<double>(o.n)},
-                       {"base_x_m", o.kind == "rbd" ? o.base_x_m : 0.0},
+  const char* migration = o.migration == MigrationChoice::closest ? "closest" : o.migration == MigrationChoice::interior ? "interior" : "random";
+  sample.parameters.text = {{"migration", migration}};
+  sample.parameters.integers = {{"n_requested", o.n}};
+  sample.parameters.numbers = {{"base_x_m", o.kind == "rbd" ? o.base_x_m : 0.0},
                        {"base_z_m", o.kind == "rbd" ? o.base_z_m : 0.0},
                        {"target_height_m", o.target_height_m},
                        {"slice_top_fraction", o.slice_top_fraction},
                        {"cut_sphere_radius_m", o.cut_sphere_radius_m},
                        {"cut_box_x_m", o.cut_box_m.x()},
                        {"cut_box_y_m", o.cut_box_m.y()},
-                       {"cut_box_z_m", o.cut_box_m.z()},
-                       {"migration", static_cast<double>(o.migration)}};
+                       {"cut_box_z_m", o.cut_box_m.z()}};
   return sample;
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,8 +31,21 @@ struct GeneratorOptions {
 
 const std::vector<std::string>& generator_kinds();
 
-// Throws std::invalid_argument naming the first impossible option.
+// An impossible generator option. `key` names it as scenes and sweeps spell it (n, base_um, height_um,
+// slice_top, cut_sphere_um, cut_box_um, migration); the command line writes it --n, --base-um, ...; the
+// message says what is wrong without naming it.
+struct GeneratorOptionError : std::invalid_argument {
+  GeneratorOptionError(std::string key_, const std::string& what) : std::invalid_argument(what), key(std::move(key_)) {}
+  std::string key;
+};
+
+// Throws GeneratorOptionError for the first impossible option.
 void validate(const GeneratorOptions& options, const Material& mat);
+
+// The options a user set (by key) that only some generators use: naming one for a generator that
+// ignores it, giving both n and height_um, or giving a length or fraction of 0 (which would mean "not
+// set") throws GeneratorOptionError.
+void check_options_given(const GeneratorOptions& options, const std::vector<std::string>& given_keys);
 
 Sample generate(const GeneratorOptions& options, const Material& mat);
 

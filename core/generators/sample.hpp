@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "physics/portability.hpp"
+#include "state/parameters.hpp"
 
 namespace dustagg {
 
@@ -23,7 +24,10 @@ struct Sample {
   std::uint64_t seed = 0;
   std::vector<Vec3> position_m;
   std::optional<double> floor_y_m;  // bottom wall y = floor_y_m with normal +y (cakes only)
-  std::vector<std::pair<std::string, double>> parameters;  // generator inputs, recorded in the file
+  std::optional<double> radius_m;   // the monomer radius a loaded file was written for
+  std::vector<Vec3> velocity_m_s;   // a loaded frame's velocities (empty for generated samples: at rest)
+  double time_s = 0.0;              // a loaded frame's time
+  RunParameters parameters;         // generator inputs, recorded in the file
 };
 
 }  // namespace dustagg

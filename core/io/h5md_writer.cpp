@@ -1,5 +1,6 @@
 #include "io/h5md_writer.hpp"
 
+#include <algorithm>
 #include <hdf5.h>
 #include <stdexcept>
 #include <fmt/format.h>
@@ -18,25 +19,42 @@ hid_t check_id(hid_t id, const char* what) {
   return id;
 }
 
+// One attribute of the given type and shape (no extents: a scalar).
+void write_attribute(hid_t object, const char* name, hid_t type, const std::vector<hsize_t>& shape, const void* data) {
+  const hid_t space = shape.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr);
+  const hid_t attr = check_id(H5Acreate2(object, name, type, space, H5P_DEFAULT, H5P_DEFAULT), name);
+  check(H5Awrite(attr, type, data), name);
+  H5Aclose(attr);
+  H5Sclose(space);
+}
+
 void write_string_attribute(hid_t object, const char* name, const std::string& value) {
   const hid_t type = H5Tcopy(H5T_C_S1);
   H5Tset_size(type, value.size() + 1);
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = check_id(H5Acreate2(object, name, type, space, H5P_DEFAULT, H5P_DEFAULT), name);
-  check(H5Awrite(attr, type, value.c_str()), name);
-  H5Aclose(attr);
-  H5Sclose(space);
+  write_attribute(object, name, type, {}, value.c_str());
+  H5Tclose(type);
+}
+
+template <class T>
+void write_scalar_attribute(hid_t object, const char* name, hid_t type, T value) {
+  write_attribute(object, name, type, {}, &value);
+}
+
+// An array of fixed-length strings, as H5MD's box/boundary (one entry per dimension).
+void write_strings_attribute(hid_t object, const char* name, const std::vector<std::string>& values) {
+  std::size_t width = 1;
+  for (const std::string& v : values) width = std::max(width, v.size() + 1);
+  std::vector<char> buffer(width * values.size(), '\0');
+  for (std::size_t k = 0; k < values.size(); ++k) std::copy(values[k].begin(), values[k].end(), buffer.begin() + k * width);
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, width);
+  write_attribute(object, name, type, {values.size()}, buffer.data());
   H5Tclose(type);
 }
 
 template <class T>
 void write_array_attribute(hid_t object, const char* name, hid_t type, const std::vector<T>& values) {
-  const hsize_t n = values.size();
-  const hid_t space = H5Screate_simple(1, &n, nullptr);
-  const hid_t attr = check_id(H5Acreate2(object, name, type, space, H5P_DEFAULT, H5P_DEFAULT), name);
-  check(H5Awrite(attr, type, values.data()), name);
-  H5Aclose(attr);
-  H5Sclose(space);
+  write_attribute(object, name, type, {values.size()}, values.data());
 }
 
 // Objects carry no creation times, so the same run writes the same bytes (reproducible files).
@@ -104,8 +122,9 @@ H5mdWriter::H5mdWriter(const std::string& path, std::size_t n_particles, const R
   const hid_t particles = make_group(file_, "particles");
   const hid_t all = make_group(particles, "all");
   const hid_t box = make_group(all, "box");
-  write_array_attribute(box, "dimension", H5T_NATIVE_INT, std::vector<int>{3});
-  write_string_attribute(box, "boundary", "none");  // no periodicity anywhere in this model
+  // H5MD 1.1: dimension a scalar integer, boundary one string per dimension (no periodicity in this model).
+  write_scalar_attribute(box, "dimension", H5T_NATIVE_INT, 3);
+  write_strings_attribute(box, "boundary", {"none", "none", "none"});
   H5Gclose(box);
   const unsigned long long n = n_particles;
   particle_series_.push_back(create_series(all, "position", {n, 3}, "m"));
@@ -123,8 +142,9 @@ H5mdWriter::H5mdWriter(const std::string& path, std::size_t n_particles, const R
 
   const hid_t params = make_group(file_, "parameters");
   for (const auto& [key, value] : parameters.text) write_string_attribute(params, key.c_str(), value);
-  for (const auto& [key, value] : parameters.numbers)
-    write_array_attribute(params, key.c_str(), H5T_NATIVE_DOUBLE, std::vector<double>{value});
+  for (const auto& [key, value] : parameters.numbers) write_scalar_attribute(params, key.c_str(), H5T_NATIVE_DOUBLE, value);
+  for (const auto& [key, value] : parameters.integers)
+    write_scalar_attribute(params, key.c_str(), H5T_NATIVE_INT64, static_cast<std::int64_t>(value));
   H5Gclose(params);
 }
 

@@ -9,14 +9,10 @@
 #include <vector>
 
 #include "state/energy.hpp"
+#include "state/parameters.hpp"
 #include "state/particles.hpp"
 
 namespace dustagg {
-
-struct RunParameters {
-  std::vector<std::pair<std::string, std::string>> text;
-  std::vector<std::pair<std::string, double>> numbers;
-};
 
 class H5mdWriter {
  public:

@@ -2,6 +2,7 @@
 // optional scalar attributes.
 #pragma once
 
+#include <cstdint>
 #include <hdf5.h>
 #include <optional>
 #include <string>
@@ -43,6 +44,16 @@ inline std::optional<double> number_attribute(hid_t object, const char* name) {
   Handle attr{H5Aopen(object, name, H5P_DEFAULT), H5Aclose};
   double value = 0.0;
   if (H5Aread(attr.id, H5T_NATIVE_DOUBLE, &value) < 0) return std::nullopt;
+  return value;
+}
+
+// A whole-number attribute; older files wrote some (seeds) as text, which is read too.
+inline std::optional<std::int64_t> integer_attribute(hid_t object, const char* name) {
+  if (H5Aexists(object, name) <= 0) return std::nullopt;
+  if (const std::optional<std::string> text = string_attribute(object, name)) return std::stoll(*text);
+  Handle attr{H5Aopen(object, name, H5P_DEFAULT), H5Aclose};
+  long long value = 0;
+  if (H5Aread(attr.id, H5T_NATIVE_LLONG, &value) < 0) return std::nullopt;
   return value;
 }
 

@@ -18,4 +18,9 @@ void write_sample(const std::string& path, const Sample& sample, const Material&
 // the problem for a missing, corrupt or foreign file.
 Sample read_sample(const std::string& path, std::optional<long> frame = std::nullopt);
 
+// The last frame of a sample file as the start of a run with this material: also refused (naming the
+// file) when it was made for monomers of another radius, or when two monomers overlap by more than a
+// radius (no contact of the model gets near that; a corrupted or hand-made file does).
+Sample read_sample_for_run(const std::string& path, const Material& mat);
+
 }  // namespace dustagg

@@ -25,21 +25,24 @@ const TomlSchema schema{
     {"ensemble", {"members", "spacing_um"}},
     {"material", {"file"}},
     {"effects", {"damping", "rolling", "sliding", "twisting", "walls"}},
-    {"sample", {"file", "generator", "n", "base_um", "seed", "migration"}},
+    {"sample", {"file", "generator", "n", "base_um", "seed", "migration", "height_um", "slice_top", "cut_sphere_um"}},
     {"projectiles", {"count", "speed_m_s", "gap_um"}},
     {"run", {"dt_s", "steps", "output_every", "backend"}},
 };
 
 }  // namespace
 
-SampleSpec read_sample_spec(const Reader& r, const std::string& prefix, const Material& mat, const std::filesystem::path& dir) {
+SampleSpec read_sample_spec(const Reader& r, const std::string& prefix, const Material& mat, const std::filesystem::path& dir,
+                            bool generator_cuts) {
   const auto key = [&](const char* name) { return prefix + name; };
+  std::vector<const char*> generator_keys{"n", "base_um", "seed", "migration"};
+  if (generator_cuts) generator_keys.insert(generator_keys.end(), {"height_um", "slice_top", "cut_sphere_um"});
   SampleSpec out;
   const bool from_file = r.find(key("file")) != nullptr, from_generator = r.find(key("generator")) != nullptr;
   if (from_file == from_generator)
     throw SceneError(fmt::format("give exactly one of '{}' and '{}'", r.label(key("file")), r.label(key("generator"))));
   if (from_file) {
-    for (const char* name : {"n", "base_um", "seed", "migration"})
+    for (const char* name : generator_keys)
       if (r.find(key(name))) throw SceneError(fmt::format("'{}' belongs to a generator, not to a sample file", r.label(key(name))));
     const std::string file = r.choice(key("file"), std::nullopt, {});
     out.file = std::filesystem::path(file).is_absolute() ? file : (dir / file).string();
@@ -49,16 +52,26 @@ SampleSpec read_sample_spec(const Reader& r, const std::string& prefix, const Ma
   const auto& kinds = generator_kinds();
   GeneratorOptions g;
   g.kind = r.choice(key("generator"), std::nullopt, std::set<std::string>(kinds.begin(), kinds.end()));
-  g.n = r.integer(key("n"), std::nullopt, 1, 100'000'000);
+  const bool by_height = generator_cuts && r.find(key("height_um"));
+  g.n = r.integer(key("n"), by_height ? std::optional<std::int64_t>(0) : std::nullopt, 1, 100'000'000);
   const std::vector<double> base = r.pair(key("base_um"), {100.0, 100.0}, 1e-3, 1e6, "um");
   g.base_x_m = base[0] * 1e-6, g.base_z_m = base[1] * 1e-6;
   g.seed = static_cast<std::uint64_t>(r.integer(key("seed"), 1, 0, std::numeric_limits<std::int64_t>::max()));
   const std::string migration = r.choice(key("migration"), "random", {"random", "closest", "interior"});
   g.migration = migration == "closest" ? MigrationChoice::closest : migration == "interior" ? MigrationChoice::interior : MigrationChoice::random;
+  if (generator_cuts) {
+    g.target_height_m = 1e-6 * r.number(key("height_um"), 0.0, 0.0, 1e6, "um");
+    g.slice_top_fraction = r.number(key("slice_top"), 0.0, 0.0, 1.0, "fraction of the height");
+    g.cut_sphere_radius_m = 1e-6 * r.number(key("cut_sphere_um"), 0.0, 0.0, 1e6, "um");
+  }
+  std::vector<std::string> given;
+  for (const char* name : generator_keys)
+    if (r.find(key(name))) given.emplace_back(name);
   try {
+    check_options_given(g, given);
     validate(g, mat);
-  } catch (const std::invalid_argument& e) {
-    throw SceneError(fmt::format("'{}': {}", r.label(prefix), e.what()));
+  } catch (const GeneratorOptionError& e) {
+    throw SceneError(fmt::format("'{}' {}", r.label(key(e.key.c_str())), e.what()));
   }
   out.generator = g;
   return out;
@@ -91,7 +104,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     s.effects.twisting = r.boolean("effects.twisting", true);
     s.walls = r.choice("effects.walls", "auto", {"auto", "none", "floor", "box"});
 
-    const SampleSpec sample = read_sample_spec(r, "sample.", s.material, dir);
+    const SampleSpec sample = read_sample_spec(r, "sample.", s.material, dir, /*generator_cuts=*/true);
     s.sample_file = sample.file;
     s.generator = sample.generator;
 
@@ -123,7 +136,7 @@ namespace {
 
 // The sample of one member: generated with the generator's seed + member, or the scene's file.
 Sample member_sample(const Scene& scene, int member) {
-  if (!scene.generator) return read_sample(scene.sample_file);
+  if (!scene.generator) return read_sample_for_run(scene.sample_file, scene.material);
   GeneratorOptions generator = *scene.generator;
   generator.seed += static_cast<std::uint64_t>(member);
   return generate(generator, scene.material);
@@ -176,7 +189,7 @@ Particles build_member(const Scene& scene, int member) { return with_projectiles
 
 Ensemble build_ensemble(const Scene& scene) {
   // A sample file is the same for every member: read it once.
-  const std::optional<Sample> shared = scene.generator ? std::nullopt : std::optional<Sample>(read_sample(scene.sample_file));
+  const std::optional<Sample> shared = scene.generator ? std::nullopt : std::optional<Sample>(read_sample_for_run(scene.sample_file, scene.material));
   Ensemble e;
   double offset = 0.0, previous_right = 0.0;
   for (int m = 0; m < scene.members; ++m) {

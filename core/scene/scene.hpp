@@ -42,12 +42,15 @@ struct Scene {
 
 class Reader;
 // A sample named by a file or by generator options: the keys file | generator, n, base_um, seed,
-// migration under `prefix` ("sample." in scenes); a relative file is relative to `dir`.
+// migration under `prefix` ("sample." in scenes), and with `generator_cuts` height_um, slice_top and
+// cut_sphere_um as `dustagg generate` has them (sweeps cut their targets themselves); a relative file is
+// relative to `dir`. Every key a generator does not use is an error naming it.
 struct SampleSpec {
   std::string file;
   std::optional<GeneratorOptions> generator;
 };
-SampleSpec read_sample_spec(const Reader& r, const std::string& prefix, const Material& mat, const std::filesystem::path& dir);
+SampleSpec read_sample_spec(const Reader& r, const std::string& prefix, const Material& mat, const std::filesystem::path& dir,
+                            bool generator_cuts = false);
 
 // Reads and validates a scene; overrides are "section.key=value" with a TOML value, applied before
 // validation (so they are checked like the file). Throws std::runtime_error("scene 'F': ...").

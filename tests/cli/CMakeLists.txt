@@ -101,3 +101,22 @@ dustagg_cli_error(dt_endless "dt must lie in" pair --speed 1 --dt 1e-18 --output
 dustagg_cli_error(output_every_zero "--output-every: must be a whole number >= 1, got '0'" pair --speed 1 --output-every 0 --output ${out}/output_every_zero)
 dustagg_cli_error(seed_negative "--seed: must be a whole number >= 0, got '-1'" generate pca --n 10 --seed -1 --output ${out}/seed_negative.h5)
 dustagg_cli_error(unwritable_sample "cannot write '/proc/dustagg-test.h5'" generate pca --n 10 --output /proc/dustagg-test.h5)
+# Generator options are checked as given: each error names the option.
+dustagg_cli_error(generate_zero_height "--height-um must be positive when given" generate rbd --height-um 0 --output ${out}/zero_height.h5)
+dustagg_cli_error(generate_n_and_height "--height-um is a second size" generate rbd --n 100 --height-um 5 --output ${out}/n_and_height.h5)
+dustagg_cli_error(generate_unused_base "--base-um is not used by the pca generator" generate pca --n 100 --base-um 5 5 --output ${out}/unused_base.h5)
+dustagg_cli_error(generate_unused_migration "--migration is not used by the pca generator" generate pca --n 100 --migration closest --output ${out}/unused_migration.h5)
+dustagg_cli_error(generate_zero_cut "--cut-sphere-um must be positive when given" generate pca --n 100 --cut-sphere-um 0 --output ${out}/zero_cut.h5)
+dustagg_cli_error(generate_bcca_not_power "--n must be a power of two for bcca" generate bcca --n 100 --output ${out}/bcca.h5)
+dustagg_cli_error(scene_unused_generator_key "'sample.base_um' is not used by the pca generator" run ${examples}/aggregate_at_rest.toml --set "sample.base_um=[5, 5]" --output ${out}/scene_unused_key)
+dustagg_cli_error(sweep_bcca_not_power "'targets[0].n' must be a power of two for bcca" erode ${sweeps}/bcca_not_power.toml --output ${out}/sweep_bcca)
+# Speeds the model cannot resolve are refused; under-resolved collisions are reported, not hidden.
+dustagg_cli_error(pair_speed_too_high "more than a tenth of the radius" pair --speed 1e9 --output ${out}/pair_speed_too_high)
+add_test(NAME cli.pair_under_resolved_warns COMMAND dustagg pair --speed 250 --json)
+set_tests_properties(cli.pair_under_resolved_warns PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"warnings\":\\[\"under-resolved: 9 steps in contact \\(fewer than 10\\); lower --dt\"\\]")
+add_test(NAME cli.pair_resolved_has_no_warning COMMAND dustagg pair --speed 1 --json)
+set_tests_properties(cli.pair_resolved_has_no_warning PROPERTIES PASS_REGULAR_EXPRESSION "\"warnings\":\\[\\]" FAIL_REGULAR_EXPRESSION "warning:")
+# What only the target sample can tell is checked by the dry run too, and by the real run before any run.
+dustagg_cli_error(erode_dry_run_cut_to_nothing "target 'speck' (seed 1) keeps" erode ${sweeps}/cut_to_nothing.toml --dry-run)
+dustagg_cli_error(erode_cut_to_nothing "within its cut_sphere_um = 0.3" erode ${sweeps}/cut_to_nothing.toml --output ${out}/erode_cut_to_nothing)

@@ -28,10 +28,13 @@ def test_epsilon_vs_velocity_points_fits_and_v_AE(sweep):
     assert "varepsilon" in axes.get_ylabel() and "m s" in axes.get_xlabel()
     (data,) = artists(fig, "data")  # one target, one variant
     rows = sweep.results.select(barrage=1.0, projectile_size=1.0)
+    fit = sweep.fits.epsilon_fit("pca", "viscoelastic", 1)
+    # The points are the barrages dustagg fitted (the others are drawn hollow).
+    if fit.rows_left_out:
+        rows = rows.where(~((rows["ended_by"] == "max_duration") & (rows["unresolved_projectile_monomers"] > 0)))
     v = sorted(set(rows["velocity_m_s"]))
     np.testing.assert_array_equal(data.get_xdata(), v)
     np.testing.assert_allclose(data.get_ydata(), [rows.select(velocity_m_s=x)["epsilon"].mean() for x in v])
-    fit = sweep.fits.epsilon_fit("pca", "viscoelastic", 1)
     (line,) = artists(fig, "fit")
     np.testing.assert_allclose(line.get_ydata(), fit.a_per_m_s * line.get_xdata() + fit.b)
     (mark,) = artists(fig, "v_AE")
@@ -39,6 +42,16 @@ def test_epsilon_vs_velocity_points_fits_and_v_AE(sweep):
     texts = legend_texts(fig)
     assert any(t.startswith(r"$\varepsilon = (") for t in texts)
     assert any("A\\to E" in t and f"{fit.v_AE_m_s:.3g}" in t for t in texts)
+
+
+def test_barrages_left_out_of_the_fit_are_drawn_hollow(sweep):
+    # The sweep's slowest runs end before some projectiles arrive (physics.md §7.5: not bounced, unresolved).
+    sizes = [f.projectile_size for f in sweep.fits.epsilon if f.rows_left_out]
+    assert sizes, "the figures sweep should have barrages left out of its fits"
+    fig = figures.epsilon_vs_velocity_by_size(sweep)
+    hollow = artists(fig, "left_out")
+    assert sum(len(h.get_xdata()) for h in hollow) == sum(f.rows_left_out for f in sweep.fits.epsilon)
+    assert all(h.get_markerfacecolor() == "none" for h in hollow)
 
 
 def test_error_bars_are_standard_errors_of_the_seed_mean(sweep):
@@ -62,8 +75,8 @@ def test_passivation_series(sweep):
     data = artists(fig, "data")
     assert len(data) == len(series) == 12
     assert "cumulative projectile mass" in fig.axes[0].get_xlabel()
-    # Monomers at 2 m/s: two barrages of 2 projectiles, so 2 then 4 monomer masses.
-    (first,) = [d for d, key in zip(data, series) if key[2:] == (1.0, 2.0)]
+    # Monomers at 10 m/s: two barrages of 2 projectiles, so 2 then 4 monomer masses.
+    (first,) = [d for d, key in zip(data, series) if key[2:] == (1.0, 10.0)]
     np.testing.assert_array_equal(first.get_xdata(), [2.0, 4.0])
 
 

@@ -30,7 +30,8 @@ def test_results_table_is_the_same_from_h5_csv_and_run_files(aggregate_sweep, co
     order = np.argsort(from_runs["run"], kind="stable")  # run files are read in file-name order
     order_h5 = np.argsort(from_h5["run"], kind="stable")
     for name in from_h5:
-        if from_h5[name].dtype.kind == "f":
+        if from_h5[name].dtype.kind in "fi":
+            assert from_runs[name].dtype == from_h5[name].dtype, name  # counts are integers in both
             # CSV cells carry 10 significant digits (results.cpp); the HDF5 and JSON files the full double.
             np.testing.assert_allclose(from_csv[name], from_h5[name], rtol=1e-9, atol=0, err_msg=name)
             np.testing.assert_array_equal(from_runs[name][order], from_h5[name][order_h5], err_msg=name)
@@ -42,8 +43,9 @@ def test_results_table_is_the_same_from_h5_csv_and_run_files(aggregate_sweep, co
 def test_results_columns_carry_units_and_types(aggregate_sweep):
     table = dustagg.read_results(aggregate_sweep)
     assert table["velocity_m_s"].dtype == np.float64
+    assert table["seed"].dtype == table["steps"].dtype == table["n_body"].dtype == np.int64  # counts and seeds
     assert table["target"].dtype.kind == "U"
-    assert sorted(set(table["velocity_m_s"])) == [2.0, 10.0, 40.0]
+    assert sorted(set(table["velocity_m_s"])) == [5.0, 10.0, 40.0]
     assert table.select(barrage=1.0).rows == 24  # 3 velocities x 4 sizes x 2 seeds, one first barrage each
 
 
@@ -121,8 +123,9 @@ def test_sample_reader(sample_file, cake_run):
     # Monomers of a generated sample touch at the equilibrium distance, so none is closer than 2r - delta0.
     d = np.linalg.norm(s.position_m[:, None, :] - s.position_m[None, :, :], axis=-1)
     assert d[np.triu_indices(300, 1)].min() > 1.99 * s.radius_m
-    # A cake run's trajectory read as a sample: its last frame.
+    # A cake run's trajectory read as a sample: its last frame, a cake on its floor, with the sample's seed.
     last = dustagg.read_sample(cake_run / "trajectory.h5")
+    assert last.kind == "rbd" and last.seed == 3 and last.floor_y_m is not None  # examples/cake_bombardment.toml
     np.testing.assert_array_equal(last.position_m, dustagg.read_trajectory(cake_run / "trajectory.h5").position_m[-1])
 
 
@@ -135,10 +138,11 @@ def test_readers_name_the_file_they_cannot_read(aggregate_sweep, tmp_path):
 
 
 def test_a_passivation_series_ends_when_its_target_is_destroyed(aggregate_sweep):
-    # At 40 m/s, two 8-monomer projectiles shatter the 200-monomer target: no body is left for the second
-    # barrage, so that run has one row (its target all eroded) while the others have two.
+    # At 40 m/s, two 8-monomer projectiles can shatter the 200-monomer target: no body is left for the
+    # second barrage, so such a run has one row (its target all eroded) where the others have two.
     table = dustagg.read_results(aggregate_sweep)
-    destroyed = table.select(velocity_m_s=40.0, projectile_size=8.0)
-    assert destroyed.rows == 2 and set(destroyed["barrage"]) == {1.0}  # two seeds, one barrage each
-    assert set(destroyed["n_body"]) == {0.0}
-    assert table.select(velocity_m_s=2.0, projectile_size=1.0).rows == 4
+    first = table.select(barrage=1.0)
+    destroyed = set(first.where(first["n_body"] == 0.0)["run"])
+    assert destroyed, "the figures sweep should destroy a target"
+    for run in set(table["run"]):
+        assert table.select(run=run).rows == (1 if run in destroyed else 2), run

@@ -14,7 +14,7 @@ def test_meshio_reads_every_frame_of_the_xdmf(cake_run):
         position = f["particles/all/position/value"][()]
         velocity = f["particles/all/velocity/value"][()]
         time = f["particles/all/position/time"][()]
-        radius = f["parameters"].attrs["radius_m"][0]
+        radius = float(f["parameters"].attrs["radius_m"])
     with meshio.xdmf.TimeSeriesReader(cake_run / "trajectory.xdmf") as reader:
         points, cells = reader.read_points_cells()
         assert reader.num_steps == len(time) == 4
@@ -45,7 +45,7 @@ def test_ase_reads_the_extended_xyz_export(dustagg_exe, cake_run, tmp_path, fram
     atoms = ase_io.read(xyz, format="extxyz")
     with h5py.File(cake_run / "trajectory.h5") as f:
         position = f["particles/all/position/value"][frame]
-        radius = f["parameters"].attrs["radius_m"][0]
+        radius = float(f["parameters"].attrs["radius_m"])
     assert len(atoms) == len(position)
     np.testing.assert_array_equal(atoms.positions, position)  # 17 significant digits: the doubles round-trip
     np.testing.assert_array_equal(atoms.arrays["radius"], np.full(len(position), radius))

@@ -53,20 +53,35 @@ def _new_axes(title: str, x_label: str, y_label: str):
     return figure, axes
 
 
+def left_out_of_fit(rows: Table, fit: Optional[EpsilonFit]) -> np.ndarray:
+    """The barrages dustagg left out of the fit: ended by max_duration with projectiles that never arrived
+    (as results.cpp decides; none when the sweep fitted them anyway, run.fit_unresolved)."""
+    if "unresolved_projectile_monomers" not in rows or (fit is not None and fit.rows_left_out == 0):
+        return np.zeros(rows.rows, dtype=bool)
+    return (rows["ended_by"] == "max_duration") & (rows["unresolved_projectile_monomers"] > 0)
+
+
 def _draw_epsilon_series(axes, rows: Table, fit: Optional[EpsilonFit], label: str, colour) -> None:
-    """One series of epsilon(v): points with error bars, the fitted line with its equation, and v_AE."""
-    v, eps, err = mean_and_error(rows["velocity_m_s"], rows["epsilon"])
+    """One series of epsilon(v): points with error bars (the barrages fitted), hollow points for those left
+    out, the fitted line with its equation, and v_AE."""
+    left_out = left_out_of_fit(rows, fit)
+    fitted = rows.where(~left_out)
+    v, eps, err = mean_and_error(fitted["velocity_m_s"], fitted["epsilon"])
     points = axes.errorbar(v, eps, yerr=err, fmt="o", color=colour, capsize=3, label=label)
     points.lines[0].set_gid("data")
+    if left_out.any():
+        hollow, = axes.plot(rows["velocity_m_s"][left_out], rows["epsilon"][left_out], "o", color=colour, mfc="none",
+                            label="not fitted: projectiles never arrived")
+        hollow.set_gid("left_out")
     if fit is None or not fit.has_line:
         return
-    v_line = np.linspace(0.0, 1.05 * v.max(), 100)
+    v_line = np.linspace(0.0, 1.05 * rows["velocity_m_s"].max(), 100)
     sign = "-" if fit.b < 0 else "+"
     equation = (rf"$\varepsilon = ({_plus_minus(fit.a_per_m_s, fit.a_error_per_m_s)})\,v"
                 rf" {sign} ({_plus_minus(abs(fit.b), fit.b_error)})$")
     line, = axes.plot(v_line, fit.a_per_m_s * v_line + fit.b, "-", color=colour, label=equation)
     line.set_gid("fit")
-    if fit.a_per_m_s > 0 and np.isfinite(fit.v_AE_m_s):
+    if fit.a_per_m_s > 0 and fit.v_AE_m_s is not None:
         mark = axes.errorbar([fit.v_AE_m_s], [0.0], xerr=[fit.v_AE_error_m_s], fmt="D", color=colour, mfc="white",
                              capsize=3, label=rf"{V_AE} = {_plus_minus(fit.v_AE_m_s, fit.v_AE_error_m_s)} m s$^{{-1}}$")
         mark.lines[0].set_gid("v_AE")

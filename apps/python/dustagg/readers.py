@@ -59,7 +59,10 @@ class Table(Mapping):
 
 
 def _column(values: Sequence) -> np.ndarray:
-    """Numbers as float64, anything else as str (the two kinds of cell dustagg writes)."""
+    """Whole numbers (counts, seeds: JSON integers) as int64, other numbers as float64, anything else as
+    str. (A CSV cell does not say whether it is whole: CSV numbers are float64.)"""
+    if values and all(isinstance(v, int) and not isinstance(v, bool) for v in values):
+        return np.asarray(values, dtype=np.int64)
     try:
         return np.asarray([float(v) for v in values], dtype=np.float64)
     except (TypeError, ValueError):
@@ -93,8 +96,8 @@ def _results_from_run_files(files: Iterable[Path]) -> Table:
     cells: Dict[str, list] = {}
     for path in files:
         with open(path) as f:
-            for row in json.load(f):  # a run file: rows as lists of [column, value] pairs
-                for name, value in row:
+            for row in json.load(f)["rows"]:  # a run file: {"rows": [{column: value, ...}, ...]}
+                for name, value in row.items():
                     if name not in cells:
                         names.append(name)
                         cells[name] = []
@@ -138,6 +141,7 @@ class EpsilonFit:
     b_error: Optional[float] = None
     v_AE_m_s: Optional[float] = None
     v_AE_error_m_s: Optional[float] = None
+    rows_left_out: int = 0  # barrages ended by max_duration with projectiles that never arrived
     note: str = ""
 
     @property
@@ -189,7 +193,7 @@ def read_fits(path: PathLike) -> Fits:
             target=e["target"], variant=e["variant"], projectile_size=int(e["projectile_size"]),
             points=int(e.get("points", 0)), a_per_m_s=e.get("a_per_m_s"), a_error_per_m_s=e.get("a_error"),
             b=e.get("b"), b_error=e.get("b_error"), v_AE_m_s=e.get("v_AE_m_s"),
-            v_AE_error_m_s=e.get("v_AE_error_m_s"), note=e.get("note", "")))
+            v_AE_error_m_s=e.get("v_AE_error_m_s"), rows_left_out=int(e.get("rows_left_out", 0)), note=e.get("note", "")))
     for c in data.get("crossover_vs_size", []):
         fits.crossover.append(CrossoverFit(
             target=c["target"], variant=c["variant"], sizes=np.asarray(c["sizes"], dtype=float),
