@@ -45,10 +45,15 @@ def test_ase_reads_the_extended_xyz_export(dustagg_exe, cake_run, tmp_path, fram
     atoms = ase_io.read(xyz, format="extxyz")
     with h5py.File(cake_run / "trajectory.h5") as f:
         position = f["particles/all/position/value"][frame]
+        velocity = f["particles/all/velocity/value"][frame]
+        time = f["particles/all/position/time"][frame]
         radius = float(f["parameters"].attrs["radius_m"])
     assert len(atoms) == len(position)
     np.testing.assert_array_equal(atoms.positions, position)  # 17 significant digits: the doubles round-trip
+    np.testing.assert_array_equal(atoms.arrays["velo"], velocity)
     np.testing.assert_array_equal(atoms.arrays["radius"], np.full(len(position), radius))
+    np.testing.assert_array_equal(atoms.arrays["id"], np.arange(len(position)))
+    assert atoms.info["Time"] == time and atoms.info["time_units"] == "s"
     assert atoms.info["units"] == "m" and set(atoms.get_chemical_symbols()) == {"Si"}
 
 
