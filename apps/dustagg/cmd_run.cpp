@@ -174,6 +174,8 @@ void run_scene(const RunOptions& o) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   writer->close();
   write_xdmf((staged->staging() / "trajectory.h5").string(), (staged->staging() / "trajectory.xdmf").string());
+  if (!ensemble.walls.empty())
+    write_walls_xdmf((staged->staging() / "trajectory.h5").string(), (staged->staging() / "walls.xdmf").string(), ensemble.walls);
   fs::remove(snapshot);
   fs::remove(staged->staging() / "checkpoint.h5");
 

@@ -1,6 +1,8 @@
 #include "io/xdmf.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fmt/os.h>
@@ -85,7 +87,71 @@ void write_views(hid_t file, const Trajectory& t, double radius_m, const std::st
   }
 }
 
+// The four corners of a wall's quadrilateral over the box [lo, hi]: the box's corners projected onto the
+// wall's plane give its extent along two in-plane axes; a side wall ends at its top.
+std::array<Vec3, 4> wall_corners(const Wall& w, const Vec3& lo, const Vec3& hi) {
+  const Vec3 n = w.normal.normalized();
+  const Vec3 helper = std::fabs(n.y()) < 0.9 ? Vec3::UnitY() : Vec3::UnitX();
+  const Vec3 u = n.cross(helper).normalized(), v = n.cross(u);
+  double u_lo = 1e300, u_hi = -1e300, v_lo = 1e300, v_hi = -1e300;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3 c((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(), (corner & 4) ? hi.z() : lo.z());
+    const Vec3 d = c - w.point_m;
+    u_lo = std::min(u_lo, d.dot(u)), u_hi = std::max(u_hi, d.dot(u));
+    v_lo = std::min(v_lo, d.dot(v)), v_hi = std::max(v_hi, d.dot(v));
+  }
+  std::array<Vec3, 4> out{w.point_m + u_lo * u + v_lo * v, w.point_m + u_hi * u + v_lo * v, w.point_m + u_hi * u + v_hi * v,
+                          w.point_m + u_lo * u + v_hi * v};
+  for (Vec3& c : out) c.y() = std::min(c.y(), w.top_y_m);
+  return out;
+}
+
 }  // namespace
+
+void write_walls_xdmf(const std::string& h5_path, const std::string& xdmf_path, const std::vector<Wall>& walls) {
+  hdf5::report_errors_as_exceptions();
+  {
+    Handle file{H5Fopen(h5_path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose};
+    if (file.id < 0) throw std::runtime_error(fmt::format("'{}': cannot be opened for writing", h5_path));
+    const Trajectory t = read_extent(file.id, h5_path);
+    Handle positions{H5Dopen2(file.id, "particles/all/position/value", H5P_DEFAULT), H5Dclose};
+    Handle space{H5Dget_space(positions.id), H5Sclose};
+    std::vector<double> first(t.particles * 3);
+    const std::array<hsize_t, 3> start{0, 0, 0}, count{1, t.particles, 3};
+    H5Sselect_hyperslab(space.id, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+    Handle memory{H5Screate_simple(3, count.data(), nullptr), H5Sclose};
+    check(H5Dread(positions.id, H5T_NATIVE_DOUBLE, memory.id, space.id, H5P_DEFAULT, first.data()), h5_path, "first frame");
+    Handle parameters{H5Gopen2(file.id, "parameters", H5P_DEFAULT), H5Gclose};
+    const double margin_m = 2.0 * hdf5::number_attribute(parameters.id, "radius_m").value_or(0.0);
+    Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+    for (hsize_t p = 0; p < t.particles; ++p) {
+      const Vec3 x(first[3 * p], first[3 * p + 1], first[3 * p + 2]);
+      lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+    }
+    lo.array() -= margin_m, hi.array() += margin_m;
+    std::vector<double> corners;
+    std::vector<long long> quads;
+    for (const Wall& w : walls)
+      for (const Vec3& c : wall_corners(w, lo, hi)) {
+        quads.push_back(static_cast<long long>(corners.size() / 3));
+        corners.insert(corners.end(), {c.x(), c.y(), c.z()});
+      }
+    Handle views{H5Gopen2(file.id, "xdmf", H5P_DEFAULT), H5Gclose};
+    check(views.id, h5_path, "xdmf (write the particles' sidecar first)");
+    write_dataset(views.id, "wall_corners", H5T_NATIVE_DOUBLE, {4 * walls.size(), 3}, corners, h5_path);
+    write_dataset(views.id, "wall_quads", H5T_NATIVE_LLONG, {walls.size(), 4}, quads, h5_path);
+  }
+  const std::string h5 = std::filesystem::path(h5_path).filename().string();
+  auto out = fmt::output_file(xdmf_path);
+  out.print("<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n  <Grid Name=\"walls\" GridType=\"Uniform\">\n");
+  out.print("   <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"{0}\">\n    <DataItem Dimensions=\"{0} 4\" "
+            "NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">{1}:/xdmf/wall_quads</DataItem>\n   </Topology>\n",
+            walls.size(), h5);
+  out.print("   <Geometry GeometryType=\"XYZ\">\n    <DataItem Dimensions=\"{} 3\" NumberType=\"Float\" Precision=\"8\" "
+            "Format=\"HDF\">{}:/xdmf/wall_corners</DataItem>\n   </Geometry>\n",
+            4 * walls.size(), h5);
+  out.print("  </Grid>\n </Domain>\n</Xdmf>\n");
+}
 
 void write_xdmf(const std::string& h5_path, const std::string& xdmf_path) {
   hdf5::report_errors_as_exceptions();

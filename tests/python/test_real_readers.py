@@ -1,4 +1,4 @@
-"""dustagg's files opened by the readers people use: meshio for the XDMF sidecar of a trajectory (as
+"""dustagg's files opened by the readers people use: meshio for the XDMF sidecars of a trajectory (as
 ParaView reads it) and ASE for the extended XYZ export, each compared value for value with the H5MD file."""
 import h5py
 import meshio
@@ -65,3 +65,23 @@ def test_ase_reads_a_generated_sample(dustagg_exe, sample_file, tmp_path):
         np.testing.assert_array_equal(atoms.positions, f["particles/all/position/value"][-1])
     assert atoms.info["kind"] == "bam2" and atoms.info["seed"] == 4
     assert set(atoms.arrays["fragment"]) == {0}  # a generated aggregate is one connected body
+
+
+def test_meshio_reads_the_walls_of_a_cake_run(cake_run):
+    # A lone cake sits in a box: the floor it rests on and four side walls as high as the cake.
+    walls = meshio.read(cake_run / "walls.xdmf")
+    with h5py.File(cake_run / "trajectory.h5") as f:
+        floor_y = float(f["parameters"].attrs["floor_y_m"])
+        n_walls = int(f["parameters"].attrs["walls"])
+        first = f["particles/all/position/value"][0]
+    (quads,) = walls.cells
+    assert quads.type == "quad" and len(quads.data) == n_walls == 5
+    corners = walls.points[quads.data]  # [wall, corner, xyz]
+    (floor,) = [c for c in corners if np.allclose(c[:, 1], floor_y)]
+    # The floor spans the particles (to within the 2 r margin); each side wall is vertical and bounds them.
+    assert floor[:, 0].min() < first[:, 0].min() and floor[:, 0].max() > first[:, 0].max()
+    sides = [c for c in corners if not np.allclose(c[:, 1], floor_y)]
+    assert len(sides) == 4
+    for c in sides:
+        axis = 0 if np.ptp(c[:, 0]) < 1e-12 else 2  # constant x or constant z
+        assert np.ptp(c[:, axis]) < 1e-12
