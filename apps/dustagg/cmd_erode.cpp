@@ -15,8 +15,8 @@
 #include "erosion/results.hpp"
 #include "io/atomic_output.hpp"
 #include "io/sample_io.hpp"
-#include "version.hpp"
 #include "option_checks.hpp"
+#include "version.hpp"
 
 namespace dustagg::app {
 namespace {

@@ -10,9 +10,9 @@
 #include "commands.hpp"
 #include "io/atomic_output.hpp"
 #include "io/h5md_writer.hpp"
+#include "option_checks.hpp"
 #include "physics/characteristic.hpp"
 #include "version.hpp"
-#include "option_checks.hpp"
 
 namespace dustagg::app {
 namespace {

@@ -7,8 +7,8 @@
 #include "commands.hpp"
 #include "io/atomic_output.hpp"
 #include "io/sample_io.hpp"
-#include "render/sphere_renderer.hpp"
 #include "option_checks.hpp"
+#include "render/sphere_renderer.hpp"
 
 namespace dustagg::app {
 namespace {

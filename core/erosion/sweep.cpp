@@ -12,6 +12,11 @@
 #include "scene/toml_reader.hpp"
 
 namespace dustagg {
+
+namespace {
+// Projectiles larger than 10 % of a target are fragmentation, not erosion (physics.md §7).
+bool too_large_for(std::size_t n_target, int projectile_size) { return 10 * static_cast<std::size_t>(projectile_size) > n_target; }
+}  // namespace
 namespace {
 
 const TomlSchema sweep_schema{
@@ -165,13 +170,13 @@ Sweep load_sweep(const std::string& path, const std::string& base_dir) {
     s.members_per_launch = static_cast<int>(r.integer("run.members_per_launch", 1, 1, 100000));
     s.fit_unresolved = r.boolean("run.fit_unresolved", false);
 
-    // Projectiles larger than 10 % of a target are fragmentation, not erosion: refused up front.
+    // Refused up front, on the target's nominal size (sweep_target_sample checks it again as cut).
     for (std::size_t k = 0; k < s.targets.size(); ++k) {
       const SweepTarget& t = s.targets[k];
       const std::size_t n_target = t.sample.generator ? static_cast<std::size_t>(t.sample.generator->n)
                                                       : read_sample_for_run(t.sample.file, material).position_m.size();
       for (int n : s.projectile_sizes)
-        if (static_cast<double>(n) > 0.1 * static_cast<double>(n_target))
+        if (too_large_for(n_target, n))
           throw SceneError(fmt::format("projectiles of {} monomers are larger than 10 % of target '{}' ({} monomers)", n, t.name, n_target));
     }
     return s;
@@ -210,8 +215,8 @@ Sample sweep_target_sample(const Sweep& s, const SweepRun& run) {
   }
   keep_largest_component(sample, mat);
   if (t.cut_sphere_m > 0.0) cut_sphere(sample, mat, t.cut_sphere_m);
-  const std::size_t largest = static_cast<std::size_t>(*std::max_element(s.projectile_sizes.begin(), s.projectile_sizes.end()));
-  if (sample.position_m.size() < 10 * largest)  // the 10 % rule of load_sweep, on the target as cut
+  const int largest = *std::max_element(s.projectile_sizes.begin(), s.projectile_sizes.end());
+  if (too_large_for(sample.position_m.size(), largest))  // on the target as cut
     throw SceneError(fmt::format("target '{}' (seed {}) keeps {} monomers{}: too few for projectiles of {} (at most 10 % of the target)",
                                  t.name, run.seed, sample.position_m.size(),
                                  t.cut_sphere_m > 0.0 ? fmt::format(" within its cut_sphere_um = {:g}", t.cut_sphere_m * 1e6) : "",

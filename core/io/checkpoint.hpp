@@ -6,9 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "state/energy.hpp"
-
 #include "engine/engine_state.hpp"
+#include "state/energy.hpp"
 
 namespace dustagg {
 

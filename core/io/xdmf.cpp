@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "io/hdf5_util.hpp"
+#include "io/sample_io.hpp"
 
 namespace dustagg {
 
@@ -109,26 +110,14 @@ std::array<Vec3, 4> wall_corners(const Wall& w, const Vec3& lo, const Vec3& hi) 
 }  // namespace
 
 void write_walls_xdmf(const std::string& h5_path, const std::string& xdmf_path, const std::vector<Wall>& walls) {
-  hdf5::report_errors_as_exceptions();
+  const Sample first = read_sample(h5_path, 0);
+  const double margin_m = 2.0 * first.radius_m.value_or(0.0);
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const Vec3& x : first.position_m) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  lo.array() -= margin_m, hi.array() += margin_m;
   {
     Handle file{H5Fopen(h5_path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose};
     if (file.id < 0) throw std::runtime_error(fmt::format("'{}': cannot be opened for writing", h5_path));
-    const Trajectory t = read_extent(file.id, h5_path);
-    Handle positions{H5Dopen2(file.id, "particles/all/position/value", H5P_DEFAULT), H5Dclose};
-    Handle space{H5Dget_space(positions.id), H5Sclose};
-    std::vector<double> first(t.particles * 3);
-    const std::array<hsize_t, 3> start{0, 0, 0}, count{1, t.particles, 3};
-    H5Sselect_hyperslab(space.id, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
-    Handle memory{H5Screate_simple(3, count.data(), nullptr), H5Sclose};
-    check(H5Dread(positions.id, H5T_NATIVE_DOUBLE, memory.id, space.id, H5P_DEFAULT, first.data()), h5_path, "first frame");
-    Handle parameters{H5Gopen2(file.id, "parameters", H5P_DEFAULT), H5Gclose};
-    const double margin_m = 2.0 * hdf5::number_attribute(parameters.id, "radius_m").value_or(0.0);
-    Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
-    for (hsize_t p = 0; p < t.particles; ++p) {
-      const Vec3 x(first[3 * p], first[3 * p + 1], first[3 * p + 2]);
-      lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
-    }
-    lo.array() -= margin_m, hi.array() += margin_m;
     std::vector<double> corners;
     std::vector<long long> quads;
     for (const Wall& w : walls)
