@@ -12,6 +12,8 @@ add_library(dustagg_core STATIC
   erosion/erosion_run.cpp
   erosion/experiment.cpp
   erosion/fits.cpp
+  erosion/launch_plan.cpp
+  erosion/launch_records.cpp
   erosion/results.cpp
   erosion/placement.cpp
   erosion/sweep.cpp

@@ -1,22 +1,22 @@
-// `dustagg erode SWEEP.toml [--backend B] [--output DIR]`: every run of an erosion sweep, one result
-// file per finished run (so `--resume DIR` redoes nothing that finished), then the results table
-// (CSV, HDF5) and the fits. The directory appears under its name only when the sweep is complete.
+// `dustagg erode SWEEP.toml [--output DIR]`: every run of an erosion sweep, one result file per finished
+// run (so `--resume DIR` redoes nothing that finished), then the results table (CSV, HDF5) and the fits.
+// The runs are done in this process, by local worker processes (--jobs N) or by a Slurm job array
+// (--slurm); every way shares the directory's frozen launch plan and gives the same table. The
+// directory appears under its name only when the sweep is complete.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
 #include <memory>
-#include <nlohmann/json.hpp>
-#include <tuple>
+#include <regex>
 
 #include "commands.hpp"
-#include "erosion/results.hpp"
-#include "io/atomic_output.hpp"
-#include "io/sample_io.hpp"
+#include "erode_slurm.hpp"
+#include "erode_status.hpp"
+#include "erode_work.hpp"
+#include "erode_workers.hpp"
+#include "erosion/experiment.hpp"
 #include "option_checks.hpp"
-#include "version.hpp"
 
 namespace dustagg::app {
 namespace {
@@ -24,156 +24,141 @@ namespace {
 namespace fs = std::filesystem;
 
 struct ErodeOptions {
-  std::string sweep, backend, output, resume;
-  bool overwrite = false, dry_run = false;
+  std::string sweep, backend, output, resume, status, collect, jobs = "1";
+  bool overwrite = false, dry_run = false, slurm = false;
   int stop_after_runs = 0;
   int members_per_launch = 0;  // 0: the sweep's run.members_per_launch
+  int task = -1;
+  SlurmOptions slurm_options;
 };
 
-void write_text(const fs::path& path, const std::string& text) {
-  StagedFile staged(path, /*overwrite=*/true);
-  std::ofstream(staged.staging()) << text;
-  staged.commit();
-}
-
-// The body left after the last barrage (before/after pictures, the paper's Fig. 4).
-Sample body_after(const ExperimentResult& r) {
-  Sample s;
-  s.kind = "eroded";
-  s.floor_y_m = r.after.floor_y_m;
-  for (std::size_t p = 0; p < r.after.position_m.size(); ++p)
-    if (r.after_in_body[p]) s.position_m.push_back(r.after.position_m[p]);
-  return s;
-}
-
-// A before/after sample, replaced atomically (a run interrupted after its pictures but before its result
-// file is redone on resume). A body destroyed down to nothing has no picture.
-void write_picture_sample(const fs::path& path, const Sample& sample, const Material& mat) {
-  if (sample.position_m.empty()) return;
-  StagedFile staged(path, /*overwrite=*/true);
-  write_sample(staged.staging().string(), sample, mat);
-  staged.commit();
-}
-
-// Each target built once (its first seed), as its runs will build it, before any run: what only the
-// sample can tell (a cut that leaves too little) is found at once, not hours into the sweep.
-std::vector<std::pair<std::string, std::size_t>> build_targets(const Sweep& sweep, const std::vector<SweepRun>& runs) {
-  std::vector<std::pair<std::string, std::size_t>> sizes;
-  for (std::size_t t = 0; t < sweep.targets.size(); ++t) {
-    const auto first = std::find_if(runs.begin(), runs.end(), [t](const SweepRun& r) { return r.target == static_cast<int>(t); });
-    sizes.emplace_back(fmt::format("{} (seed {})", sweep.targets[t].name, first->seed),
-                       sweep_target_sample(sweep, *first).position_m.size());
+// --jobs N or auto (the cores of this process's affinity mask).
+int job_count(const std::string& jobs) {
+  if (jobs == "auto") return usable_cores();
+  std::size_t used = 0;
+  int n = 0;
+  try {
+    n = std::stoi(jobs, &used);
+  } catch (const std::exception&) {
+    used = 0;
   }
-  return sizes;
+  if (used != jobs.size() || n < 1) throw std::invalid_argument(fmt::format("--jobs {}: give a whole number of at least 1, or auto", jobs));
+  return n;
 }
 
-void run_sweep(const ErodeOptions& o) {
+void print_dry_run(const Sweep& sweep, const std::string& backend) {
+  const std::vector<SweepRun> runs = sweep_runs(sweep);
+  fmt::print("{}: {} runs ({} barrage{} each), protocol {}\n", sweep.name, runs.size(), sweep.barrages, sweep.barrages == 1 ? "" : "s",
+             protocol_name(sweep.protocol));
+  for (const auto& [name, size] : build_targets(sweep, runs)) fmt::print("  target {}: {} monomers\n", name, size);
+  const std::vector<RunCost> costs = estimate_run_costs(sweep, runs, engine_factory(backend), 50);
+  double total_s = 0.0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    fmt::print("  {}: at most {} steps, at most {:.3g} s\n", runs[k].id, costs[k].max_steps, costs[k].seconds());
+    total_s += costs[k].seconds();
+  }
+  const bool device = backend == "kokkos-cuda" || backend == "kokkos-hip";
+  fmt::print("at most {:.3g} {}-hours on {} (each run at its maximum duration; measured on this machine over 50 steps per target)\n",
+             total_s / 3600.0, device ? "GPU" : "core", backend);
+}
+
+// Array task I (or a local worker): launch I of the directory, under its claim.
+void run_task(const ErodeOptions& o) {
+  if (o.output.empty()) throw std::invalid_argument("--task I needs --output DIR, the sweep's directory");
+  const SweepWork work = open_sweep_work(o.output, Access::worker);
+  const LaunchOutcome outcome = run_launch(work, o.task, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+  if (outcome == LaunchOutcome::busy) {
+    const LaunchStatus s = work.statuses()[o.task];
+    throw std::runtime_error(fmt::format("launch {} of '{}' is being run by another process{}", o.task, o.output,
+                                         s.record ? " (" + s.record->worker.describe() + ")" : ""));
+  }
+  if (outcome == LaunchOutcome::already_done) std::fprintf(stderr, "dustagg erode: launch %d had finished already\n", o.task);
+}
+
+void collect(const std::string& target) {
+  if (!fs::exists(resumable_staging(target)) && fs::exists(fs::path(target) / "results.csv")) {
+    fmt::print("{}: complete already; nothing to collect\n", target);  // a collect job run twice
+    return;
+  }
+  SweepWork work = open_sweep_work(target, Access::alone);
+  collect_sweep(work);
+}
+
+// The directory to work in: a new one, or the interrupted one (--resume; with --slurm also the output
+// of the same sweep file, so that submitting again continues it).
+SweepWork sweep_work(const ErodeOptions& o) {
   const bool resuming = !o.resume.empty();
   if (resuming && (!o.sweep.empty() || !o.output.empty() || !o.backend.empty()))
     throw std::invalid_argument("--resume DIR takes no sweep file, --backend or --output: they come from DIR");
   if (!resuming && o.sweep.empty()) throw std::invalid_argument("give a sweep file, or --resume DIR");
-  std::optional<StagedDirectory> staged;
-  Sweep sweep;
-  std::string backend;
-  if (resuming) {
-    staged.emplace(StagedDirectory::resume(o.resume));
-    SweepOutput output = sweep_of_output(staged->staging());
-    sweep = std::move(output.sweep);
-    backend = output.backend;
-  } else {
-    sweep = load_sweep(o.sweep);  // every problem of the file is reported here, before any run
-    if (o.dry_run) {
-      const std::vector<SweepRun> runs = sweep_runs(sweep);
-      fmt::print("{}: {} runs ({} barrage{} each), protocol {}\n", sweep.name, runs.size(), sweep.barrages,
-                 sweep.barrages == 1 ? "" : "s", protocol_name(sweep.protocol));
-      for (const auto& [name, size] : build_targets(sweep, runs)) fmt::print("  target {}: {} monomers\n", name, size);
-      for (const SweepRun& run : runs) fmt::print("  {}\n", run.id);
-      return;
-    }
-    build_targets(sweep, sweep_runs(sweep));
-    const std::vector<std::string> available = available_backends();
-    backend = !o.backend.empty() ? o.backend : !sweep.backend.empty() ? sweep.backend : available.back();
-    engine_factory(backend);  // refuses an unknown backend now
-    std::vector<fs::path> inputs{o.sweep};
-    for (const SweepTarget& t : sweep.targets) inputs.emplace_back(t.sample.file);
-    staged.emplace(StagedDirectory::resumable(o.output.empty() ? sweep.name + "-erosion" : o.output, o.overwrite, inputs));
-    fs::copy_file(o.sweep, staged->staging() / "sweep.toml", fs::copy_options::overwrite_existing);
-    write_text(staged->staging() / "sweep_info.json",
-               nlohmann::json{{"source", fs::absolute(o.sweep).string()},
-                              {"base_dir", fs::absolute(o.sweep).parent_path().string()},
-                              {"backend", backend},
-                              {"version", version_string}}
-                   .dump(2));
+  // Submitting shares the directory with the tasks of an earlier submission (refused by their job ids).
+  const Access access = o.slurm ? Access::shared : Access::alone;
+  if (resuming) return open_sweep_work(o.resume, access);
+  if (o.slurm && !o.overwrite) {
+    const fs::path target = default_output(o.output, load_sweep(o.sweep));
+    const fs::path staging = resumable_staging(target);
+    if (fs::exists(staging / "sweep.toml") && file_text(staging / "sweep.toml") == file_text(o.sweep)) return open_sweep_work(target, access);
   }
-  const EngineFactory factory = engine_factory(backend);
-  const fs::path runs_dir = staged->staging() / "runs";
-  fs::create_directories(runs_dir);
-  const std::vector<SweepRun> runs = sweep_runs(sweep);
-  std::vector<ResultRow> rows;
-  std::vector<SweepRun> pending;
-  for (const SweepRun& run : runs) {
-    const fs::path result_file = runs_dir / (run.id + ".json");
-    if (fs::exists(result_file))  // finished before an interruption
-      for (const ResultRow& row : read_run_file(result_file.string())) rows.push_back(row);
-    else
-      pending.push_back(run);
-  }
-  // Runs on the same target (same target, variant and seed: the same cake and walls) next to each other,
-  // so that the runs of a launch can share one engine.
-  std::stable_sort(pending.begin(), pending.end(), [](const SweepRun& a, const SweepRun& b) {
-    return std::tie(a.target, a.variant, a.seed) < std::tie(b.target, b.variant, b.seed);
-  });
-  const std::size_t per_launch = static_cast<std::size_t>(o.members_per_launch > 0 ? o.members_per_launch : sweep.members_per_launch);
-  std::size_t done_now = 0;
-  const auto started = std::chrono::steady_clock::now();
-  for (std::size_t first = 0; first < pending.size(); first += per_launch) {
-    const std::vector<SweepRun> batch(pending.begin() + first, pending.begin() + std::min(pending.size(), first + per_launch));
-    std::string ids;
-    for (const SweepRun& run : batch) ids += (ids.empty() ? "" : ", ") + run.id;
-    std::fprintf(stderr, "dustagg erode: runs %zu-%zu of the %zu left on %s: %s\n", first + 1, first + batch.size(),
-                 pending.size(), backend.c_str(), ids.c_str());
-    const std::vector<ExperimentResult> results =
-        run_experiments(sweep, batch, factory, [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); });
-    for (std::size_t k = 0; k < batch.size(); ++k) {
-      const SweepRun& run = batch[k];
-      const ExperimentResult& result = results[k];
-      if (run.seed == sweep.seeds.front()) {  // pictures of the first seed of each point
-        const Material& mat = sweep.variants[run.variant].material;
-        write_picture_sample(runs_dir / (run.id + ".before.h5"), result.before, mat);
-        write_picture_sample(runs_dir / (run.id + ".after.h5"), body_after(result), mat);
-      }
-      const std::vector<ResultRow> new_rows = result_rows(sweep, run, result, backend);
-      write_run_file((runs_dir / (run.id + ".json")).string(), new_rows);  // last: a run counts as finished only with its file
-      staged->mark_resumable();
-      rows.insert(rows.end(), new_rows.begin(), new_rows.end());
-    }
-    done_now += batch.size();
-    if (o.stop_after_runs > 0 && done_now >= static_cast<std::size_t>(o.stop_after_runs) && first + batch.size() < pending.size()) {
-      std::fprintf(stderr, "dustagg erode: stopped after %zu runs as asked; continue with --resume %s\n", done_now,
-                   staged->target().string().c_str());
+  return create_sweep_work({o.sweep, o.output, o.backend, o.overwrite, o.members_per_launch});
+}
+
+// The launches not yet done, one after another in this process.
+void run_here(SweepWork& work, int stop_after_runs) {
+  std::size_t runs_now = 0;
+  for (const LaunchStatus& s : work.statuses()) {
+    if (s.state == LaunchState::done) continue;
+    if (stop_after_runs > 0 && runs_now >= static_cast<std::size_t>(stop_after_runs)) {
+      std::fprintf(stderr, "dustagg erode: stopped after %zu runs as asked; continue with --resume %s\n", runs_now,
+                   work.dir.target().string().c_str());
       std::exit(3);
     }
+    const LaunchOutcome outcome = run_launch(work, s.launch, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+    if (outcome == LaunchOutcome::busy)
+      throw std::runtime_error(fmt::format("launch {} of '{}' is being run by another process; see dustagg erode --status {}", s.launch,
+                                           work.dir.target().string(), work.dir.target().string()));
+    work.dir.mark_resumable();
+    runs_now += s.runs_left.size();
   }
-  // The table in the sweep's run order, however the runs were split across invocations and launches.
-  std::vector<ResultRow> ordered;
-  for (const SweepRun& run : runs)
-    for (const ResultRow& row : rows)
-      if (row.text("run") == run.id) ordered.push_back(row);
-  rows = std::move(ordered);
-  write_results_csv((staged->staging() / "results.csv").string(), rows);
-  write_results_h5((staged->staging() / "results.h5").string(), rows);
-  const SweepFits fits = fit_sweep(rows, sweep.fit_unresolved);
-  std::size_t left_out = 0;
-  for (const EpsilonFit& f : fits.epsilon) left_out += f.left_out;
-  if (left_out > 0)
-    std::fprintf(stderr, "dustagg erode: warning: %zu barrage(s) left out of the fits: they ended at run.max_duration with projectiles "
-                 "that never reached the target (column unresolved_projectile_monomers); lengthen the runs, or set "
-                 "run.fit_unresolved = true to fit them anyway\n", left_out);
-  write_fits((staged->staging() / "fits.json").string(), (staged->staging() / "fits.csv").string(), fits);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  staged->commit();
-  fmt::print("{}: {} runs ({} rows) on {}, {:.3g} s in this invocation; results in {}\n", sweep.name, runs.size(), rows.size(),
-             backend, wall, staged->target().string());
+}
+
+void run_with_workers(SweepWork& work, int jobs) {
+  work.dir.mark_resumable();  // the workers join it as an interrupted sweep
+  work.dir.share();
+  const PoolOutcome outcome = run_worker_pool(work, jobs);
+  if (outcome.interrupted) {
+    std::fprintf(stderr, "dustagg erode: interrupted; every worker stopped; continue with --resume %s\n", work.dir.target().string().c_str());
+    std::exit(130);
+  }
+  work.dir.take_back();
+  if (outcome.not_finished > 0)
+    throw std::runtime_error(fmt::format("{} launch(es) did not finish (see dustagg erode --status {}); the others are kept: continue with "
+                                         "--resume {}", outcome.not_finished, work.dir.target().string(), work.dir.target().string()));
+}
+
+void erode(const ErodeOptions& o) {
+  if (!o.status.empty()) return print_sweep_status(o.status);
+  if (o.task >= 0) return run_task(o);
+  if (!o.collect.empty()) return collect(o.collect);
+  const int jobs = job_count(o.jobs);
+  if (o.slurm && jobs > 1) throw std::invalid_argument("--jobs is for this machine, --slurm for a cluster: give one of them");
+  if (o.slurm && !on_path("sbatch")) throw std::runtime_error("--slurm needs Slurm's sbatch, which is not on PATH");
+  if (o.dry_run) {
+    if (o.sweep.empty()) throw std::invalid_argument("--dry-run checks a sweep file: give one");
+    const Sweep sweep = load_sweep(o.sweep);
+    const std::vector<std::string> available = available_backends();
+    return print_dry_run(sweep, !o.backend.empty() ? o.backend : !sweep.backend.empty() ? sweep.backend : available.back());
+  }
+  SweepWork work = sweep_work(o);
+  if (o.members_per_launch > 0 && o.members_per_launch != work.plan.members_per_launch)
+    throw std::invalid_argument(fmt::format("--members-per-launch {}: this sweep's launches were planned with {} members each when its "
+                                            "directory was made", o.members_per_launch, work.plan.members_per_launch));
+  if (o.slurm) {
+    work.dir.mark_resumable();  // the array tasks join it
+    return submit_to_slurm(work, o.slurm_options);
+  }
+  if (jobs > 1) run_with_workers(work, jobs);
+  else run_here(work, o.stop_after_runs);
+  collect_sweep(work);
 }
 
 }  // namespace
@@ -186,13 +171,36 @@ void add_erode_command(CLI::App& app) {
   cmd->add_option("--output", o->output, "Output directory to create (default: <sweep name>-erosion)");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing output directory (or interrupted sweep)");
   cmd->add_option("--resume", o->resume, "Continue the interrupted sweep whose output directory this was");
-  cmd->add_flag("--dry-run", o->dry_run, "Check the sweep file and list its runs without running them");
+  cmd->add_flag("--dry-run", o->dry_run, "Check the sweep file, list its runs and estimate their cost without running them");
   cmd->add_option("--members-per-launch", o->members_per_launch,
                  "Runs advanced together by one engine (default: the sweep's run.members_per_launch); results do not change")
       ->check(positive_whole_number);
   cmd->add_option("--stop-after-runs", o->stop_after_runs, "Stop after this many runs as if interrupted (for testing resume)")
       ->check(positive_whole_number);
-  cmd->callback([o] { run_sweep(*o); });
+  cmd->add_option("--jobs", o->jobs, "Worker processes on this machine (auto: one per core this process may use)");
+  cmd->add_option("--task", o->task, "Run launch I of the sweep in --output DIR (what a Slurm array task or a worker does)")
+      ->check(non_negative_whole_number);
+  cmd->add_option("--status", o->status, "Show which runs of the sweep in DIR are done, running, failed or pending");
+  cmd->add_option("--collect", o->collect, "Merge the finished runs of DIR into its tables and fits (the Slurm collect job)");
+  cmd->add_flag("--slurm", o->slurm, "Write a Slurm job array (one task per launch) and a collect job into DIR/slurm");
+  cmd->add_flag("--submit", o->slurm_options.submit, "With --slurm: submit both jobs with sbatch");
+  cmd->add_option("--partition", o->slurm_options.partition, "With --slurm: the Slurm partition");
+  cmd->add_option("--account", o->slurm_options.account, "With --slurm: the Slurm account");
+  cmd->add_option("--time-limit", o->slurm_options.time_limit,
+                 "With --slurm: each array task's limit, [D-]HH:MM:SS, or auto (twice the cost model's estimate, plus 5 min)");
+  cmd->add_option("--max-parallel", o->slurm_options.max_parallel, "With --slurm: at most this many array tasks at once")
+      ->check(positive_whole_number);
+  cmd->add_option("--gpus-per-task", o->slurm_options.gpus_per_task, "With --slurm: GPUs of each array task")->check(positive_whole_number);
+  cmd->add_option("--sbatch-arg", o->slurm_options.sbatch_args, "With --slurm: a further #SBATCH argument (repeatable)");
+  cmd->callback([o, cmd] {
+    if (!o->slurm)
+      for (const char* name : {"--submit", "--partition", "--account", "--time-limit", "--max-parallel", "--gpus-per-task", "--sbatch-arg"})
+        if (cmd->count(name) > 0) throw std::invalid_argument(fmt::format("{} is an option of --slurm", name));
+    const std::string& limit = o->slurm_options.time_limit;
+    if (limit != "auto" && !std::regex_match(limit, std::regex(R"((\d+-)?\d{1,2}:\d{2}:\d{2})")))
+      throw std::invalid_argument(fmt::format("--time-limit {}: give [D-]HH:MM:SS or auto", limit));
+    erode(*o);
+  });
 }
 
 }  // namespace dustagg::app

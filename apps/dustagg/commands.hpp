@@ -32,11 +32,12 @@ std::string file_text(const std::filesystem::path& path);
 
 // The sweep of a `dustagg erode` output (or staging) directory: its copy DIR/sweep.toml, with relative
 // paths resolved against the original sweep's directory, and the backend (both from DIR/sweep_info.json).
+// Without read_targets the target files are not read (see load_sweep).
 struct SweepOutput {
   Sweep sweep;
   std::string backend;
 };
-SweepOutput sweep_of_output(const std::filesystem::path& dir);
+SweepOutput sweep_of_output(const std::filesystem::path& dir, bool read_targets = true);
 
 // The built-in silicate, or a material file given with --material.
 Material material_from_option(const std::string& path_or_empty);

@@ -13,9 +13,10 @@ std::string file_text(const std::filesystem::path& path) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
-SweepOutput sweep_of_output(const std::filesystem::path& dir) {
+SweepOutput sweep_of_output(const std::filesystem::path& dir, bool read_targets) {
   const nlohmann::json info = nlohmann::json::parse(file_text(dir / "sweep_info.json"));
-  return {load_sweep((dir / "sweep.toml").string(), info.at("base_dir").get<std::string>()), info.at("backend").get<std::string>()};
+  return {load_sweep((dir / "sweep.toml").string(), info.at("base_dir").get<std::string>(), read_targets),
+          info.at("backend").get<std::string>()};
 }
 
 }  // namespace dustagg::app

@@ -1,5 +1,6 @@
 #include "kokkos/kokkos_engines.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <fmt/format.h>
 #include <stdexcept>
@@ -59,6 +60,18 @@ std::vector<std::string> kokkos_backends() {
   std::vector<std::string> names;
   for (const auto& entry : registry()) names.push_back(entry.first);
   return names;
+}
+
+int kokkos_device_count() {
+#if !defined(KOKKOS_ENABLE_CUDA) && !defined(KOKKOS_ENABLE_HIP)
+  return 0;
+#elif KOKKOS_VERSION >= 40300
+  return std::max(0, Kokkos::num_devices());
+#elif defined(KOKKOS_ENABLE_CUDA)
+  return static_cast<int>(Kokkos::Cuda::detect_device_count());
+#else
+  return static_cast<int>(Kokkos::HIP::detect_device_count());
+#endif
 }
 
 std::unique_ptr<Engine> make_kokkos_engine(const std::string& backend, const EngineConfig& config, const Particles& particles) {

@@ -76,6 +76,7 @@ class MemberRun {
 
   std::size_t integrated() const { return global_.size(); }
   bool done() const { return done_; }
+  double max_duration_s() const { return rule_.max_duration_s; }
   // The next engine step (at or after `step`) at which this run is judged.
   std::int64_t next_check(std::int64_t step) const {
     const std::int64_t since = step - start_step_;
@@ -352,6 +353,10 @@ class Launch {
 
   std::vector<ErosionRunResult> run(const ProgressReport& progress) {
     const auto started = std::chrono::steady_clock::now();
+    const std::int64_t first_step = engine_->step_count();
+    const double start_s = engine_->time_s();
+    double longest_s = 0.0;
+    for (const MemberRun& m : members_) longest_s = std::max(longest_s, m.max_duration_s());
     std::vector<ErosionRunResult> results(members_.size());
     double last_report = 0.0;
     while (true) {
@@ -384,9 +389,14 @@ class Launch {
       // A new engine starts from every running member's state of now, judged or not.
       if (changed)
         for (const auto& [k, first] : unjudged) members_[k].update(part_of(s, first, members_[k].integrated()));
-      if (progress && elapsed - last_report > 10.0) {
+      if (progress.clock) {
+        LaunchClock clock;
+        clock.steps = step - first_step, clock.simulated_s = time - start_s, clock.max_duration_s = longest_s, clock.wall_s = elapsed;
+        progress.clock(clock);
+      }
+      if (progress.line && elapsed - last_report > 10.0) {
         last_report = elapsed;
-        progress(fmt::format("t = {:.3g} s, {}{}", time, line,
+        progress.line(fmt::format("t = {:.3g} s, {}{}", time, line,
                              members_.size() > 1 ? fmt::format(" (last of {} members)", members_.size()) : ""));
       }
       if (changed) rebuild(s);

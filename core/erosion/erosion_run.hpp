@@ -43,7 +43,17 @@ struct ErosionRunResult {
   std::vector<char> in_body;              // per monomer: part of the target body at the end
 };
 
-using ProgressReport = std::function<void(const std::string&)>;
+// How far a launch has come, at each of its checks: simulated time since its start against the longest
+// maximum duration of its members (the stopping rule usually ends it sooner), steps and wall time.
+struct LaunchClock {
+  int barrage = 1, barrages = 1;  // run_experiments fills these in for a passivation series
+  std::int64_t steps = 0;
+  double simulated_s = 0.0, max_duration_s = 0.0, wall_s = 0.0;
+};
+struct ProgressReport {
+  std::function<void(const std::string&)> line;   // a line for a person, about every 10 s of wall time
+  std::function<void(const LaunchClock&)> clock;  // at every check (workers report it to `erode --status`)
+};
 
 ErosionRunResult run_erosion(const ErosionRunInput& input, const EngineFactory& make_engine, const StoppingRule& rule,
                              const ProgressReport& progress = {});

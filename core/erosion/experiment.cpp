@@ -1,6 +1,9 @@
 #include "erosion/experiment.hpp"
 
+#include <chrono>
+#include <cmath>
 #include <fmt/format.h>
+#include <map>
 
 namespace dustagg {
 
@@ -93,8 +96,8 @@ void record_barrage(Series& s, int b, const ErosionRunResult& r, std::size_t lau
   row.frozen_monomers = r.frozen_monomers;
   row.launch_size = launch_size;
   s.out.barrages.push_back(row);
-  if (progress)
-    progress(fmt::format("{} barrage {}: epsilon = {:.3f} ({}, {} steps, {:.1f} s)", s.run->id, b, r.count.epsilon,
+  if (progress.line)
+    progress.line(fmt::format("{} barrage {}: epsilon = {:.3f} ({}, {} steps, {:.1f} s)", s.run->id, b, r.count.epsilon,
                          r.stopped_by_rule ? "stopping rule" : "maximum duration", r.steps, r.wall_time_s));
   s.state = select_particles(r.final_state, r.in_body, s.walls.walls.size());
   s.body.position_m = s.state->particles.position_m;
@@ -112,6 +115,12 @@ std::vector<ExperimentResult> run_experiments(const Sweep& sweep, const std::vec
   std::vector<Series> series;
   for (const SweepRun& run : runs) series.push_back(start_series(sweep, run));
   for (int b = 1; b <= sweep.barrages; ++b) {
+    ProgressReport barrage_progress = progress;
+    if (progress.clock)
+      barrage_progress.clock = [&progress, b, &sweep](LaunchClock clock) {
+        clock.barrage = b, clock.barrages = sweep.barrages;
+        progress.clock(clock);
+      };
     // A passivation series ends early when its body was eroded to nothing: no further barrage can hit it.
     std::vector<char> launched(series.size(), 0);
     for (std::size_t k = 0; k < series.size(); ++k) {
@@ -129,7 +138,7 @@ std::vector<ExperimentResult> run_experiments(const Sweep& sweep, const std::vec
       std::vector<ErosionRunInput> inputs;
       std::vector<StoppingRule> rules;
       for (std::size_t k : members) inputs.push_back(series[k].input), rules.push_back(series[k].rule);
-      const std::vector<ErosionRunResult> results = run_erosion_launch(inputs, make_engine, rules, progress);
+      const std::vector<ErosionRunResult> results = run_erosion_launch(inputs, make_engine, rules, barrage_progress);
       for (std::size_t m = 0; m < members.size(); ++m)
         record_barrage(series[members[m]], b, results[m], members.size(), progress);
     }
@@ -142,6 +151,38 @@ std::vector<ExperimentResult> run_experiments(const Sweep& sweep, const std::vec
 ExperimentResult run_experiment(const Sweep& sweep, const SweepRun& run, const EngineFactory& make_engine,
                                 const ProgressReport& progress) {
   return run_experiments(sweep, {run}, make_engine, progress).front();
+}
+
+std::vector<RunCost> estimate_run_costs(const Sweep& sweep, const std::vector<SweepRun>& runs, const EngineFactory& make_engine,
+                                        int probe_steps) {
+  struct Probe {
+    Series series;
+    double seconds_per_step = 0.0;
+  };
+  std::map<std::pair<int, int>, Probe> probes;  // by (target, variant)
+  std::vector<RunCost> costs;
+  for (const SweepRun& run : runs) {
+    auto it = probes.find({run.target, run.variant});
+    if (it == probes.end()) {
+      Probe p{start_series(sweep, run)};
+      prepare_barrage(sweep, p.series, 1);
+      const std::unique_ptr<Engine> engine = make_engine(p.series.input.config, p.series.input.particles);
+      engine->step();
+      const auto started = std::chrono::steady_clock::now();
+      for (int k = 0; k < probe_steps; ++k) engine->step();
+      p.seconds_per_step = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() / probe_steps;
+      it = probes.emplace(std::make_pair(run.target, run.variant), std::move(p)).first;
+    }
+    const Series& s = it->second.series;
+    ProjectileOptions options = s.options;
+    options.speed_m_s = run.speed_m_s, options.size = run.projectile_size;
+    const double duration_s = sweep.stopping.max_duration_s > 0.0 ? sweep.stopping.max_duration_s : protocol_duration_s(s.body, options);
+    RunCost cost;
+    cost.max_steps = static_cast<std::int64_t>(sweep.barrages) * static_cast<std::int64_t>(std::ceil(duration_s / s.input.config.dt_s));
+    cost.seconds_per_step = it->second.seconds_per_step;
+    costs.push_back(cost);
+  }
+  return costs;
 }
 
 }  // namespace dustagg

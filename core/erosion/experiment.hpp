@@ -37,4 +37,17 @@ ExperimentResult run_experiment(const Sweep& sweep, const SweepRun& run, const E
 std::vector<ExperimentResult> run_experiments(const Sweep& sweep, const std::vector<SweepRun>& runs,
                                               const EngineFactory& make_engine, const ProgressReport& progress = {});
 
+// The cost model of a sweep (Slurm time limits, `erode --dry-run`): a run takes at most max_steps (its
+// barrages at their maximum durations; the stopping rule usually ends them sooner), each costing what a
+// step of its target costs on the engine. That is measured once per target and variant, on its first
+// run's first barrage: `probe_steps` steps after a first one that builds the contact list. Other seeds
+// are taken to cost what the first does (the same generator and size).
+struct RunCost {
+  std::int64_t max_steps = 0;
+  double seconds_per_step = 0.0;
+  double seconds() const { return static_cast<double>(max_steps) * seconds_per_step; }
+};
+std::vector<RunCost> estimate_run_costs(const Sweep& sweep, const std::vector<SweepRun>& runs, const EngineFactory& make_engine,
+                                        int probe_steps = 200);
+
 }  // namespace dustagg

@@ -82,7 +82,7 @@ std::string file_safe(std::string s) {
 
 }  // namespace
 
-Sweep load_sweep(const std::string& path, const std::string& base_dir) {
+Sweep load_sweep(const std::string& path, const std::string& base_dir, bool read_targets) {
   try {
     if (!std::filesystem::exists(path)) throw SceneError("no such file");
     const toml::table root = parse_toml_file(path);
@@ -109,7 +109,7 @@ Sweep load_sweep(const std::string& path, const std::string& base_dir) {
       const Reader t(*targets.at(k).as_table(), fmt::format("targets[{}].", k));
       SweepTarget target;
       target.name = t.choice("name", fmt::format("target{}", k), {});
-      target.sample = read_sample_spec(t, "", material, dir);
+      target.sample = read_sample_spec(t, "", material, dir, false, read_targets);
       target.cut_sphere_m = 1e-6 * t.number("cut_sphere_um", 0.0, 0.0, 1e6, "um, 0 = keep all");
       if (cake && target.sample.generator && target.sample.generator->kind != "rbd")
         throw SceneError(fmt::format("'targets[{}].generator' = '{}': protocol '{}' needs a cake (rbd)", k,
@@ -171,7 +171,7 @@ Sweep load_sweep(const std::string& path, const std::string& base_dir) {
     s.fit_unresolved = r.boolean("run.fit_unresolved", false);
 
     // Refused up front, on the target's nominal size (sweep_target_sample checks it again as cut).
-    for (std::size_t k = 0; k < s.targets.size(); ++k) {
+    for (std::size_t k = 0; k < s.targets.size() && read_targets; ++k) {
       const SweepTarget& t = s.targets[k];
       const std::size_t n_target = t.sample.generator ? static_cast<std::size_t>(t.sample.generator->n)
                                                       : read_sample_for_run(t.sample.file, material).position_m.size();

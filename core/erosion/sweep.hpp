@@ -51,8 +51,9 @@ struct SweepRun {
   std::uint64_t projectile_seed = 0;
 };
 
-// Throws std::runtime_error("sweep 'F': ...") naming the key and the problem.
-Sweep load_sweep(const std::string& path, const std::string& base_dir = "");
+// Throws std::runtime_error("sweep 'F': ...") naming the key and the problem. Without read_targets the
+// target files are not read (a worker of a checked sweep reads only its own, when its runs need it).
+Sweep load_sweep(const std::string& path, const std::string& base_dir = "", bool read_targets = true);
 std::vector<SweepRun> sweep_runs(const Sweep& sweep);
 
 // The target of a run as a sample (generated or read; aggregates cut and centred).

@@ -65,17 +65,19 @@ StagedDirectory::StagedDirectory(fs::path target, bool overwrite, const std::vec
   write_marker(staging_);
 }
 
-namespace {
 fs::path resumable_staging(const fs::path& target) {
   return fs::absolute(target).parent_path() / fmt::format(".{}.partial", target.filename().string());
 }
 
-// An exclusive lock on STAGING/.lock, held while this process works in a resumable directory: a
-// second process resuming (or overwriting) the same run is refused instead of racing the first.
-int lock_staging(const fs::path& staging, const fs::path& target) {
+namespace {
+
+// A lock on STAGING/.lock, held while this process works in a resumable directory: exclusive for a
+// process that works on it alone (a second process resuming or overwriting the same run is refused
+// instead of racing the first), shared for the workers of a sweep, which coordinate launch by launch.
+int lock_staging(const fs::path& staging, const fs::path& target, int mode = LOCK_EX) {
   const int fd = ::open((staging / ".lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(fmt::format("cannot lock '{}'", staging.string()));
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+  if (::flock(fd, mode | LOCK_NB) != 0) {
     ::close(fd);
     throw std::runtime_error(fmt::format("another dustagg process is working on '{}' ({} is locked)", target.string(), staging.string()));
   }
@@ -112,14 +114,14 @@ StagedDirectory StagedDirectory::resumable(fs::path target, bool overwrite, cons
   return d;
 }
 
-StagedDirectory StagedDirectory::resume(fs::path target) {
+StagedDirectory StagedDirectory::resume(fs::path target, bool shared) {
   const fs::path staging = resumable_staging(target);
   if (!fs::is_directory(staging))
     throw std::runtime_error(fmt::format("no interrupted run of '{}' to resume (no {})", target.string(), staging.string()));
   if (fs::exists(target)) throw std::runtime_error(fmt::format("'{}' exists already: that run has finished", target.string()));
-  const int lock = lock_staging(staging, target);
+  const int lock = lock_staging(staging, target, shared ? LOCK_SH : LOCK_EX);
   if (!fs::exists(staging / resumable_marker)) {
-    fs::remove_all(staging);
+    if (!shared) fs::remove_all(staging);  // a share never removes what others may be setting up
     ::close(lock);
     throw std::runtime_error(fmt::format("nothing to resume in '{}': the run stopped before its first checkpoint; start it again",
                                          staging.string()));
@@ -129,7 +131,24 @@ StagedDirectory StagedDirectory::resume(fs::path target) {
   d.staging_ = staging;
   d.lock_fd_ = lock;
   d.keep_on_failure_ = true;
+  d.shared_ = shared;
   return d;
+}
+
+void StagedDirectory::share() {
+  if (lock_fd_ >= 0) ::flock(lock_fd_, LOCK_SH);  // a downgrade never waits
+}
+
+void StagedDirectory::take_back() {
+  if (lock_fd_ >= 0 && ::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0)
+    throw std::runtime_error(fmt::format("another dustagg process still works on '{}' ({} is locked)", target_.string(),
+                                         (staging_ / ".lock").string()));
+}
+
+void StagedDirectory::release() {
+  mark_resumable();
+  if (lock_fd_ >= 0) ::close(lock_fd_), lock_fd_ = -1;
+  shared_ = true;
 }
 
 void StagedDirectory::mark_resumable() {
@@ -140,7 +159,7 @@ void StagedDirectory::mark_resumable() {
 
 StagedDirectory::StagedDirectory(StagedDirectory&& other) noexcept
     : target_(std::move(other.target_)), staging_(std::move(other.staging_)), overwrite_(other.overwrite_),
-      committed_(other.committed_), keep_on_failure_(other.keep_on_failure_), lock_fd_(other.lock_fd_) {
+      committed_(other.committed_), keep_on_failure_(other.keep_on_failure_), shared_(other.shared_), lock_fd_(other.lock_fd_) {
   other.committed_ = true;  // the moved-from object owns nothing
   other.lock_fd_ = -1;
 }
@@ -154,6 +173,7 @@ StagedDirectory::~StagedDirectory() {
 }
 
 void StagedDirectory::commit() {
+  if (shared_) throw std::logic_error("a worker's share of a staging directory cannot commit it");
   std::error_code err;
   fs::remove(staging_ / resumable_marker, err);
   if (lock_fd_ >= 0) fs::remove(staging_ / ".lock", err);  // still held through the descriptor until closed

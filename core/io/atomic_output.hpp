@@ -12,6 +12,9 @@ namespace dustagg {
 // wrote and never a directory of the user's.
 inline constexpr const char* output_marker = ".dustagg-output";
 
+// Where a resumable output directory is staged until it is complete: .NAME.partial beside it.
+std::filesystem::path resumable_staging(const std::filesystem::path& target);
+
 class StagedDirectory {
  public:
   // Throws std::runtime_error if `target` exists and overwrite is false, or if its parent cannot be
@@ -25,9 +28,17 @@ class StagedDirectory {
   // failure leaves nothing, and a staging directory left by a kill is not an interrupted run: the next
   // run replaces it and `resume` refuses it. `resume` reopens a resumable one. Both hold an exclusive
   // lock while the object lives, so a second process working on the same directory is refused.
+  // resume(target, shared = true) is a worker's share of it: a shared lock (other workers may hold one
+  // too, a process that wants it alone may not), and no commit.
   static StagedDirectory resumable(std::filesystem::path target, bool overwrite,
                                    const std::vector<std::filesystem::path>& inputs = {});
-  static StagedDirectory resume(std::filesystem::path target);
+  static StagedDirectory resume(std::filesystem::path target, bool shared = false);
+  // While this process's workers run: share the lock with them, then take it back alone (throws when
+  // another process still holds a share).
+  void share();
+  void take_back();
+  // Leaves the directory to other processes (Slurm tasks started later): unlocked, kept, never committed here.
+  void release();
   // The staging directory now holds what a resumed run continues from: keep it if this run fails.
   void mark_resumable();
   StagedDirectory(StagedDirectory&& other) noexcept;
@@ -45,6 +56,7 @@ class StagedDirectory {
   bool overwrite_ = false;
   bool committed_ = false;
   bool keep_on_failure_ = false;  // resumable directories, once mark_resumable was called
+  bool shared_ = false;
   int lock_fd_ = -1;  // resumable directories: the lock on .lock inside the staging directory
 };
 

@@ -33,7 +33,7 @@ const TomlSchema schema{
 }  // namespace
 
 SampleSpec read_sample_spec(const Reader& r, const std::string& prefix, const Material& mat, const std::filesystem::path& dir,
-                            bool generator_cuts) {
+                            bool generator_cuts, bool file_must_exist) {
   const auto key = [&](const char* name) { return prefix + name; };
   std::vector<const char*> generator_keys{"n", "base_um", "seed", "migration"};
   if (generator_cuts) generator_keys.insert(generator_keys.end(), {"height_um", "slice_top", "cut_sphere_um"});
@@ -46,7 +46,7 @@ SampleSpec read_sample_spec(const Reader& r, const std::string& prefix, const Ma
       if (r.find(key(name))) throw SceneError(fmt::format("'{}' belongs to a generator, not to a sample file", r.label(key(name))));
     const std::string file = r.choice(key("file"), std::nullopt, {});
     out.file = std::filesystem::path(file).is_absolute() ? file : (dir / file).string();
-    if (!std::filesystem::exists(out.file)) throw SceneError(fmt::format("'{}' = '{}': no such file", r.label(key("file")), out.file));
+    if (file_must_exist && !std::filesystem::exists(out.file)) throw SceneError(fmt::format("'{}' = '{}': no such file", r.label(key("file")), out.file));
     return out;
   }
   const auto& kinds = generator_kinds();

@@ -49,8 +49,9 @@ struct SampleSpec {
   std::string file;
   std::optional<GeneratorOptions> generator;
 };
+// A file must exist unless file_must_exist is false (a sweep's worker, which reads only its own target).
 SampleSpec read_sample_spec(const Reader& r, const std::string& prefix, const Material& mat, const std::filesystem::path& dir,
-                            bool generator_cuts = false);
+                            bool generator_cuts = false, bool file_must_exist = true);
 
 // Reads and validates a scene; overrides are "section.key=value" with a TOML value, applied before
 // validation (so they are checked like the file). Throws std::runtime_error("scene 'F': ...").

@@ -22,8 +22,8 @@ finished=$(ls .cut.partial/runs/*.json | wc -l)
 stamp=$(stat -c %Y .cut.partial/runs/*.json)
 sleep 1
 "$dustagg" erode --resume cut > /dev/null 2> err || fail "resume failed: $(cat err)"
-grep "^dustagg erode: runs" err | grep -q -- "-s1" && fail "the resumed sweep redid the finished first run"
-grep -q "^dustagg erode: runs 1-1 of the 1 left" err || fail "the resumed sweep did not run the second run: $(cat err)"
+grep "^dustagg erode: launch" err | grep -q -- "-s1" && fail "the resumed sweep redid the finished first run"
+grep -q "^dustagg erode: launch 1 of 2 on reference: .*-s2$" err || fail "the resumed sweep did not run the second run: $(cat err)"
 [ "$(stat -c %Y cut/runs/$(basename "$(ls cut/runs/*-s1.json)"))" -eq "$stamp" ] || fail "the finished run's file was rewritten"
 cmp -s <(without_wall_time whole/results.csv) <(without_wall_time cut/results.csv) || fail "resumed table differs from the uninterrupted one"
 [ "$(wc -l < whole/results.csv)" -eq 3 ] || fail "expected a header and two rows"

@@ -16,13 +16,16 @@ foreach(candidate "$ENV{DUSTAGG_PYTHON}" python3 /usr/bin/python3)  # as dustagg
   endif()
 endforeach()
 
-foreach(suite readers figures real_readers plot_command bad_samples sweep_outputs h5md_conformance)
+foreach(suite readers figures real_readers plot_command bad_samples sweep_outputs h5md_conformance workers slurm)
   if(test_python)
     add_test(NAME python.${suite}
-             COMMAND ${test_python} -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp_${suite}
+             COMMAND ${test_python} -m pytest -q -rs -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp_${suite}
                      ${CMAKE_CURRENT_SOURCE_DIR}/test_${suite}.py)
     set_tests_properties(python.${suite} PROPERTIES LABELS python
       ENVIRONMENT "DUSTAGG_EXE=$<TARGET_FILE:dustagg>;PYTHONPATH=${PROJECT_SOURCE_DIR}/apps/python;PYTHONDONTWRITEBYTECODE=1")
+    if(suite STREQUAL "slurm")  # a real one-node Slurm (tests/python/local_slurm.py); skipped without slurm-wlm and munge
+      set_tests_properties(python.slurm PROPERTIES LABELS "python;slurm" SKIP_REGULAR_EXPRESSION "Slurm is not installed")
+    endif()
   else()
     add_test(NAME python.${suite} COMMAND ${CMAKE_COMMAND} -E echo "skipped: no Python 3 with ${module_list} (apt-get install python3-pytest python3-meshio python3-ase python3-matplotlib python3-h5py)")
     set_tests_properties(python.${suite} PROPERTIES LABELS python SKIP_REGULAR_EXPRESSION "skipped: ")
