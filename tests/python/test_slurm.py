@@ -69,6 +69,9 @@ def test_the_array_and_its_collect_job_give_the_serial_table(dustagg_exe, slurm,
     assert (out / "results.csv").exists(), erode(dustagg_exe, slurm, "--status", "out", cwd=tmp_path).stdout
     assert table(out) == table(serial)  # row for row, every column but the wall time
     assert len(list((out / "slurm" / "logs").glob("array-*.out"))) == 6
+    # Collecting again (a collect job run twice) changes nothing.
+    again = erode(dustagg_exe, slurm, "--collect", "out", cwd=tmp_path)
+    assert "complete already" in again.stdout and table(out) == table(serial)
     assert (out / "figures").is_dir() or "figures were not made" in next((out / "slurm" / "logs").glob("collect-*.out")).read_text()
 
 
@@ -84,8 +87,15 @@ def test_a_cancelled_task_is_redone_once_by_submitting_again(dustagg_exe, slurm,
     staging = tmp_path / ".out.partial"
     while time.monotonic() < deadline and not (staging / "launches" / "0.running.json").exists():
         time.sleep(0.05)
-    refused = erode(dustagg_exe, slurm, "--resume", "out", "--slurm", "--submit", cwd=tmp_path, check=False)
+    assert re.search(r"#SBATCH --time=\d+-\d\d:\d\d:00\n", (staging / "slurm" / "array.sbatch").read_text())  # auto
+    # Submitting the same sweep file again while its tasks are queued or running: refused, naming them.
+    refused = erode(dustagg_exe, slurm, sweep, "--output", "out", "--slurm", "--submit", cwd=tmp_path, check=False)
     assert refused.returncode == 1 and f"still queued or running in Slurm (jobs {array}" in refused.stderr, refused.stderr
+    # Another sweep on the same directory: refused as without Slurm.
+    other = tmp_path / "other.toml"
+    other.write_text(sweep.read_text().replace("velocities_m_s = [3.0, 10.0, 40.0]", "velocities_m_s = [5.0]"))
+    refused = erode(dustagg_exe, slurm, other, "--output", "out", "--slurm", cwd=tmp_path, check=False)
+    assert refused.returncode == 1 and "an interrupted run of 'out' exists" in refused.stderr, refused.stderr
     slurm.run("scancel", f"{array}_0")
     slurm.wait_for_jobs([array, collect])
     assert not (tmp_path / "out").exists()  # the collect job found a run missing and left the sweep unfinished

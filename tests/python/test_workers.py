@@ -3,6 +3,7 @@ launch to --resume, which redoes only that; Ctrl-C stops every worker and leaves
 bad values of --jobs and --task are refused."""
 import json
 import os
+import re
 import signal
 import subprocess
 import time
@@ -124,3 +125,15 @@ def test_a_task_out_of_range_is_refused_with_the_range(dustagg_exe, tmp_path):
     erode(dustagg_exe, sweep, "--backend", "kokkos-serial", "--output", "out", "--stop-after-runs", "1", cwd=tmp_path, check=False)
     done = erode(dustagg_exe, "--output", "out", "--task", "6", cwd=tmp_path, check=False)
     assert done.returncode == 1 and "--task 6 is not a launch of this sweep (launches 0 to 5)" in done.stderr, done.stderr
+
+
+def test_the_dry_run_bounds_each_run_by_the_steps_it_takes_at_most(dustagg_exe, tmp_path):
+    sweep = copy_sweep(dustagg_exe, tmp_path, run_s=4e-7)  # every run lasts its maximum duration
+    dry = subprocess.run([dustagg_exe, "erode", sweep, "--backend", "kokkos-serial", "--dry-run"], cwd=tmp_path,
+                         capture_output=True, text=True, check=True).stdout
+    bound = {m.group(1): int(m.group(2)) for m in re.finditer(r"^  (\S+): at most (\d+) steps, at most \S+ s$", dry, re.M)}
+    assert len(bound) == 6 and re.search(r"^at most \S+ core-hours on kokkos-serial", dry, re.M), dry
+    erode(dustagg_exe, sweep, "--backend", "kokkos-serial", "--output", "out", cwd=tmp_path)
+    rows = table(tmp_path / "out")
+    assert all(row["ended_by"] == "max_duration" for row in rows)
+    assert {row["run"]: int(row["steps"]) for row in rows} == bound
