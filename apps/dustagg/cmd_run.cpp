@@ -97,6 +97,10 @@ void run_scene(const RunOptions& o) {
   const std::int64_t checkpoint_every = o.checkpoint_every > 0 ? o.checkpoint_every : std::max<std::int64_t>(1, scene.steps / 10);
 
   const Ensemble ensemble = build_ensemble(scene);
+  if (ensemble.unused_sample_speed_m_s > 0.0 && !restored)
+    std::fprintf(stderr, "dustagg: warning: sample file '%s' holds velocities (up to %.3g m/s); a run starts its sample at rest "
+                 "(to continue a run with its velocities and contacts, use --resume)\n", scene.sample_file.c_str(),
+                 ensemble.unused_sample_speed_m_s);
   const Particles& particles = ensemble.particles;
   EngineConfig config{scene.material, scene.effects, scene.dt_s, 12, ensemble.walls, {}, member_groups(ensemble)};
   std::unique_ptr<Engine> engine = factory(config, particles);

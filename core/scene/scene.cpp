@@ -208,6 +208,8 @@ Ensemble build_ensemble(const Scene& scene) {
   }
   e.first.push_back(e.particles.size());
   e.walls = scene_walls(scene, shared ? *shared : member_sample(scene, 0));
+  if (shared)
+    for (const Vec3& v : shared->velocity_m_s) e.unused_sample_speed_m_s = std::max(e.unused_sample_speed_m_s, v.norm());
   return e;
 }
 

@@ -70,6 +70,8 @@ struct Ensemble {
   Particles particles;
   std::vector<std::size_t> first;
   std::vector<Wall> walls;  // shared by every member: only a floor when there are several
+  // A sample starts at rest: the largest speed a sample file held (a frame of a trajectory), not used.
+  double unused_sample_speed_m_s = 0.0;
 };
 Ensemble build_ensemble(const Scene& scene);
 

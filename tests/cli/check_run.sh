@@ -24,6 +24,11 @@ if "$dustagg" run "$examples/cake_bombardment.toml" --set run.steps=5 --output "
 grep -q "exists" "$work/err" || fail "refusal does not say why"
 "$dustagg" export "$work/ref/trajectory.h5" --format csv --output "$work/ref.csv"
 cmp -s <(tail -n +2 "$work/ref.csv") <(tail -n +2 "$work/again.csv") || fail "the recorded scene gives another run"
+# A trajectory as a scene's sample: its last frame, at rest, with a warning that its velocities are not used.
+sed -e 's|^generator = .*|file = "'"$work"'/ref/trajectory.h5"|' -e '/^n = \|^base_um = \|^seed = 3/d' "$examples/cake_bombardment.toml" > "$work/from_trajectory.toml"
+"$dustagg" run "$work/from_trajectory.toml" --set run.steps=5 --output "$work/from_trajectory" > /dev/null 2> "$work/err" ||
+  fail "a trajectory as the sample does not run: $(cat "$work/err")"
+grep -q "holds velocities (up to 20 m/s); a run starts its sample at rest" "$work/err" || fail "no warning that the sample's velocities are unused: $(cat "$work/err")"
 for backend in $("$dustagg" info --json | grep -o '"kokkos-[a-z]*"' | tr -d '"' | grep -v cuda | grep -v hip); do
   "$dustagg" run "$examples/cake_bombardment.toml" --set run.steps=40 --set projectiles.speed_m_s=20.0 --backend "$backend" --output "$work/$backend" > /dev/null 2>&1
   "$dustagg" export "$work/$backend/trajectory.h5" --format csv --output "$work/$backend.csv"
