@@ -11,7 +11,15 @@ if(Kokkos_VERSION VERSION_LESS 3.5)
   set_property(TARGET Kokkos::kokkos APPEND PROPERTY INTERFACE_LINK_DIRECTORIES "${Kokkos_LIBRARY_DIRS}")
 endif()
 
-message(STATUS "dustagg: Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR}")
+message(STATUS "dustagg: Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR} (devices: ${Kokkos_DEVICES})")
+
+# The presets for a backend (CMakePresets.json) refuse a Kokkos without it, rather than build without it.
+set(DUSTAGG_REQUIRE_KOKKOS_DEVICE "" CACHE STRING "Fail unless the Kokkos found has this device (OPENMP, CUDA, HIP)")
+if(DUSTAGG_REQUIRE_KOKKOS_DEVICE AND NOT DUSTAGG_REQUIRE_KOKKOS_DEVICE IN_LIST Kokkos_DEVICES)
+  message(FATAL_ERROR "dustagg: this build needs a Kokkos with ${DUSTAGG_REQUIRE_KOKKOS_DEVICE}, but the Kokkos "
+                      "${Kokkos_VERSION} found in ${Kokkos_DIR} has only ${Kokkos_DEVICES}: point -DKokkos_ROOT (or the "
+                      "environment variable Kokkos_ROOT) at one built with it")
+endif()
 
 add_library(dustagg_device_flags INTERFACE)
 # Device builds: nvcc only warns about host calls from device code and implicit captures of this;
