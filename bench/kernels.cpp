@@ -1,13 +1,19 @@
 // Kernel benchmarks across backends (Google Benchmark): the full step, the force kernel alone and the
-// contact rebuild alone, on PCA and BAM2 samples, with the backend and the effect set in each name.
+// contact rebuild alone, on PCA and BAM2 samples, with the backend and the effect set in each name; and
+// the work of the erosion paper (issue 17): a porous RBD cake at the paper's density (1e5 monomers on
+// 100 x 100 um), static without walls, static in its box of walls, and an erosion launch (walls and 100
+// projectiles at 15 m/s, with the driver's state read every check, as run_erosion_launch does).
 // Counters: particle-steps/s and contact-updates/s (contacts evaluated per second).
 // Run: build/bench/dustagg_bench_kernels --benchmark_out=kernels.json --benchmark_out_format=json
 #include "kokkos_compat.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <map>
 
+#include "erosion/erosion_run.hpp"
+#include "erosion/placement.hpp"
 #include "generators/generators.hpp"
 #include "kokkos_engine.hpp"
 #include "physics/characteristic.hpp"
@@ -27,6 +33,42 @@ const Particles& sample(const std::string& kind, std::int64_t n) {
     for (const Vec3& x : generate(o, silicate()).position_m) p.add(x, Vec3::Zero());
   }
   return p;
+}
+
+// An RBD cake of n monomers on a square base at the paper's areal density (1e5 on 100 x 100 um).
+const Sample& cake(std::int64_t n) {
+  static std::map<std::int64_t, Sample> cache;
+  Sample& s = cache[n];
+  if (s.position_m.empty()) {
+    GeneratorOptions o;
+    o.kind = "rbd";
+    o.n = n;
+    o.seed = 1;
+    const double side_m = 1e-4 * std::sqrt(static_cast<double>(n) / 1e5);
+    o.base_x_m = o.base_z_m = side_m;
+    s = generate(o, silicate());
+  }
+  return s;
+}
+
+enum class CakeScene { static_cake, static_in_walls, erosion_launch };
+
+// The cake alone, in its walls, or with the walls and the paper's 100 projectiles at 15 m/s.
+std::pair<EngineConfig, Particles> cake_scene(std::int64_t n, CakeScene scene) {
+  const Sample& s = cake(n);
+  const TargetBody body{s.position_m, s.floor_y_m};
+  EngineConfig config{silicate(), {}, characteristic_scales(silicate()).dt_default_s, 12, {}, {}};
+  Particles p;
+  for (const Vec3& x : s.position_m) p.add(x, Vec3::Zero());
+  if (scene == CakeScene::static_cake) return {config, p};
+  ProjectileOptions options;  // the paper's calibration: 100 monomers at 15 m/s, normal incidence
+  config.walls = erosion_walls(body, silicate(), options).walls;
+  if (scene == CakeScene::erosion_launch) {
+    const Projectiles projectiles = place_projectiles(body, silicate(), options);
+    for (std::size_t k = 0; k < projectiles.particles.size(); ++k)
+      p.add(projectiles.particles.position_m[k], projectiles.particles.velocity_m_s[k]);
+  }
+  return {config, p};
 }
 
 EngineConfig full_model() { return {silicate(), {}, characteristic_scales(silicate()).dt_default_s, 12, {}, {}}; }
@@ -80,6 +122,21 @@ void kokkos_rebuild(benchmark::State& state, const std::string& kind) {
   set_counters(state, engine.particles().size(), engine.contacts().size());
 }
 
+// Full steps on a cake; for the erosion launch also the driver's check (the whole state read) every
+// StoppingRule::check_every_s of simulated time, its cost spread over the steps between checks.
+template <class Space>
+void kokkos_cake(benchmark::State& state, CakeScene scene) {
+  const auto [config, particles] = cake_scene(state.range(0), scene);
+  KokkosEngine<Space, FullViscoelastic> engine(config, particles, "bench");
+  const std::int64_t check_steps = std::llround(StoppingRule().check_every_s / config.dt_s);
+  for (auto _ : state) {
+    engine.step();
+    if (scene == CakeScene::erosion_launch && engine.step_count() % check_steps == 0) benchmark::DoNotOptimize(engine.state());
+    Kokkos::fence();
+  }
+  set_counters(state, engine.particles().size(), engine.contacts().size());
+}
+
 // Sample sizes of issue 4's range, 1e4 to 1e5 monomers.
 benchmark::internal::Benchmark* sized(benchmark::internal::Benchmark* b) {
   return b->Arg(10000)->Arg(50000)->Arg(100000)->Unit(benchmark::kMillisecond);
@@ -95,6 +152,10 @@ void register_space(const std::string& space) {
     sized(benchmark::RegisterBenchmark(("forces_atomics" + suffix).c_str(), kokkos_forces<Space>, kind, true));
     sized(benchmark::RegisterBenchmark(("rebuild" + suffix).c_str(), kokkos_rebuild<Space>, kind));
   }
+  const std::string cake_suffix = "/" + space + "/full_viscoelastic/rbd";
+  sized(benchmark::RegisterBenchmark(("cake_static" + cake_suffix).c_str(), kokkos_cake<Space>, CakeScene::static_cake));
+  sized(benchmark::RegisterBenchmark(("cake_in_walls" + cake_suffix).c_str(), kokkos_cake<Space>, CakeScene::static_in_walls));
+  sized(benchmark::RegisterBenchmark(("erosion_launch" + cake_suffix).c_str(), kokkos_cake<Space>, CakeScene::erosion_launch));
 }
 
 }  // namespace

@@ -48,6 +48,7 @@ class KokkosEngine final : public Engine {
     validate(config_, initial.size());
     if (config_.max_contacts_per_particle > slots_per_particle)
       throw std::invalid_argument(fmt::format("the Kokkos engine holds at most {} contacts per particle", slots_per_particle));
+    if (n_walls_ > 31) throw std::invalid_argument("the Kokkos engine takes at most 31 walls (a bit each per particle)");
     allocate();
     upload(initial);
     find_touching_pairs();
@@ -178,6 +179,7 @@ class KokkosEngine final : public Engine {
     auto wc = Kokkos::create_mirror_view(wall_contact_);
     for (std::size_t k = 0; k < s.wall_contacts.size(); ++k) wc(k) = s.wall_contacts[k];
     Kokkos::deep_copy(wall_contact_, wc);
+    refresh_wall_bits();
     auto f = Kokkos::create_mirror_view(f_);
     auto t = Kokkos::create_mirror_view(t_);
     for (int p = 0; p < n_; ++p)
@@ -218,7 +220,7 @@ class KokkosEngine final : public Engine {
 
   std::size_t contact_count() const override { return static_cast<std::size_t>(n_contacts_); }
   std::size_t bytes_per_particle() const override {
-    return particle_bytes() + n_walls_ * sizeof(WallContact);
+    return particle_bytes() + (n_walls_ > 0 ? sizeof(int) + 2 * n_walls_ * sizeof(WallContact) : 0);  // bits, contacts and spare
   }
   std::size_t bytes_per_contact() const override { return contact_bytes(); }
 
@@ -228,7 +230,8 @@ class KokkosEngine final : public Engine {
   // touching partners, skin candidates and those not in contact, 7 counters, indices and the group, and
   // the cell buckets (2 per particle, start and fill).
   static std::size_t particle_bytes() {
-    return sizeof(double) * (9 * 3 + 4) + sizeof(int) * (3 * slots_per_particle + 2 * candidates_per_particle + 7 + 2 * 2);
+    return sizeof(double) * (9 * 3 + 4) + sizeof(int) * (3 * slots_per_particle + 2 * candidates_per_particle + 7 + 2 * 2) +
+           locality_sort_bytes();
   }
   // Per contact: the history, double-buffered for the survivors' copy (ids and new flag, previous normal,
   // compression, and what the effect set needs), plus the force results
@@ -237,8 +240,11 @@ class KokkosEngine final : public Engine {
     const std::size_t history = sizeof(int) * 3 + sizeof(double) * (3 + 1) + (Fx::pointers ? sizeof(double) * 6 : 0) +
                                 (Fx::twisting ? sizeof(double) : 0) + (Fx::damping_history ? sizeof(double) : 0) +
                                 (Fx::pointers || Fx::twisting ? sizeof(double) * 3 : 0);
-    return 2 * history + sizeof(double) * (9 + 3 + 1 + 1);
+    return 2 * history + sizeof(double) * (9 + 3 + 1 + 1) + sizeof(int);  // and the sort's contact order
   }
+  // What the locality sort keeps so that it allocates nothing: per particle the two orders, a spare row
+  // of 3 and of 4 doubles, a spare int and a spare candidate list.
+  static std::size_t locality_sort_bytes() { return sizeof(int) * (2 + 1 + candidates_per_particle) + sizeof(double) * (3 + 4); }
 
  // The steps below launch device lambdas; nvcc requires their enclosing member functions to be public.
   // ---- storage ---------------------------------------------------------------------------------
@@ -259,6 +265,22 @@ class KokkosEngine final : public Engine {
     for (int w = 0; w < n_walls_; ++w) walls(w) = config_.walls[w];
     Kokkos::deep_copy(walls_, walls);
     wall_contact_ = View<WallContact*>("wall_contacts", static_cast<std::size_t>(n) * n_walls_);
+    wall_contact_spare_ = View<WallContact*>("wall_contacts", static_cast<std::size_t>(n) * n_walls_);
+    wall_in_contact_ = View<int*>("wall_in_contact", n_walls_ > 0 ? n : 0);
+  }
+
+  // The contact bits from the wall contacts themselves (after they were loaded).
+  void refresh_wall_bits() {
+    if (n_walls_ == 0) return;
+    auto wc = wall_contact_;
+    auto in_contact = wall_in_contact_;
+    const int walls = n_walls_;
+    Kokkos::parallel_for(
+        "dustagg::wall_bits", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int p) {
+          int bits = 0;
+          for (int k = 0; k < walls; ++k) bits |= wc(p * walls + k).active << k;
+          in_contact(p) = bits;
+        });
   }
 
   struct ContactArrays {
@@ -411,10 +433,36 @@ class KokkosEngine final : public Engine {
     filter_candidates();
   }
 
+  // A pair can have come from beyond 2r + skin to within 2r unseen only if the two together moved more
+  // than the skin since the search: the largest move and the next largest bound that. The largest is
+  // measured in predict(); the next is looked for only when the largest alone passes half the skin (one
+  // fast projectile over a resting cake then waits twice as long for a new search).
   bool candidates_valid() const {
     if (candidate_count_.extent(0) == 0) return false;
-    const double half_skin = 0.5 * skin_m();
-    return moved_since_search2_ < half_skin * half_skin;  // measured in predict()
+    const double skin = skin_m(), largest2 = moved_since_search2_;
+    if (largest2 < 0.25 * skin * skin) return true;
+    if (!(largest2 < skin * skin)) return false;  // also NaN
+    auto x = x_;
+    auto x_search = x_at_search_;
+    using Largest = Kokkos::MaxLoc<double, int>;
+    typename Largest::value_type largest;
+    Kokkos::parallel_reduce(
+        "dustagg::largest_move", Kokkos::RangePolicy<Space>(0, n_),
+        KOKKOS_LAMBDA(const int p, typename Largest::value_type& best) {
+          const double d2 = (row(x, p) - row(x_search, p)).squaredNorm();
+          if (d2 > best.val) best.val = d2, best.loc = p;
+        },
+        Largest(largest));
+    const int mover = largest.loc;
+    double next2 = 0.0;
+    Kokkos::parallel_reduce(
+        "dustagg::next_largest_move", Kokkos::RangePolicy<Space>(0, n_),
+        KOKKOS_LAMBDA(const int p, double& below) {
+          const double d2 = (row(x, p) - row(x_search, p)).squaredNorm();
+          if (p != mover && d2 > below) below = d2;
+        },
+        Kokkos::Max<double>(next2));
+    return std::sqrt(largest2) + std::sqrt(std::max(0.0, next2)) < skin;
   }
 
   void search_candidates() {
@@ -593,16 +641,17 @@ class KokkosEngine final : public Engine {
     std::vector<int> order(n_);  // new position -> old position
     for (int k = 0; k < n_; ++k) order[k] = k;
     std::sort(order.begin(), order.end(), [&](int a, int b) { return keyed[a] < keyed[b]; });
-    View<int*> from("particle_order", n_), to("particle_inverse", n_);
+    ensure_extent(order_from_, "particle_order", n_), ensure_extent(order_to_, "particle_inverse", n_);
+    const View<int*> from = order_from_, to = order_to_;
     auto from_host = Kokkos::create_mirror_view(from);
     auto to_host = Kokkos::create_mirror_view(to);
     for (int k = 0; k < n_; ++k) from_host(k) = order[k], to_host(order[k]) = k;
     Kokkos::deep_copy(from, from_host);
     Kokkos::deep_copy(to, to_host);
-    for (View<double* [3]>* v : {&x_, &v_, &w_, &f_, &t_}) permute_rows(*v, from, n_);
-    permute_rows(q_, from, n_);
-    permute_rows(id_, from, n_);
-    permute_rows(group_, from, n_);
+    for (View<double* [3]>* v : {&x_, &v_, &w_, &f_, &t_}) permute_rows(*v, spare_rows3_, from, n_);
+    permute_rows(q_, spare_rows4_, from, n_);
+    permute_rows(id_, spare_ints_, from, n_);
+    permute_rows(group_, spare_ints_, from, n_);
     permute_wall_contacts(from);
     // Contacts: renumbered, then ordered by their first particle's new position.
     ContactArrays a = cur_;
@@ -615,17 +664,20 @@ class KokkosEngine final : public Engine {
     std::vector<int> corder(n_contacts_);
     for (int c = 0; c < n_contacts_; ++c) corder[c] = c;
     std::stable_sort(corder.begin(), corder.end(), [&](int p, int q) { return ci(p) < ci(q); });
-    View<int*> cfrom("contact_order", std::max(1, n_contacts_));
+    ensure_extent(contact_order_, "contact_order", capacity_);
+    const View<int*> cfrom = contact_order_;
     auto cfrom_host = Kokkos::create_mirror_view(cfrom);
     for (int c = 0; c < n_contacts_; ++c) cfrom_host(c) = corder[c];
     Kokkos::deep_copy(cfrom, cfrom_host);
+    // Into the survivors' buffer (scratch between steps), each array swapped back in.
     const int m = n_contacts_;
-    permute_rows(cur_.ci, cfrom, m), permute_rows(cur_.cj, cfrom, m), permute_rows(cur_.is_new, cfrom, m);
-    permute_rows(cur_.normal_old, cfrom, m), permute_rows(cur_.delta_old, cfrom, m);
-    if constexpr (Fx::pointers) permute_rows(cur_.b1, cfrom, m), permute_rows(cur_.b2, cfrom, m);
-    if constexpr (Fx::twisting) permute_rows(cur_.twist, cfrom, m);
-    if constexpr (Fx::damping_history) permute_rows(cur_.damping_old, cfrom, m);
-    if constexpr (Fx::pointers || Fx::twisting) permute_rows(cur_.springs_old, cfrom, m);
+    permute_rows(cur_.ci, next_.ci, cfrom, m), permute_rows(cur_.cj, next_.cj, cfrom, m);
+    permute_rows(cur_.is_new, next_.is_new, cfrom, m);
+    permute_rows(cur_.normal_old, next_.normal_old, cfrom, m), permute_rows(cur_.delta_old, next_.delta_old, cfrom, m);
+    if constexpr (Fx::pointers) permute_rows(cur_.b1, next_.b1, cfrom, m), permute_rows(cur_.b2, next_.b2, cfrom, m);
+    if constexpr (Fx::twisting) permute_rows(cur_.twist, next_.twist, cfrom, m);
+    if constexpr (Fx::damping_history) permute_rows(cur_.damping_old, next_.damping_old, cfrom, m);
+    if constexpr (Fx::pointers || Fx::twisting) permute_rows(cur_.springs_old, next_.springs_old, cfrom, m);
     geometry_valid_ = false;
     rebuild_slots();
     permute_candidates(from, to);
@@ -635,8 +687,11 @@ class KokkosEngine final : public Engine {
   // original id), so a reordering costs no new search.
   void permute_candidates(const View<int*>& from, const View<int*>& to) {
     if (candidate_count_.extent(0) == 0) return;
-    View<int**> moved(candidates_.label(), n_, int(candidates_per_particle));
-    View<int*> moved_count(candidate_count_.label(), n_);
+    if (spare_candidates_.extent(0) != candidates_.extent(0))
+      spare_candidates_ = View<int**>(Kokkos::view_alloc(Kokkos::WithoutInitializing, candidates_.label()), n_, int(candidates_per_particle));
+    ensure_extent(spare_ints_, candidate_count_.label(), n_);
+    auto moved = spare_candidates_;
+    auto moved_count = spare_ints_;
     auto source = candidates_;
     auto source_count = candidate_count_;
     Kokkos::parallel_for(
@@ -645,43 +700,56 @@ class KokkosEngine final : public Engine {
           moved_count(k) = source_count(old);
           for (int u = 0; u < source_count(old); ++u) moved(k, u) = to(source(old, u));
         });
-    candidates_ = moved;
-    candidate_count_ = moved_count;
+    std::swap(candidates_, spare_candidates_);
+    std::swap(candidate_count_, spare_ints_);
     free_candidates_valid_ = false;
-    permute_rows(x_at_search_, from, n_);
+    permute_rows(x_at_search_, spare_rows3_, from, n_);
   }
 
   // A particle's wall contacts move with it.
   void permute_wall_contacts(const View<int*>& from) {
     if (n_walls_ == 0) return;
-    View<WallContact*> moved(wall_contact_.label(), wall_contact_.extent(0));
+    auto moved = wall_contact_spare_;
     auto source = wall_contact_;
     const int walls = n_walls_;
     Kokkos::parallel_for(
         "dustagg::permute_walls", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int k) {
           for (int w = 0; w < walls; ++w) moved(k * walls + w) = source(from(k) * walls + w);
         });
-    wall_contact_ = moved;
+    std::swap(wall_contact_, wall_contact_spare_);
+    refresh_wall_bits();
   }
 
-  // view(k) = old view(from(k)) for k < count (two overloads: nvcc rejects first captures in if constexpr).
+  // A view of `extent` rows, allocated (uninitialised) only when it has another size: a sort allocates
+  // nothing after the first (a fresh allocation costs page faults and a clear on a CPU, a synchronising
+  // cudaMalloc on a GPU).
+  template <class V>
+  static void ensure_extent(V& view, const std::string& label, int extent) {
+    if (static_cast<int>(view.extent(0)) != extent) view = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), extent);
+  }
+
+  // view(k) = old view(from(k)) for k < count, written into `spare` (of the same shape) and swapped in, so
+  // that `spare` then holds the old storage for the next view of that shape; rows from count on are
+  // unused (two overloads: nvcc rejects first captures in if constexpr).
   template <class Row>
-  void permute_rows(View<Row*>& view, const View<int*>& from, int count) {
-    View<Row*> moved(view.label(), view.extent(0));
+  void permute_rows(View<Row*>& view, View<Row*>& spare, const View<int*>& from, int count) {
+    ensure_extent(spare, view.label(), static_cast<int>(view.extent(0)));
+    auto moved = spare;
     auto source = view;
     Kokkos::parallel_for(
         "dustagg::permute", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(const int k) { moved(k) = source(from(k)); });
-    view = moved;
+    std::swap(view, spare);
   }
   template <int Columns>
-  void permute_rows(View<double* [Columns]>& view, const View<int*>& from, int count) {
-    View<double* [Columns]> moved(view.label(), view.extent(0));
+  void permute_rows(View<double* [Columns]>& view, View<double* [Columns]>& spare, const View<int*>& from, int count) {
+    ensure_extent(spare, view.label(), static_cast<int>(view.extent(0)));
+    auto moved = spare;
     auto source = view;
     Kokkos::parallel_for(
         "dustagg::permute", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(const int k) {
           for (int c = 0; c < Columns; ++c) moved(k, c) = source(from(k), c);
         });
-    view = moved;
+    std::swap(view, spare);
   }
 
   // ---- 3b: contact update ------------------------------------------------------------------------
@@ -1194,6 +1262,7 @@ class KokkosEngine final : public Engine {
     const int walls = n_walls_;
     auto wall = walls_;
     auto wc = wall_contact_;
+    auto in_contact = wall_in_contact_;
     auto x = x_;
     auto x_old = x_old_;
     auto q = q_;
@@ -1206,16 +1275,27 @@ class KokkosEngine final : public Engine {
         "dustagg::wall_forces", Kokkos::RangePolicy<Space>(0, n_),
         KOKKOS_LAMBDA(const int p, double& e_n, double& e_r, double& e_s, double& e_t, double& d_d, double& d_r, double& d_s,
                       double& d_t, double& d_c) {
-          const WallMotion motion{row(x, p), row(x_old, p), quat(q, p), row(w, p), row(t_old, p)};
+          // A wall step that can do nothing is skipped (it would add zeros): the particle's contact bits
+          // and its position decide, without reading its wall contacts.
+          const Vec3 xp = row(x, p);
+          const int contacts = in_contact(p);
+          bool any = contacts != 0;
+          for (int k = 0; k < walls && !any; ++k) any = wall_contact_may_act(r, wall(k), xp, false);
+          if (!any) return;
+          const WallMotion motion{xp, row(x_old, p), quat(q, p), row(w, p), row(t_old, p)};
           Vec3 force = row(f, p), torque = row(t, p);
+          int now_in_contact = 0;
           for (int k = 0; k < walls; ++k) {
-            const WallStepResult res = wall_contact_step(law, Fx::damping, fx, r, inertia, dt, wall(k), motion,
-                                                         first_evaluation, wc(p * walls + k));
+            if (!wall_contact_may_act(r, wall(k), xp, (contacts >> k) & 1)) continue;
+            WallContact& c = wc(p * walls + k);
+            const WallStepResult res = wall_contact_step(law, Fx::damping, fx, r, inertia, dt, wall(k), motion, first_evaluation, c);
+            now_in_contact |= c.active << k;
             force += res.force_N, torque += res.torque_Nm;
             e_n += res.potential_J, e_r += res.elastic.rolling_J, e_s += res.elastic.sliding_J, e_t += res.elastic.twisting_J;
             d_d += res.damping_work_J, d_r += res.dissipated.rolling_J, d_s += res.dissipated.sliding_J;
             d_t += res.dissipated.twisting_J, d_c += res.contact_J;
           }
+          in_contact(p) = now_in_contact;
           set_row(f, p, force), set_row(t, p, torque);
         },
         sums[e_normal], sums[e_rolling], sums[e_sliding], sums[e_twisting], sums[d_damping], sums[d_rolling], sums[d_sliding],
@@ -1278,6 +1358,13 @@ class KokkosEngine final : public Engine {
   int n_, n_walls_, capacity_;
   View<Wall*> walls_;
   View<WallContact*> wall_contact_;  // [stored particle * walls + wall]
+  View<WallContact*> wall_contact_spare_;  // the permutation's target, swapped with wall_contact_
+  View<int*> wall_in_contact_;       // per stored particle: bit k set while it is in contact with wall k
+  // The locality sort's orders and the spare storage its permutations write into (one per shape).
+  View<int*> order_from_, order_to_, contact_order_, spare_ints_;
+  View<double* [3]> spare_rows3_;
+  View<double* [4]> spare_rows4_;
+  View<int**> spare_candidates_;
   View<double* [3]> x_, v_, w_, f_, t_, f_old_, t_old_, x_old_;
   View<double* [4]> q_;
   View<int*> id_;     // original index of each stored particle

@@ -90,6 +90,13 @@ struct WallMotion {
 
 // The whole step of one monomer-wall pair. first_evaluation: the engine's construction, where touching
 // monomers start in contact with delta_old = delta (§10.6) and nothing is booked.
+// Whether wall_contact_step can do anything for a particle at x and this wall: act on a contact, or
+// make one with a particle that touches the wall within its reach. Otherwise it returns nothing and
+// changes nothing, and an engine may skip it (most monomers of a cake are far from every wall).
+DUSTAGG_HD bool wall_contact_may_act(double radius_m, const Wall& wall, const Vec3& x, bool active) {
+  return active || (wall_compression(radius_m, (x - wall.point_m).dot(wall.normal)) > 0.0 && x.y() <= wall.top_y_m);
+}
+
 DUSTAGG_HD WallStepResult wall_contact_step(const ContactLaw& law, DampingModel damping_model, TangentialSwitches fx,
                                             double radius_m, double inertia_kg_m2, double dt_s, const Wall& wall,
                                             const WallMotion& m, bool first_evaluation, WallContact& c) {
@@ -112,7 +119,7 @@ DUSTAGG_HD WallStepResult wall_contact_step(const ContactLaw& law, DampingModel 
     return out;
   }
   if (!c.active) {
-    if (!(compression > 0.0) || !within_reach) return out;
+    if (!wall_contact_may_act(radius_m, wall, m.x, false)) return out;
     c.active = 1;
     c.is_new = first_evaluation ? 0 : 1;
     c.pointer_body = m.q.conjugate() * (-nw);
