@@ -15,6 +15,8 @@
 
 #include "kokkos_compat.hpp"
 
+#include <Kokkos_Sort.hpp>
+
 #include <fmt/format.h>
 #include <stdexcept>
 #include <string>
@@ -612,7 +614,7 @@ class KokkosEngine final : public Engine {
   // every particle sums its contacts in original-id order.
   static constexpr int sort_interval = 50;
 
-  static std::uint64_t spread_bits(std::uint64_t v) {  // 21 bits -> every third bit
+  KOKKOS_INLINE_FUNCTION static std::uint64_t spread_bits(std::uint64_t v) {  // 21 bits -> every third bit
     v &= 0x1fffff;
     v = (v | v << 32) & 0x1f00000000ffffull;
     v = (v | v << 16) & 0x1f0000ff0000ffull;
@@ -622,32 +624,73 @@ class KokkosEngine final : public Engine {
     return v;
   }
 
+  // The lowest cell index along each axis (the Morton curve starts there).
+  void lowest_cells(std::int64_t lo[3]) const {
+    const double width = 2.0 * monomer_.radius_m;
+    auto x = x_;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = 0;
+      Kokkos::parallel_reduce(
+          "dustagg::lowest_cell", Kokkos::RangePolicy<Space>(0, n_),
+          KOKKOS_LAMBDA(const int k, std::int64_t& low) {
+            const std::int64_t c = cell_of(x(k, a), width);
+            if (c < low) low = c;
+          },
+          Kokkos::Min<std::int64_t>(lo[a]));
+    }
+  }
+
+  // Kokkos::BinSort's binning by key, with ties broken by an original id: the order it gives depends on
+  // the keys and ids alone, not on the order the elements came in (a resumed run, whose engine starts in
+  // the original order, then stores everything as the uninterrupted one does, and so sums its energies
+  // in the same order).
+  template <class KeyView>
+  struct ThenById {
+    Kokkos::BinOp1D<KeyView> bins;
+    View<int*> tie;
+    template <class Keys>
+    KOKKOS_INLINE_FUNCTION int bin(Keys& keys, const int& i) const { return bins.bin(keys, i); }
+    KOKKOS_INLINE_FUNCTION int max_bins() const { return bins.max_bins(); }
+    template <class Keys, class I1, class I2>
+    KOKKOS_INLINE_FUNCTION bool operator()(Keys& keys, I1& i1, I2& i2) const {
+      return keys(i1) < keys(i2) || (keys(i1) == keys(i2) && tie(i1) < tie(i2));
+    }
+  };
+
+  // Everything on the device: the Morton keys, their order (Kokkos::BinSort, ties by original id), and
+  // the permutations; the contacts then by their first particle, ties by the partner's original id.
   void sort_for_locality() {
     const double width = 2.0 * monomer_.radius_m;
-    auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), x_);
-    auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), id_);
-    std::int64_t lo[3] = {INT64_MAX, INT64_MAX, INT64_MAX};
-    for (int k = 0; k < n_; ++k)
-      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], static_cast<std::int64_t>(std::floor(x(k, a) / width)));
-    std::vector<std::pair<std::uint64_t, int>> keyed(n_);  // (Morton key, original id) per stored particle
-    for (int k = 0; k < n_; ++k) {
-      std::uint64_t key = 0;
-      for (int a = 0; a < 3; ++a) {
-        const std::int64_t c = static_cast<std::int64_t>(std::floor(x(k, a) / width)) - lo[a];
-        key |= spread_bits(static_cast<std::uint64_t>(std::max<std::int64_t>(0, std::min<std::int64_t>(c, 0x1fffff)))) << a;
-      }
-      keyed[k] = {key, id(k)};
-    }
-    std::vector<int> order(n_);  // new position -> old position
-    for (int k = 0; k < n_; ++k) order[k] = k;
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return keyed[a] < keyed[b]; });
+    std::int64_t lo[3];
+    lowest_cells(lo);
+    const std::int64_t lo_x = lo[0], lo_y = lo[1], lo_z = lo[2];
+    ensure_extent(morton_keys_, "morton_keys", n_);
+    auto keys = morton_keys_;
+    auto x = x_;
+    std::uint64_t largest_key = 0;
+    Kokkos::parallel_reduce(
+        "dustagg::morton_keys", Kokkos::RangePolicy<Space>(0, n_),
+        KOKKOS_LAMBDA(const int k, std::uint64_t& largest) {
+          const std::int64_t c[3] = {cell_of(x(k, 0), width) - lo_x, cell_of(x(k, 1), width) - lo_y, cell_of(x(k, 2), width) - lo_z};
+          std::uint64_t key = 0;
+          for (int a = 0; a < 3; ++a)
+            key |= spread_bits(static_cast<std::uint64_t>(c[a] < 0x1fffff ? c[a] : 0x1fffff)) << a;
+          keys(k) = key;
+          if (key > largest) largest = key;
+        },
+        Kokkos::Max<std::uint64_t>(largest_key));
+    using KeyView = View<std::uint64_t*>;
+    Kokkos::BinSort<KeyView, ThenById<KeyView>> particle_sort(
+        keys, ThenById<KeyView>{Kokkos::BinOp1D<KeyView>(n_, 0, std::max<std::uint64_t>(largest_key, 1)), id_}, /*sort_within_bins=*/true);
+    particle_sort.create_permute_vector();
     ensure_extent(order_from_, "particle_order", n_), ensure_extent(order_to_, "particle_inverse", n_);
     const View<int*> from = order_from_, to = order_to_;
-    auto from_host = Kokkos::create_mirror_view(from);
-    auto to_host = Kokkos::create_mirror_view(to);
-    for (int k = 0; k < n_; ++k) from_host(k) = order[k], to_host(order[k]) = k;
-    Kokkos::deep_copy(from, from_host);
-    Kokkos::deep_copy(to, to_host);
+    const auto sorted = particle_sort.get_permute_vector();  // new position -> old position
+    Kokkos::parallel_for(
+        "dustagg::particle_order", Kokkos::RangePolicy<Space>(0, n_), KOKKOS_LAMBDA(const int k) {
+          from(k) = static_cast<int>(sorted(k));
+          to(static_cast<int>(sorted(k))) = k;
+        });
     for (View<double* [3]>* v : {&x_, &v_, &w_, &f_, &t_}) permute_rows(*v, spare_rows3_, from, n_);
     permute_rows(q_, spare_rows4_, from, n_);
     permute_rows(id_, spare_ints_, from, n_);
@@ -660,15 +703,26 @@ class KokkosEngine final : public Engine {
           a.ci(c) = to(a.ci(c));
           a.cj(c) = to(a.cj(c));
         });
-    auto ci = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.ci);
-    std::vector<int> corder(n_contacts_);
-    for (int c = 0; c < n_contacts_; ++c) corder[c] = c;
-    std::stable_sort(corder.begin(), corder.end(), [&](int p, int q) { return ci(p) < ci(q); });
     ensure_extent(contact_order_, "contact_order", capacity_);
     const View<int*> cfrom = contact_order_;
-    auto cfrom_host = Kokkos::create_mirror_view(cfrom);
-    for (int c = 0; c < n_contacts_; ++c) cfrom_host(c) = corder[c];
-    Kokkos::deep_copy(cfrom, cfrom_host);
+    if (n_contacts_ > 0) {
+      // One bin per first particle, its contacts in their partners' original order.
+      const auto first = Kokkos::subview(cur_.ci, std::make_pair(0, n_contacts_));
+      using FirstView = decltype(first);
+      ensure_extent(contact_partner_id_, "contact_partner_id", capacity_);
+      auto partner_id = contact_partner_id_;
+      auto cj = cur_.cj;
+      auto id = id_;
+      Kokkos::parallel_for(
+          "dustagg::partner_ids", Kokkos::RangePolicy<Space>(0, n_contacts_), KOKKOS_LAMBDA(const int c) { partner_id(c) = id(cj(c)); });
+      Kokkos::BinSort<FirstView, ThenById<FirstView>> contact_sort(
+          first, ThenById<FirstView>{Kokkos::BinOp1D<FirstView>(n_, 0, std::max(n_, 1)), partner_id}, /*sort_within_bins=*/true);
+      contact_sort.create_permute_vector();
+      const auto sorted = contact_sort.get_permute_vector();
+      Kokkos::parallel_for(
+          "dustagg::contact_order", Kokkos::RangePolicy<Space>(0, n_contacts_),
+          KOKKOS_LAMBDA(const int c) { cfrom(c) = static_cast<int>(sorted(c)); });
+    }
     // Into the survivors' buffer (scratch between steps), each array swapped back in.
     const int m = n_contacts_;
     permute_rows(cur_.ci, next_.ci, cfrom, m), permute_rows(cur_.cj, next_.cj, cfrom, m);
@@ -1362,6 +1416,8 @@ class KokkosEngine final : public Engine {
   View<int*> wall_in_contact_;       // per stored particle: bit k set while it is in contact with wall k
   // The locality sort's orders and the spare storage its permutations write into (one per shape).
   View<int*> order_from_, order_to_, contact_order_, spare_ints_;
+  View<std::uint64_t*> morton_keys_;
+  View<int*> contact_partner_id_;
   View<double* [3]> spare_rows3_;
   View<double* [4]> spare_rows4_;
   View<int**> spare_candidates_;
