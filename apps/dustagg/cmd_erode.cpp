@@ -29,6 +29,7 @@ struct ErodeOptions {
   int stop_after_runs = 0;
   int members_per_launch = 0;  // 0: the sweep's run.members_per_launch
   int task = -1;
+  double progress_every_s = 0.0;  // 0: 10 s on a terminal, 60 s otherwise
   SlurmOptions slurm_options;
 };
 
@@ -121,10 +122,10 @@ void run_here(SweepWork& work, int stop_after_runs) {
   }
 }
 
-void run_with_workers(SweepWork& work, int jobs) {
+void run_with_workers(SweepWork& work, int jobs, double progress_every_s) {
   work.dir.mark_resumable();  // the workers join it as an interrupted sweep
   work.dir.share();
-  const PoolOutcome outcome = run_worker_pool(work, jobs);
+  const PoolOutcome outcome = run_worker_pool(work, jobs, progress_every_s);
   if (outcome.interrupted) {
     std::fprintf(stderr, "dustagg erode: interrupted; every worker stopped; continue with --resume %s\n", work.dir.target().string().c_str());
     std::exit(130);
@@ -156,7 +157,7 @@ void erode(const ErodeOptions& o) {
     work.dir.mark_resumable();  // the array tasks join it
     return submit_to_slurm(work, o.slurm_options);
   }
-  if (jobs > 1) run_with_workers(work, jobs);
+  if (jobs > 1) run_with_workers(work, jobs, o.progress_every_s);
   else run_here(work, o.stop_after_runs);
   collect_sweep(work);
 }
@@ -178,6 +179,8 @@ void add_erode_command(CLI::App& app) {
   cmd->add_option("--stop-after-runs", o->stop_after_runs, "Stop after this many runs as if interrupted (for testing resume)")
       ->check(positive_whole_number);
   cmd->add_option("--jobs", o->jobs, "Worker processes on this machine (auto: one per core this process may use)");
+  cmd->add_option("--progress-every", o->progress_every_s, "With --jobs: seconds between progress reports (0: 10 on a terminal, 60 otherwise)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--task", o->task, "Run launch I of the sweep in --output DIR (what a Slurm array task or a worker does)")
       ->check(non_negative_whole_number);
   cmd->add_option("--status", o->status, "Show which runs of the sweep in DIR are done, running, failed or pending");

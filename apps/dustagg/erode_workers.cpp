@@ -111,7 +111,7 @@ int usable_cores() {
   return std::max(1, CPU_COUNT(&set));
 }
 
-PoolOutcome run_worker_pool(const SweepWork& work, int jobs) {
+PoolOutcome run_worker_pool(const SweepWork& work, int jobs, double report_every_s) {
   std::vector<int> queue;
   for (const LaunchStatus& s : work.statuses())
     if (s.state != LaunchState::done) queue.push_back(s.launch);
@@ -123,7 +123,7 @@ PoolOutcome run_worker_pool(const SweepWork& work, int jobs) {
 
   std::vector<Worker> workers(static_cast<std::size_t>(std::max(1, std::min<int>(jobs, static_cast<int>(queue.size())))));
   const auto started = std::chrono::steady_clock::now();
-  const double report_every_s = ::isatty(STDERR_FILENO) ? 10.0 : 60.0;
+  if (!(report_every_s > 0.0)) report_every_s = ::isatty(STDERR_FILENO) ? 10.0 : 60.0;
   double last_report_s = 0.0, finished_wall_s = 0.0;  // the first report after report_every_s
   std::size_t next = 0, finished_here = 0, busy = 0;
   PoolOutcome outcome;

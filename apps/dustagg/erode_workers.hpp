@@ -17,7 +17,8 @@ struct PoolOutcome {
 };
 
 // Returns when every launch that was pending has been run or tried once (a failed or killed worker's
-// launch is left for --resume), or when this process is interrupted.
-PoolOutcome run_worker_pool(const SweepWork& work, int jobs);
+// launch is left for --resume), or when this process is interrupted. Progress goes to stderr every
+// report_every_s (0: 10 s on a terminal, 60 s otherwise).
+PoolOutcome run_worker_pool(const SweepWork& work, int jobs, double report_every_s = 0.0);
 
 }  // namespace dustagg::app

@@ -72,14 +72,17 @@ def alive(pid: int) -> bool:
 
 def test_a_killed_worker_leaves_its_launch_to_resume(dustagg_exe, tmp_path):
     sweep = copy_sweep(dustagg_exe, tmp_path, run_s=2e-6)
-    pool = subprocess.Popen([dustagg_exe, "erode", sweep, "--backend", "reference", "--output", "out", "--jobs", "2"],
-                            cwd=tmp_path, stderr=subprocess.PIPE, text=True)
+    pool = subprocess.Popen([dustagg_exe, "erode", sweep, "--backend", "reference", "--output", "out", "--jobs", "2",
+                             "--progress-every", "0.5"], cwd=tmp_path, stderr=subprocess.PIPE, text=True)
     staging = tmp_path / ".out.partial"
     victim = wait_until(lambda: running_launches(staging), what="a running launch")[0]
     os.kill(victim["pid"], signal.SIGKILL)
     _, err = pool.communicate(timeout=300)
     assert pool.returncode == 1, err
     assert "killed by signal 9" in err and "did not finish" in err
+    # Progress: a total (done, running, pending, elapsed) and a line per worker with how far its launch is.
+    assert re.search(r"^dustagg erode: \d done, \d running, \d pending of 6 runs; elapsed 0m\d\ds", err, re.M), err
+    assert re.search(r"^  worker [12]: launch \d \(\S+\): [0-9.e+-]+ of at most 2 us simulated, [0-9.e+]+ steps/s$", err, re.M), err
     status = subprocess.run([dustagg_exe, "erode", "--status", "out"], cwd=tmp_path, capture_output=True, text=True, check=True)
     assert "5 of 6 runs done" in status.stdout and "interrupted" in status.stdout, status.stdout
     finished = {p.name: p.stat().st_mtime_ns for p in staging.glob("runs/*.json")}
