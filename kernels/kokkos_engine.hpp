@@ -368,11 +368,11 @@ class KokkosEngine final : public Engine {
     auto q = q_;
     Kokkos::parallel_reduce(
         "dustagg::predict", Kokkos::RangePolicy<Space>(0, n_),
-        KOKKOS_LAMBDA(const int p, double& moved2) {
+        KOKKOS_LAMBDA(const int p, typename LargestMove::value_type& largest) {
           const Vec3 moved = row(x_old, p) + (row(v, p) * dt + row(f, p) * (dt * dt / (2.0 * m)));  // the reference's association
           set_row(x, p, moved);
           const double d2 = (moved - row(x_search, p)).squaredNorm();
-          if (!(d2 <= moved2)) moved2 = d2;  // NaN propagates, forcing a new search
+          if (!(d2 <= largest.val)) largest.val = d2, largest.loc = p;  // NaN propagates, forcing a new search
           const Vec3 spin = row(w, p) + row(t, p) * (dt / (2.0 * inertia));
           const double angle = spin.norm() * dt;
           if (angle > 0.0) {
@@ -381,7 +381,7 @@ class KokkosEngine final : public Engine {
             q(p, 0) = turned.w(), q(p, 1) = turned.x(), q(p, 2) = turned.y(), q(p, 3) = turned.z();
           }
         },
-        Kokkos::Max<double>(moved_since_search2_));
+        LargestMove(largest_move_));
   }
 
   // ---- 3a: cell list and touching pairs ----------------------------------------------------------
@@ -441,21 +441,12 @@ class KokkosEngine final : public Engine {
   // fast projectile over a resting cake then waits twice as long for a new search).
   bool candidates_valid() const {
     if (candidate_count_.extent(0) == 0) return false;
-    const double skin = skin_m(), largest2 = moved_since_search2_;
+    const double skin = skin_m(), largest2 = largest_move_.val;
     if (largest2 < 0.25 * skin * skin) return true;
     if (!(largest2 < skin * skin)) return false;  // also NaN
     auto x = x_;
     auto x_search = x_at_search_;
-    using Largest = Kokkos::MaxLoc<double, int>;
-    typename Largest::value_type largest;
-    Kokkos::parallel_reduce(
-        "dustagg::largest_move", Kokkos::RangePolicy<Space>(0, n_),
-        KOKKOS_LAMBDA(const int p, typename Largest::value_type& best) {
-          const double d2 = (row(x, p) - row(x_search, p)).squaredNorm();
-          if (d2 > best.val) best.val = d2, best.loc = p;
-        },
-        Largest(largest));
-    const int mover = largest.loc;
+    const int mover = largest_move_.loc;
     double next2 = 0.0;
     Kokkos::parallel_reduce(
         "dustagg::next_largest_move", Kokkos::RangePolicy<Space>(0, n_),
@@ -496,7 +487,7 @@ class KokkosEngine final : public Engine {
     Kokkos::deep_copy(start, 0);
     Kokkos::deep_copy(fill, 0);
     Kokkos::deep_copy(x_at_search_, x_);
-    moved_since_search2_ = 0.0;
+    largest_move_.val = 0.0;
     const int n = n_;
     // Counting sort of particles by hashed cell.
     Kokkos::parallel_for(
@@ -771,7 +762,7 @@ class KokkosEngine final : public Engine {
           for (int w = 0; w < walls; ++w) moved(k * walls + w) = source(from(k) * walls + w);
         });
     std::swap(wall_contact_, wall_contact_spare_);
-    refresh_wall_bits();
+    permute_rows(wall_in_contact_, spare_ints_, from, n_);
   }
 
   // A view of `extent` rows, allocated (uninitialised) only when it has another size: a sort allocates
@@ -1432,7 +1423,9 @@ class KokkosEngine final : public Engine {
   View<int**> slot_, slot_partner_, new_partners_, candidates_, free_candidates_;
   View<int*> candidate_count_, free_count_;
   bool free_candidates_valid_ = false;  // free_candidates_ agree with the candidates and the slots
-  double moved_since_search2_ = 0.0;  // the largest squared displacement since the last search, m^2
+  // The largest squared displacement since the last search (m^2) and the stored index that moved it.
+  using LargestMove = Kokkos::MaxLoc<double, int>;
+  typename LargestMove::value_type largest_move_{};
   bool geometry_valid_ = false;  // contact_normal_, contact_distance_ and contact_radius_ hold the current positions' values
   View<double* [3]> x_at_search_;
   CellHash cell_hash_{};

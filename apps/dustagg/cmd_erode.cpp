@@ -69,7 +69,7 @@ void run_task(const ErodeOptions& o) {
   const SweepWork work = open_sweep_work(o.output, Access::worker);
   const LaunchOutcome outcome = run_launch(work, o.task, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
   if (outcome == LaunchOutcome::busy) {
-    const LaunchStatus s = work.statuses()[o.task];
+    const LaunchStatus s = work.status(o.task);
     throw std::runtime_error(fmt::format("launch {} of '{}' is being run by another process{}", o.task, o.output,
                                          s.record ? " (" + s.record->worker.describe() + ")" : ""));
   }

@@ -76,12 +76,6 @@ std::string common_header(const SweepWork& work, const SlurmOptions& o, const st
   return h;
 }
 
-void write_file(const fs::path& path, const std::string& text) {
-  StagedFile staged(path, /*overwrite=*/true);
-  std::ofstream(staged.staging()) << text;
-  staged.commit();
-}
-
 // The limit of every array task: the longest launch left, by the cost model.
 std::string array_time_limit(const SweepWork& work, const SlurmOptions& o, const std::vector<int>& launches) {
   if (o.time_limit != "auto") return o.time_limit;
@@ -137,7 +131,6 @@ std::vector<std::string> active_slurm_jobs(const fs::path& sweep_dir) {
 }
 
 void submit_to_slurm(SweepWork& work, const SlurmOptions& o) {
-  if (!on_path("sbatch")) throw std::runtime_error("--slurm needs Slurm's sbatch, which is not on PATH");
   const std::vector<std::string> active = active_slurm_jobs(work.path());
   if (!active.empty())
     throw std::runtime_error(fmt::format("tasks of '{}' are still queued or running in Slurm (jobs {}): wait for them or scancel them "
@@ -159,14 +152,14 @@ void submit_to_slurm(SweepWork& work, const SlurmOptions& o) {
     array += "# One task per launch of launches.json; OpenMP builds use the cores Slurm gives the task.\n";
     array += "export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}\n";
     array += fmt::format("exec {} erode --output {} --task \"$SLURM_ARRAY_TASK_ID\"\n", quoted(exe), quoted(target));
-    write_file(slurm / "array.sbatch", array);
+    write_text_file(slurm / "array.sbatch", array);
   }
   std::string collect = common_header(work, o, name + "-collect", "collect-%j.out") + rerun;
   collect += "#SBATCH --time=0-00:30:00\n";
   collect += fmt::format("{} erode --collect {} || exit $?\n", quoted(exe), quoted(target));
   collect += fmt::format("{} plot {} || echo 'dustagg: the figures were not made (see above); the results are complete'\n", quoted(exe),
                          quoted(target));
-  write_file(slurm / "collect.sbatch", collect);
+  write_text_file(slurm / "collect.sbatch", collect);
   fmt::print("{}: {} of {} launches to run; scripts in {}\n", work.sweep.name, launches.size(), work.plan.launches.size(), slurm.string());
   if (!o.submit) {
     fmt::print("submit them with: dustagg erode --resume {} --slurm --submit (or sbatch them yourself, collect.sbatch with "
@@ -190,7 +183,7 @@ void submit_to_slurm(SweepWork& work, const SlurmOptions& o) {
   submission["collect_job"] = c.text.substr(0, c.text.find(';'));
   nlohmann::json jobs = read_jobs(work.path());
   jobs.push_back(submission);
-  write_file(jobs_file(work.path()), jobs.dump(1) + "\n");
+  write_text_file(jobs_file(work.path()), jobs.dump(1) + "\n");
   fmt::print("submitted: array job {} ({} tasks), collect job {}\n", array_job.empty() ? "none" : array_job, launches.size(),
              submission["collect_job"].get<std::string>());
 }

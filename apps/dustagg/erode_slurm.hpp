@@ -25,7 +25,8 @@ struct SlurmOptions {
 double launch_time_limit_s(double estimated_s);
 std::string slurm_time(double seconds);  // "D-HH:MM:SS", rounded up to the minute
 
-// Writes the scripts; with options.submit, submits them and leaves the directory to the jobs.
+// Writes the scripts; with options.submit, submits them and leaves the directory to the jobs (the
+// caller has checked, before making the directory, that sbatch is on PATH).
 void submit_to_slurm(SweepWork& work, const SlurmOptions& options);
 
 // Whether a command is on PATH (sbatch, squeue).

@@ -18,12 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void write_text(const fs::path& path, const std::string& text) {
-  StagedFile staged(path, /*overwrite=*/true);
-  std::ofstream(staged.staging()) << text;
-  staged.commit();
-}
-
 // The body left after the last barrage (before/after pictures, the paper's Fig. 4).
 Sample body_after(const ExperimentResult& r) {
   Sample s;
@@ -94,7 +88,7 @@ SweepWork create_sweep_work(const NewSweep& request) {
   for (const SweepTarget& t : sweep.targets) inputs.emplace_back(t.sample.file);
   StagedDirectory dir = StagedDirectory::resumable(default_output(request.output, sweep), request.overwrite, inputs);
   fs::copy_file(request.sweep_file, dir.staging() / "sweep.toml", fs::copy_options::overwrite_existing);
-  write_text(dir.staging() / "sweep_info.json",
+  write_text_file(dir.staging() / "sweep_info.json",
              nlohmann::json{{"source", fs::absolute(request.sweep_file).string()},
                             {"base_dir", fs::absolute(request.sweep_file).parent_path().string()},
                             {"backend", backend},
@@ -119,8 +113,9 @@ SweepWork open_sweep_work(const fs::path& target, Access access) {
 
 LaunchOutcome run_launch(const SweepWork& work, int launch, const std::function<void(const std::string&)>& report) {
   const std::vector<SweepRun> members = launch_runs(work.plan, launch, work.runs);
-  if (unfinished(work, members).empty()) return LaunchOutcome::already_done;
-  std::optional<LaunchClaim> claim = LaunchClaim::claim(work.path(), launch, ids_of(unfinished(work, members)));
+  const std::vector<SweepRun> left = unfinished(work, members);
+  if (left.empty()) return LaunchOutcome::already_done;
+  std::optional<LaunchClaim> claim = LaunchClaim::claim(work.path(), launch, ids_of(left));
   if (!claim) return LaunchOutcome::busy;
   // Again under the claim: another process may have finished them between the two looks.
   const std::vector<SweepRun> batch = unfinished(work, members);

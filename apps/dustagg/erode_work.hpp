@@ -24,6 +24,7 @@ struct SweepWork {
 
   const std::filesystem::path& path() const { return dir.staging(); }
   std::vector<LaunchStatus> statuses() const { return launch_statuses(path(), plan); }
+  LaunchStatus status(int launch) const { return launch_status(path(), plan, launch); }
 };
 
 // A new sweep directory from a sweep file: the sweep copied with its provenance and its launches planned.

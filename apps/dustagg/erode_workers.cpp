@@ -142,7 +142,7 @@ PoolOutcome run_worker_pool(const SweepWork& work, int jobs, double report_every
         if (w.pid != pid) continue;
         const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w.started).count();
         const std::string log = (work.path() / "launches" / fmt::format("{}.log", w.launch)).string();
-        const LaunchStatus s = work.statuses()[w.launch];
+        const LaunchStatus s = work.status(w.launch);
         if (s.state == LaunchState::done) {
           ++finished_here, finished_wall_s += wall_s;
           std::fprintf(stderr, "dustagg erode: launch %d finished (%s)\n", w.launch, duration_text(wall_s).c_str());

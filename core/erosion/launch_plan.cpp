@@ -32,10 +32,7 @@ LaunchPlan plan_launches(const std::vector<SweepRun>& runs, int members_per_laun
 void write_launch_plan(const fs::path& path, const LaunchPlan& plan) {
   nlohmann::json launches = nlohmann::json::array();
   for (const auto& ids : plan.launches) launches.push_back(ids);
-  StagedFile staged(path, /*overwrite=*/true);
-  std::ofstream(staged.staging()) << nlohmann::json{{"members_per_launch", plan.members_per_launch}, {"launches", launches}}.dump(1)
-                                  << "\n";
-  staged.commit();
+  write_text_file(path, nlohmann::json{{"members_per_launch", plan.members_per_launch}, {"launches", launches}}.dump(1) + "\n");
 }
 
 LaunchPlan read_launch_plan(const fs::path& path, const std::vector<SweepRun>& runs) {

@@ -8,6 +8,8 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include "io/atomic_output.hpp"
+
 namespace dustagg {
 
 namespace fs = std::filesystem;
@@ -46,12 +48,8 @@ std::optional<LaunchRecord> read_record(const fs::path& path) {
   return r;
 }
 
-// Written beside the target and renamed onto it: a reader sees the old record or the new one.
-void write_record(const fs::path& path, const LaunchRecord& r) {
-  const fs::path temporary = path.string() + fmt::format(".{}.tmp", ::getpid());
-  std::ofstream(temporary) << to_json(r).dump() << "\n";
-  fs::rename(temporary, path);
-}
+// Replaced atomically: a reader sees the old record or the new one.
+void write_record(const fs::path& path, const LaunchRecord& r) { write_text_file(path, to_json(r).dump() + "\n"); }
 
 }  // namespace
 
@@ -130,32 +128,32 @@ const char* launch_state_name(LaunchState state) {
   return "?";
 }
 
+LaunchStatus launch_status(const fs::path& sweep_dir, const LaunchPlan& plan, int launch) {
+  LaunchStatus s;
+  s.launch = launch;
+  for (const std::string& id : plan.launches.at(static_cast<std::size_t>(launch)))
+    if (!fs::exists(sweep_dir / "runs" / (id + ".json"))) s.runs_left.push_back(id);
+  if (s.runs_left.empty()) {
+    s.state = LaunchState::done;
+    return s;
+  }
+  bool locked = false;
+  const int fd = ::open(launch_file(sweep_dir, launch, "lock").c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) {
+    locked = ::flock(fd, LOCK_SH | LOCK_NB) != 0;
+    ::close(fd);
+  }
+  const auto running = read_record(launch_file(sweep_dir, launch, "running.json"));
+  const auto failed = read_record(launch_file(sweep_dir, launch, "failed.json"));
+  if (locked) s.state = LaunchState::running, s.record = running;
+  else if (failed) s.state = LaunchState::failed, s.record = failed;
+  else if (running) s.state = LaunchState::interrupted, s.record = running;  // its process died or was killed
+  return s;
+}
+
 std::vector<LaunchStatus> launch_statuses(const fs::path& sweep_dir, const LaunchPlan& plan) {
   std::vector<LaunchStatus> out;
-  for (std::size_t l = 0; l < plan.launches.size(); ++l) {
-    const int launch = static_cast<int>(l);
-    LaunchStatus s;
-    s.launch = launch;
-    for (const std::string& id : plan.launches[l])
-      if (!fs::exists(sweep_dir / "runs" / (id + ".json"))) s.runs_left.push_back(id);
-    if (s.runs_left.empty()) {
-      s.state = LaunchState::done;
-      out.push_back(s);
-      continue;
-    }
-    bool locked = false;
-    const int fd = ::open(launch_file(sweep_dir, launch, "lock").c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd >= 0) {
-      locked = ::flock(fd, LOCK_SH | LOCK_NB) != 0;
-      ::close(fd);
-    }
-    const auto running = read_record(launch_file(sweep_dir, launch, "running.json"));
-    const auto failed = read_record(launch_file(sweep_dir, launch, "failed.json"));
-    if (locked) s.state = LaunchState::running, s.record = running;
-    else if (failed) s.state = LaunchState::failed, s.record = failed;
-    else if (running) s.state = LaunchState::interrupted, s.record = running;  // its process died or was killed
-    out.push_back(s);
-  }
+  for (std::size_t l = 0; l < plan.launches.size(); ++l) out.push_back(launch_status(sweep_dir, plan, static_cast<int>(l)));
   return out;
 }
 

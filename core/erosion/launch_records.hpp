@@ -64,7 +64,8 @@ struct LaunchStatus {
 // "barrage 1 of 2, 1.2 of at most 3 us simulated, 3400 steps/s" (empty before the first report).
 std::string describe_clock(const LaunchClock& clock);
 
-// Every launch of the plan, by its files under sweep_dir.
+// Launch I of the plan, and every launch, by their files under sweep_dir.
+LaunchStatus launch_status(const std::filesystem::path& sweep_dir, const LaunchPlan& plan, int launch);
 std::vector<LaunchStatus> launch_statuses(const std::filesystem::path& sweep_dir, const LaunchPlan& plan);
 
 // The lock files of a finished sweep, removed before it is committed (records stay only while useful).

@@ -84,13 +84,7 @@ void write_run_file(const std::string& path, const std::vector<ResultRow>& rows)
     for (const auto& [name, cell] : row.cells) std::visit([&object, &name = name](const auto& v) { object[name] = v; }, cell);
     out["rows"].push_back(object);
   }
-  StagedFile staged(path, /*overwrite=*/true);
-  {
-    std::ofstream file(staged.staging());
-    file << out.dump(1) << "\n";
-    if (!file) throw std::runtime_error(fmt::format("cannot write '{}'", path));
-  }
-  staged.commit();
+  write_text_file(path, out.dump(1) + "\n");
 }
 
 std::vector<ResultRow> read_run_file(const std::string& path) {

@@ -226,4 +226,14 @@ void StagedFile::commit() {
   committed_ = true;
 }
 
+void write_text_file(const fs::path& path, const std::string& text) {
+  StagedFile staged(path, /*overwrite=*/true);
+  {
+    std::ofstream file(staged.staging());
+    file << text;
+    if (!file) throw std::runtime_error(fmt::format("cannot write '{}'", path.string()));
+  }
+  staged.commit();
+}
+
 }  // namespace dustagg

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace dustagg {
@@ -77,5 +78,8 @@ class StagedFile {
   std::filesystem::path target_, staging_;
   bool committed_ = false;
 };
+
+// A whole text file replaced atomically (StagedFile); throws naming `path` when it cannot be written.
+void write_text_file(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace dustagg
