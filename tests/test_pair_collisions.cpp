@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include <fmt/format.h>
 
 #include "experiments/pair_collision.hpp"
 #include "physics/characteristic.hpp"
@@ -35,6 +38,23 @@ TEST(PairCollision, HeadOnStickingVelocityWithoutDampingIsTheEnergyBalance) {
   const StickingVelocity v = find_sticking_velocity(setup_for(1.0, 0.0, DampingModel::none), reference_factory);
   EXPECT_LE(v.lowest_bouncing_m_s - v.highest_sticking_m_s, 1e-3 * v.lowest_bouncing_m_s);
   EXPECT_NEAR(v.highest_sticking_m_s / analytic, 1.0, 5e-3);
+}
+
+TEST(PairCollision, AnOverdampedPairIsReportedAsStickingAtEverySpeedTheStepResolves) {
+  // At T_vis = 5e-11 s (4 x silicate's) the viscoelastic force holds the pair at every speed up to the
+  // step's limit 0.1 r / dt (306 m/s at the default dt): the search must stop there and say so, not ask
+  // the step for a speed it cannot resolve.
+  PairCollisionSetup setup = setup_for(1.0, 0.0, DampingModel::viscoelastic);
+  setup.engine.material.viscoelastic_time_s = 5e-11;
+  const double limit_m_s = highest_resolved_speed_m_s(setup.engine);
+  EXPECT_NEAR(limit_m_s, 0.1 * setup.engine.material.radius_m / setup.engine.dt_s, 1e-12 * limit_m_s);
+  try {
+    find_sticking_velocity(setup, reference_factory);
+    ADD_FAILURE() << "an overdamped pair has no sticking velocity below the step's limit";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(fmt::format("sticks at every speed up to {:.4g} m/s", limit_m_s)), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(PairCollision, MomentumAndAngularMomentumAreConservedToRoundOff) {

@@ -1,5 +1,6 @@
 #include "experiments/pair_collision.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -23,12 +24,17 @@ void validate(const PairCollisionSetup& setup) {
     throw std::invalid_argument(fmt::format("dt must lie in [P_s/1e4, 0.05 P_s] = [{:.4g}, {:.4g}] s, got {} s", dt_min_s,
                                             scales.dt_max_s, setup.engine.dt_s));
   validate(setup.engine, 2);
-  const double closing_m = setup.speed_m_s * setup.engine.dt_s, r = setup.engine.material.radius_m;
-  if (closing_m > 0.1 * r)
+  if (setup.speed_m_s > highest_resolved_speed_m_s(setup.engine)) {
+    const double r = setup.engine.material.radius_m;
     throw std::invalid_argument(fmt::format("speed {} m/s closes {:.3g} m per step of {:.4g} s, more than a tenth of the radius "
                                             "({:.3g} m): at this dt the speed may be at most {:.4g} m/s (or lower --dt)",
-                                            setup.speed_m_s, closing_m, setup.engine.dt_s, 0.1 * r, 0.1 * r / setup.engine.dt_s));
+                                            setup.speed_m_s, setup.speed_m_s * setup.engine.dt_s, setup.engine.dt_s, 0.1 * r,
+                                            highest_resolved_speed_m_s(setup.engine)));
+  }
 }
+
+// A step may close at most a tenth of the radius, or the contact is entered too deep to resolve.
+double highest_resolved_speed_m_s(const EngineConfig& engine) { return 0.1 * engine.material.radius_m / engine.dt_s; }
 
 double energy_residual(const PairCollisionResult& r) {
   return (r.energy.total() - r.initial_energy_J) / std::fabs(r.initial_energy_J);
@@ -122,15 +128,18 @@ StickingVelocity find_sticking_velocity(PairCollisionSetup setup, const EngineFa
     setup.speed_m_s = speed;
     return run_pair_collision(setup, make_engine).stuck;
   };
-  constexpr double lowest_probe_m_s = 1e-3, highest_probe_m_s = 1e3;
+  // Probe no faster than the step resolves: a strongly damped pair (large T_vis) sticks at every such speed.
+  constexpr double lowest_probe_m_s = 1e-3;
+  const double highest_probe_m_s = std::min(1e3, highest_resolved_speed_m_s(setup.engine));
   double lo = lowest_probe_m_s, hi = 2.0 * lowest_probe_m_s;
   if (!sticks(lo))
     throw std::runtime_error(fmt::format("the pair bounces even at {} m/s: no sticking velocity above it", lo));
   while (sticks(hi)) {
     lo = hi;
-    hi *= 2.0;
-    if (hi > highest_probe_m_s)
-      throw std::runtime_error(fmt::format("the pair still sticks at {} m/s", highest_probe_m_s));
+    if (hi == highest_probe_m_s)
+      throw std::runtime_error(fmt::format("the pair sticks at every speed up to {:.4g} m/s, the highest this dt "
+                                           "resolves (lower --dt to probe faster)", highest_probe_m_s));
+    hi = std::min(2.0 * hi, highest_probe_m_s);
   }
   while (hi - lo > relative_width * hi) {
     const double mid = 0.5 * (lo + hi);

@@ -29,6 +29,9 @@ struct PairCollisionSetup {
 // step, far outside JKR's small-compression range, or pass through each other.
 void validate(const PairCollisionSetup& setup);
 
+// The highest approach speed the engine's step resolves (m/s).
+double highest_resolved_speed_m_s(const EngineConfig& engine);
+
 // The two monomers, just out of contact, approaching along x with impact parameter offset * 2r.
 Particles pair_collision_particles(const PairCollisionSetup& setup);
 
