@@ -9,9 +9,10 @@ args=(run "$scene" --set run.steps=1500 --set run.output_every=250 --backend ref
 "$dustagg" "${args[@]}" --output whole > /dev/null 2>&1 || fail "the uninterrupted run failed"
 "$dustagg" "${args[@]}" --output killed > /dev/null 2>&1 &
 pid=$!
-# Kill it a moment after its first checkpoint appeared (checkpoints are renamed into place whole).
+# Kill it a moment after its first checkpoint past step 0 (the one that marks the directory resumable;
+# the step-0 checkpoint does not, and on a loaded machine step 100 may come seconds after it).
 for _ in $(seq 1 600); do
-  [ -s .killed.partial/checkpoint.h5 ] && break
+  [ -e .killed.partial/.resumable ] && break
   sleep 0.1
 done
 sleep 1
