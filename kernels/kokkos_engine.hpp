@@ -23,6 +23,7 @@
 
 #include "effect_set.hpp"
 #include "engine/engine.hpp"
+#include "physics/cell_index.hpp"
 #include "physics/characteristic.hpp"
 #include "physics/contact_interaction.hpp"
 
@@ -385,9 +386,7 @@ class KokkosEngine final : public Engine {
   }
 
   // ---- 3a: cell list and touching pairs ----------------------------------------------------------
-  KOKKOS_INLINE_FUNCTION static std::int64_t cell_of(double coordinate, double width) {
-    return static_cast<std::int64_t>(kokkos_math::floor(coordinate / width));
-  }
+  KOKKOS_INLINE_FUNCTION static std::int64_t cell_of(double coordinate, double width) { return cell_index(coordinate, width); }
   // The x cell index of a particle of `group`: each group gets its own region of the cell grid, a
   // million cells apart (an odd stride, so the regions also land in different buckets of the hash), and
   // overlapping ensemble members rarely share a bucket.

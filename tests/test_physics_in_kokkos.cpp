@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "host_flavour.hpp"
 #include "physics/jkr.hpp"
 #include "physics/tangential.hpp"
 
@@ -46,6 +47,13 @@ TEST(PhysicsInKokkos, JkrAndSlidingInAKernelMatchTheHost) {
   }
   // And the numbers are the physics: the equilibrium radius is a0.
   EXPECT_NEAR(jkr_contact_radius(law, law.delta0_m) / law.a0_m, 1.0, 1e-12);
+}
+
+TEST(PhysicsInKokkos, TheKokkosFlavourOfAFormulaIsADifferentFunctionFromTheHostOne) {
+  // Were both flavours one name, this binary would hold two inline definitions of it (Kokkos's math
+  // here, std:: there) and the linker would keep one of them for both translation units.
+  double (*const formula)(const ContactLaw&, const double&) = &jkr_contact_radius<double>;
+  EXPECT_NE(reinterpret_cast<const void*>(formula), host_flavour_of_jkr_contact_radius());
 }
 
 }  // namespace

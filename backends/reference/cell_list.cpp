@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <cstdint>
+
+#include "physics/cell_index.hpp"
 
 namespace dustagg::reference {
 namespace {
@@ -23,7 +24,7 @@ std::vector<std::pair<int, int>> pairs_within(const std::vector<Vec3>& positions
   for (std::size_t p = 0; p < positions.size(); ++p) {
     Cell cell;
     cell[0] = group.empty() ? 0 : group[p];
-    for (int k = 0; k < 3; ++k) cell[k + 1] = static_cast<std::int64_t>(std::floor(positions[p][k] / cell_width_m));
+    for (int k = 0; k < 3; ++k) cell[k + 1] = cell_index(positions[p][k], cell_width_m);
     entries.push_back({cell, static_cast<int>(p)});
   }
   const auto by_cell = [](const Entry& a, const Entry& b) {

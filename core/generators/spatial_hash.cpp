@@ -1,10 +1,10 @@
 #include "generators/spatial_hash.hpp"
 
-#include <cmath>
+#include "physics/cell_index.hpp"
 
 namespace dustagg {
 
-std::int64_t SpatialHash::cell(double x) const { return static_cast<std::int64_t>(std::floor(x / width_)); }
+std::int64_t SpatialHash::cell(double x) const { return cell_index(x, width_); }
 
 SpatialHash::Key SpatialHash::key(std::int64_t ix, std::int64_t iy, std::int64_t iz) const {
   // 21 bits per axis, wrapped: distinct cells may share a key only 2^21 cells apart, which the

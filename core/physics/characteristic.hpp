@@ -26,10 +26,10 @@ struct CharacteristicScales {
   double equilibrium_distance_m;     // d_eq = 2r - delta0
 };
 
+DUSTAGG_FORMULAS_BEGIN
 inline CharacteristicScales characteristic_scales(const Material& mat) {
   const ContactLaw law = sphere_sphere_law(mat);
   const Monomer mono = make_monomer(mat);
-  const double pi = math::pi();
   const double a_zero_compression = jkr_contact_radius(law, 0.0);
   CharacteristicScales s{};
   s.energy_unit_J = law.pull_off_force_N * law.delta_c_m;
@@ -51,5 +51,6 @@ inline CharacteristicScales characteristic_scales(const Material& mat) {
   s.equilibrium_distance_m = 2.0 * mat.radius_m - law.delta0_m;
   return s;
 }
+DUSTAGG_FORMULAS_END
 
 }  // namespace dustagg

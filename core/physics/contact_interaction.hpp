@@ -19,6 +19,7 @@ struct NormalInteractionOf {
 };
 using NormalInteraction = NormalInteractionOf<double>;
 
+DUSTAGG_FORMULAS_BEGIN
 // compression_old: delta at the previous evaluation (at creation: at the start of the step);
 // rate_from_zero: a contact created in this step takes its damping rate from delta_old = 0 (§4a);
 // a: the contact radius at `compression`, jkr_contact_radius(law, compression).
@@ -43,6 +44,7 @@ DUSTAGG_HD NormalInteraction normal_interaction(const ContactLaw& law, DampingMo
   return normal_interaction_at(law, damping_model, dt_s, jkr_contact_radius(law, compression), compression,
                                compression_old, rate_from_zero, damping_old_N);
 }
+DUSTAGG_FORMULAS_END
 
 struct TangentialSwitches {
   bool rolling, sliding, twisting;
@@ -83,6 +85,7 @@ struct SpringStretch {
   Vector3<T> n1, n2, xi_s = Vector3<T>::Zero(), xi_r = Vector3<T>::Zero();
 };
 
+DUSTAGG_FORMULAS_BEGIN
 template <class T>
 DUSTAGG_HD SpringStretch<T> spring_stretch(const ContactLaw& law, TangentialSwitches fx, double radius_m,
                                            const Vector3<T>& n1, const Vector3<T>& n2, const Vector3<T>& normal) {
@@ -174,5 +177,6 @@ DUSTAGG_HD SpringEnergies broken_spring_loss(const SpringEnergies& last, const T
           0.5 * (last.sliding_J + at_end.elastic.sliding_J + at_end.dissipated.sliding_J),
           0.5 * (last.twisting_J + at_end.elastic.twisting_J + at_end.dissipated.twisting_J)};
 }
+DUSTAGG_FORMULAS_END
 
 }  // namespace dustagg

@@ -31,6 +31,7 @@ struct ContactLaw {
   int newton_iterations = 0;     // numerics: 0 = iterate the contact radius to round-off, else exactly this many
 };
 
+DUSTAGG_FORMULAS_BEGIN
 // E* = E / (2 (1 - nu^2)), the effective modulus of two equal spheres.
 inline double effective_modulus_Pa(const Material& mat) {
   return mat.youngs_modulus_Pa / (2.0 * (1.0 - mat.poisson_ratio * mat.poisson_ratio));
@@ -79,6 +80,7 @@ inline ContactLaw make_contact_law(const Material& mat, double reduced_radius_m)
 // The two contact laws of a material: monomer-monomer (R = r/2) and monomer-wall (R = r).
 inline ContactLaw sphere_sphere_law(const Material& mat) { return make_contact_law(mat, 0.5 * mat.radius_m); }
 inline ContactLaw sphere_wall_law(const Material& mat) { return make_contact_law(mat, mat.radius_m); }
+DUSTAGG_FORMULAS_END
 
 // Mass and moment of inertia of one monomer.
 struct Monomer {
@@ -87,10 +89,12 @@ struct Monomer {
   double inertia_kg_m2;   // (2/5) m r^2
 };
 
+DUSTAGG_FORMULAS_BEGIN
 inline Monomer make_monomer(const Material& mat) {
   const double r = mat.radius_m;
   const double mass = 4.0 / 3.0 * math::pi() * r * r * r * mat.density_kg_m3;
   return Monomer{r, mass, 0.4 * mass * r * r};
 }
+DUSTAGG_FORMULAS_END
 
 }  // namespace dustagg

@@ -9,6 +9,7 @@ namespace dustagg {
 
 enum class DampingModel { viscoelastic, constant, none };
 
+DUSTAGG_FORMULAS_BEGIN
 // Viscoelastic damping of Krijt et al. (2013), the paper's Eq. (1): F = C_vis a v_delta.
 template <class T>
 DUSTAGG_HD T viscoelastic_damping_force(const ContactLaw& law, const T& a, const T& v_delta) {
@@ -30,5 +31,6 @@ DUSTAGG_HD T normal_damping_force(DampingModel model, const ContactLaw& law, con
   }
   return T(0.0);
 }
+DUSTAGG_FORMULAS_END
 
 }  // namespace dustagg

@@ -6,6 +6,7 @@
 
 namespace dustagg {
 
+DUSTAGG_FORMULAS_BEGIN
 // Compression delta(a) = a^2/R - (2/3) a0^(3/2) a^(1/2) / R  (physics.md §2.2).
 DUSTAGG_HD double jkr_compression(const ContactLaw& law, double a) {
   return (a * a - (2.0 / 3.0) * law.a0_32 * math::sqrt(a)) / law.reduced_radius_m;
@@ -64,5 +65,6 @@ DUSTAGG_HD T jkr_potential(const ContactLaw& law, const T& a) {
 // extension (delta < -delta_c), physics.md §2.4. Between them the contact keeps its history.
 DUSTAGG_HD bool jkr_contact_forms(double delta) { return delta > 0.0; }
 DUSTAGG_HD bool jkr_contact_breaks(const ContactLaw& law, double delta) { return delta < -law.delta_c_m; }
+DUSTAGG_FORMULAS_END
 
 }  // namespace dustagg

@@ -25,6 +25,7 @@ using Lanes = std::experimental::simd<double, std::experimental::simd_abi::deduc
 using LaneMask = Lanes::mask_type;
 constexpr int lane_count = int(Lanes::size());
 
+DUSTAGG_FORMULAS_BEGIN
 inline Lanes select(const LaneMask& m, const Lanes& a, const Lanes& b) {
   Lanes out = b;
   std::experimental::where(m, out) = a;
@@ -38,6 +39,7 @@ inline Lanes sqrt(const Lanes& x) { return std::experimental::sqrt(x); }
 inline Lanes fabs(const Lanes& x) { return std::experimental::abs(x); }
 inline Lanes fmax(const Lanes& a, double b) { return select(a > b, a, Lanes(b)); }  // as math::fmax: b where a is NaN
 }  // namespace math
+DUSTAGG_FORMULAS_END
 
 }  // namespace dustagg
 

@@ -11,6 +11,7 @@
 
 namespace dustagg {
 
+DUSTAGG_FORMULAS_BEGIN
 // Rolling displacement xi_r = R (n1 + n2)  (physics.md §3.3).
 template <class T>
 DUSTAGG_HD Vector3<T> rolling_displacement(const ContactLaw& law, const Vector3<T>& n1, const Vector3<T>& n2) {
@@ -84,6 +85,7 @@ DUSTAGG_HD double apply_inelastic_rolling(const ContactLaw& law, Vec3& n1, Vec3&
   const double length_after = math::sqrt(squared_norm(rolling_displacement(law, n1, n2)));
   return clamp_dissipation(law.k_roll_N_m, length, length_after);
 }
+DUSTAGG_FORMULAS_END
 
 template <class T>
 struct PairForceTorque {
@@ -92,6 +94,7 @@ struct PairForceTorque {
   Vector3<T> torque_j;
 };
 
+DUSTAGG_FORMULAS_BEGIN
 // Sliding: F_i = (k_s r^2 / d)(dn . nc) dn_perp, tau_i = -k_s r^2 (n1 x dn_perp),
 // tau_j = +k_s r^2 (n2 x dn_perp)  (physics.md §3.4).
 template <class T>
@@ -148,5 +151,6 @@ template <class T>
 DUSTAGG_HD T spring_energy(double stiffness, const T& displacement_squared) {
   return 0.5 * stiffness * displacement_squared;
 }
+DUSTAGG_FORMULAS_END
 
 }  // namespace dustagg

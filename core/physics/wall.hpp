@@ -14,6 +14,7 @@
 
 namespace dustagg {
 
+DUSTAGG_FORMULAS_BEGIN
 // Compression of a monomer of radius r whose centre is at height h above the wall plane.
 DUSTAGG_HD double wall_compression(double radius_m, double height_m) { return radius_m - height_m; }
 
@@ -49,12 +50,14 @@ DUSTAGG_HD double apply_inelastic_wall_rolling(const ContactLaw& wall_law, Vec3&
   const double length_after = wall_rolling_displacement(wall_law, n1, nw).norm();
   return clamp_dissipation(wall_law.k_roll_N_m, length, length_after);
 }
+DUSTAGG_FORMULAS_END
 
 struct WallForceTorque {
   Vec3 force;
   Vec3 torque;
 };
 
+DUSTAGG_FORMULAS_BEGIN
 // Sliding on a wall: F = -k_s xi_s at the contact point x + r n1, so tau = r n1 x F.
 DUSTAGG_HD WallForceTorque wall_sliding_force_torque(const ContactLaw& wall_law, double radius_m,
                                                      const Vec3& xi_s, const Vec3& n1) {
@@ -68,5 +71,6 @@ DUSTAGG_HD WallForceTorque wall_sliding_force_torque(const ContactLaw& wall_law,
 DUSTAGG_HD Vec3 wall_rolling_torque(const ContactLaw& wall_law, const Vec3& n1, const Vec3& nw) {
   return -wall_law.k_roll_N_m * wall_law.reduced_radius_m * wall_law.reduced_radius_m * n1.cross(nw);
 }
+DUSTAGG_FORMULAS_END
 
 }  // namespace dustagg

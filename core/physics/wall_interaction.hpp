@@ -38,6 +38,7 @@ struct WallStepResult {
   double contact_J = 0.0;             // -U(0) at creation, +U(a_break) at breaking (§2.4)
 };
 
+DUSTAGG_FORMULAS_BEGIN
 // Rolling, sliding and twisting against the wall, which neither moves nor turns: the same order as
 // tangential_interaction (sliding, then rolling corrections; twisting clamp).
 DUSTAGG_HD TangentialInteraction wall_tangential(const ContactLaw& law, TangentialSwitches fx, double radius_m,
@@ -81,6 +82,7 @@ DUSTAGG_HD TangentialInteraction wall_tangential(const ContactLaw& law, Tangenti
   }
   return out;
 }
+DUSTAGG_FORMULAS_END
 
 struct WallMotion {
   Vec3 x, x_old;      // centre now and at the start of the step
@@ -88,6 +90,7 @@ struct WallMotion {
   Vec3 omega, torque_old;
 };
 
+DUSTAGG_FORMULAS_BEGIN
 // The whole step of one monomer-wall pair. first_evaluation: the engine's construction, where touching
 // monomers start in contact with delta_old = delta (§10.6) and nothing is booked.
 // Whether wall_contact_step can do anything for a particle at x and this wall: act on a contact, or
@@ -149,5 +152,6 @@ DUSTAGG_HD WallStepResult wall_contact_step(const ContactLaw& law, DampingModel 
   c.springs_old = out.elastic;
   return out;
 }
+DUSTAGG_FORMULAS_END
 
 }  // namespace dustagg
