@@ -11,6 +11,7 @@
 #include <regex>
 
 #include "commands.hpp"
+#include "erode_interim.hpp"
 #include "erode_slurm.hpp"
 #include "erode_status.hpp"
 #include "erode_work.hpp"
@@ -24,7 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct ErodeOptions {
-  std::string sweep, backend, output, resume, status, collect, jobs = "1";
+  std::string sweep, backend, output, resume, status, collect, interim, jobs = "1";
   bool overwrite = false, dry_run = false, slurm = false;
   int stop_after_runs = 0;
   int members_per_launch = 0;  // 0: the sweep's run.members_per_launch
@@ -140,6 +141,11 @@ void erode(const ErodeOptions& o) {
   if (!o.status.empty()) return print_sweep_status(o.status);
   if (o.task >= 0) return run_task(o);
   if (!o.collect.empty()) return collect(o.collect);
+  if (!o.interim.empty()) {
+    fs::path dir = fs::path(o.interim).lexically_normal();
+    if (!dir.has_filename()) dir = dir.parent_path();  // DIR/ names DIR
+    return write_interim_tables(dir, o.output.empty() ? dir.string() + "-interim" : o.output, o.overwrite);
+  }
   const int jobs = job_count(o.jobs);
   if (o.slurm && jobs > 1) throw std::invalid_argument("--jobs is for this machine, --slurm for a cluster: give one of them");
   if (o.slurm && !on_path("sbatch")) throw std::runtime_error("--slurm needs Slurm's sbatch, which is not on PATH");
@@ -185,6 +191,8 @@ void add_erode_command(CLI::App& app) {
       ->check(non_negative_whole_number);
   cmd->add_option("--status", o->status, "Show which runs of the sweep in DIR are done, running, failed or pending");
   cmd->add_option("--collect", o->collect, "Merge the finished runs of DIR into its tables and fits (the Slurm collect job)");
+  cmd->add_option("--interim", o->interim,
+                  "Tables and fits of the runs of the unfinished sweep DIR finished so far, into --output (default: DIR-interim)");
   cmd->add_flag("--slurm", o->slurm, "Write a Slurm job array (one task per launch) and a collect job into DIR/slurm");
   cmd->add_flag("--submit", o->slurm_options.submit, "With --slurm: submit both jobs with sbatch");
   cmd->add_option("--partition", o->slurm_options.partition, "With --slurm: the Slurm partition");

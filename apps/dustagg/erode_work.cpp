@@ -37,7 +37,7 @@ void write_picture_sample(const fs::path& path, const Sample& sample, const Mate
   staged.commit();
 }
 
-fs::path run_file(const SweepWork& work, const SweepRun& run) { return work.path() / "runs" / (run.id + ".json"); }
+fs::path run_file(const SweepWork& work, const SweepRun& run) { return run_result_file(work.path(), run); }
 
 std::vector<SweepRun> unfinished(const SweepWork& work, const std::vector<SweepRun>& runs) {
   std::vector<SweepRun> out;
@@ -154,6 +154,28 @@ LaunchOutcome run_launch(const SweepWork& work, int launch, const std::function<
   return LaunchOutcome::ran;
 }
 
+fs::path run_result_file(const fs::path& dir, const SweepRun& run) { return dir / "runs" / (run.id + ".json"); }
+
+std::vector<ResultRow> result_rows_of(const fs::path& dir, const std::vector<SweepRun>& runs) {
+  std::vector<ResultRow> rows;
+  for (const SweepRun& run : runs)
+    for (const ResultRow& row : read_run_file(run_result_file(dir, run).string())) rows.push_back(row);
+  return rows;
+}
+
+void write_sweep_tables(const fs::path& dir, const std::vector<ResultRow>& rows, bool fit_unresolved) {
+  write_results_csv((dir / "results.csv").string(), rows);
+  write_results_h5((dir / "results.h5").string(), rows);
+  const SweepFits fits = fit_sweep(rows, fit_unresolved);
+  std::size_t left_out = 0;
+  for (const EpsilonFit& f : fits.epsilon) left_out += f.left_out;
+  if (left_out > 0)
+    std::fprintf(stderr, "dustagg erode: warning: %zu barrage(s) left out of the fits: they ended at run.max_duration with projectiles "
+                 "that never reached the target (column unresolved_projectile_monomers); lengthen the runs, or set "
+                 "run.fit_unresolved = true to fit them anyway\n", left_out);
+  write_fits((dir / "fits.json").string(), (dir / "fits.csv").string(), fits);
+}
+
 void collect_sweep(SweepWork& work) {
   const std::vector<SweepRun> left = unfinished(work, work.runs);
   if (!left.empty())
@@ -161,19 +183,8 @@ void collect_sweep(SweepWork& work) {
                                          work.runs.size(), work.dir.target().string(), left.front().id,
                                          left.size() > 1 ? ", ..." : "", work.dir.target().string()));
   // The table in the sweep's run order, however the runs were split across processes and launches.
-  std::vector<ResultRow> rows;
-  for (const SweepRun& run : work.runs)
-    for (const ResultRow& row : read_run_file(run_file(work, run).string())) rows.push_back(row);
-  write_results_csv((work.path() / "results.csv").string(), rows);
-  write_results_h5((work.path() / "results.h5").string(), rows);
-  const SweepFits fits = fit_sweep(rows, work.sweep.fit_unresolved);
-  std::size_t left_out = 0;
-  for (const EpsilonFit& f : fits.epsilon) left_out += f.left_out;
-  if (left_out > 0)
-    std::fprintf(stderr, "dustagg erode: warning: %zu barrage(s) left out of the fits: they ended at run.max_duration with projectiles "
-                 "that never reached the target (column unresolved_projectile_monomers); lengthen the runs, or set "
-                 "run.fit_unresolved = true to fit them anyway\n", left_out);
-  write_fits((work.path() / "fits.json").string(), (work.path() / "fits.csv").string(), fits);
+  const std::vector<ResultRow> rows = result_rows_of(work.path(), work.runs);
+  write_sweep_tables(work.path(), rows, work.sweep.fit_unresolved);
   remove_launch_locks(work.path());
   work.dir.commit();
   fmt::print("{}: {} runs ({} rows) on {}; results in {}\n", work.sweep.name, work.runs.size(), rows.size(), work.backend,

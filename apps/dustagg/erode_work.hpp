@@ -10,6 +10,7 @@
 
 #include "erosion/launch_plan.hpp"
 #include "erosion/launch_records.hpp"
+#include "erosion/results.hpp"
 #include "erosion/sweep.hpp"
 #include "io/atomic_output.hpp"
 
@@ -51,6 +52,13 @@ enum class LaunchOutcome { ran, already_done, busy };
 // it). A run counts as finished only once its result file is written; a failure is recorded for
 // `--status` and rethrown. `report` receives every line of progress.
 LaunchOutcome run_launch(const SweepWork& work, int launch, const std::function<void(const std::string&)>& report);
+
+// A run's result file in a sweep directory (it exists once the run has finished), and the rows of such
+// runs in the order given.
+std::filesystem::path run_result_file(const std::filesystem::path& dir, const SweepRun& run);
+std::vector<ResultRow> result_rows_of(const std::filesystem::path& dir, const std::vector<SweepRun>& runs);
+// results.csv, results.h5, fits.json and fits.csv of `rows` in `dir`.
+void write_sweep_tables(const std::filesystem::path& dir, const std::vector<ResultRow>& rows, bool fit_unresolved);
 
 // The tables and fits from every run's result file, then the directory committed under its name.
 // Throws, naming the runs left, when some have not finished.

@@ -1,6 +1,6 @@
 """dustagg erode --jobs N: local worker processes give the table of --jobs 1; a worker killed leaves its
 launch to --resume, which redoes only that; Ctrl-C stops every worker and leaves a directory that resumes;
-bad values of --jobs and --task are refused."""
+bad values of --jobs and --task are refused; --interim gives the tables of the runs finished so far."""
 import json
 import os
 import re
@@ -140,3 +140,31 @@ def test_the_dry_run_bounds_each_run_by_the_steps_it_takes_at_most(dustagg_exe, 
     rows = table(tmp_path / "out")
     assert all(row["ended_by"] == "max_duration" for row in rows)
     assert {row["run"]: int(row["steps"]) for row in rows} == bound
+
+
+def test_interim_tables_of_an_unfinished_sweep_are_its_finished_rows(dustagg_exe, serial, tmp_path):
+    # Two of the six runs done (as if interrupted): --interim writes their rows, as the finished sweep has
+    # them, and the fits of those rows, in a directory the readers take for a sweep's; the sweep itself is
+    # untouched and still resumes.
+    sweep = copy_sweep(dustagg_exe, tmp_path)
+    erode(dustagg_exe, sweep, "--backend", "kokkos-serial", "--output", "out", "--stop-after-runs", "2", cwd=tmp_path, check=False)
+    done = erode(dustagg_exe, "--interim", "out/", cwd=tmp_path)
+    interim = tmp_path / "out-interim"
+    assert "2 of its 6 runs" in done.stdout, done.stdout
+    finished = table(serial)
+    assert table(interim) == finished[:2]
+    info = json.loads((interim / "interim.json").read_text())
+    assert (info["runs_finished"], info["runs"]) == (2, 6)
+    from dustagg.readers import read_sweep
+    assert read_sweep(interim).results.rows == 2
+    # Asked again: the directory exists (refused), then replaced with --overwrite.
+    again = erode(dustagg_exe, "--interim", "out", cwd=tmp_path, check=False)
+    assert again.returncode == 1 and "out-interim" in again.stderr, again.stderr
+    erode(dustagg_exe, "--interim", "out", "--overwrite", cwd=tmp_path)
+    erode(dustagg_exe, "--resume", "out", cwd=tmp_path)
+    assert table(tmp_path / "out") == finished
+    # A finished sweep has its own tables; a directory that is no sweep is named.
+    done = erode(dustagg_exe, "--interim", "out", "--overwrite", cwd=tmp_path, check=False)
+    assert done.returncode == 1 and "'out' has finished" in done.stderr, done.stderr
+    done = erode(dustagg_exe, "--interim", "nothing", cwd=tmp_path, check=False)
+    assert done.returncode == 1 and "not an unfinished sweep" in done.stderr and not (tmp_path / "nothing-interim").exists()
