@@ -52,6 +52,7 @@ def test_the_command_on_two_sizes_of_one_kind(dustagg_exe, tmp_path, capsys):
     rows = [line for line in table.splitlines() if line.startswith("| pca |")]
     assert len(rows) == 3 and "8e+04" in rows[2], table  # two sizes and the extrapolation
     assert (tmp_path / "fig" / "size_trend.png").stat().st_size > 0
+    assert (tmp_path / "fig" / "epsilon_vs_velocity_pca.png").stat().st_size > 0  # the kind's targets together
 
 
 def test_one_size_of_each_kind_has_no_law(aggregate_sweep, capsys):

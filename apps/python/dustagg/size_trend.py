@@ -15,7 +15,8 @@ monomers), with the error propagated from the covariance. With two sizes the law
 points; an extrapolation over a factor of 50 or more in N rests on the form of the law, which is why the
 table also gives the value at the largest size measured.
 
-Prints a Markdown table; ``--figure DIR`` also saves ``size_trend`` (PDF, SVG, PNG) there.
+Prints a Markdown table; ``--figure DIR`` also saves there (PDF, SVG, PNG) ``size_trend`` (v_AE against
+N^(-1/3)) and, per kind, ``epsilon_vs_velocity_KIND`` (dustagg plot's figure for that kind's targets).
 """
 from __future__ import annotations
 
@@ -29,8 +30,9 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 from matplotlib.figure import Figure
 
+from . import figures
 from .figures import save_figure
-from .readers import read_sweep
+from .readers import Fits, Sweep, Table, read_sweep
 
 EXPONENT = -1.0 / 3.0
 PAPER_SIZES = {"pca": 8e4, "bam2": 1.5e5, "bcca": 6e4}
@@ -163,6 +165,22 @@ def size_trend_figure(series: Sequence[Series], laws: Dict[str, Dict[str, SizeLa
     return figure
 
 
+def kind_sweeps(directories: Sequence[Path]) -> Dict[str, Sweep]:
+    """The targets of each kind, from every sweep given, as one sweep (for dustagg plot's epsilon(v) figure
+    per kind)."""
+    sweeps = [read_sweep(d) for d in directories]
+    out: Dict[str, Sweep] = {}
+    for kind in sorted({str(k) for sweep in sweeps for k in sweep.results["target_kind"]}):
+        parts = [(sweep, sweep.results.select(target_kind=kind)) for sweep in sweeps]
+        parts = [(sweep, rows) for sweep, rows in parts if rows.rows > 0]
+        columns = set.intersection(*(set(rows) for _, rows in parts))
+        rows = Table({c: np.concatenate([r[c] for _, r in parts]) for c in sorted(columns)})
+        targets = set(rows["target"].tolist())
+        fits = Fits([f for sweep, _ in parts for f in sweep.fits.epsilon if f.target in targets])
+        out[kind] = Sweep(parts[0][0].directory, rows, fits)
+    return out
+
+
 def _size_option(text: str) -> Tuple[str, float]:
     kind, _, n = text.partition("=")
     try:
@@ -188,8 +206,12 @@ def main(argv=None) -> int:
     at = dict(PAPER_SIZES, **dict(args.at))
     print(markdown_table(series, laws, at))
     if args.figure:
-        for path in save_figure(size_trend_figure(series, laws, at), args.figure, "size_trend"):
-            print(f"wrote {path}")
+        drawn = [("size_trend", size_trend_figure(series, laws, at))]
+        drawn += [(f"epsilon_vs_velocity_{kind}", figures.epsilon_vs_velocity(sweep))
+                  for kind, sweep in kind_sweeps(args.directories).items()]
+        for stem, figure in drawn:
+            for path in save_figure(figure, args.figure, stem):
+                print(f"wrote {path}")
     return 0
 
 
