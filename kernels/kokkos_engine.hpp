@@ -146,6 +146,7 @@ class KokkosEngine final : public Engine {
     auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), id_);
     s.force_N.assign(n_, Vec3::Zero());
     s.torque_Nm.assign(n_, Vec3::Zero());
+    s.storage_order.assign(id.data(), id.data() + n_);
     for (int k = 0; k < n_; ++k) {
       s.force_N[id(k)] = Vec3(f(k, 0), f(k, 1), f(k, 2));
       s.torque_Nm[id(k)] = Vec3(t(k, 0), t(k, 1), t(k, 2));
@@ -213,12 +214,32 @@ class KokkosEngine final : public Engine {
     Kokkos::deep_copy(cur_.b1, b1), Kokkos::deep_copy(cur_.b2, b2), Kokkos::deep_copy(cur_.twist, twist);
     Kokkos::deep_copy(cur_.damping_old, damping), Kokkos::deep_copy(cur_.springs_old, springs);
     n_contacts_ = static_cast<int>(s.contacts.size());
+    if (!s.storage_order.empty()) restore_storage_order(s.storage_order);
     rebuild_slots();
     candidate_count_ = View<int*>();  // positions changed wholesale: the next step searches afresh
     geometry_valid_ = false;
     ledger_ = s.ledger;
     step_count_ = s.step;
     host_valid_ = false;
+  }
+
+  // The saved engine's storage order (state().storage_order, original indices), from the original order
+  // that restore() uploads in; the contacts came in that engine's order already.
+  void restore_storage_order(const std::vector<std::int64_t>& order) {
+    if (static_cast<int>(order.size()) != n_) throw std::invalid_argument("state's storage order has a different number of particles");
+    ensure_extent(order_from_, "particle_order", n_), ensure_extent(order_to_, "particle_inverse", n_);
+    auto from = Kokkos::create_mirror_view(order_from_);
+    auto to = Kokkos::create_mirror_view(order_to_);
+    for (int k = 0; k < n_; ++k) to(k) = -1;
+    for (int k = 0; k < n_; ++k) {
+      const std::int64_t original = order[k];
+      if (original < 0 || original >= n_ || to(original) >= 0)
+        throw std::invalid_argument(fmt::format("state's storage order is not a permutation (index {} at {})", original, k));
+      from(k) = static_cast<int>(original), to(original) = k;
+    }
+    Kokkos::deep_copy(order_from_, from);
+    Kokkos::deep_copy(order_to_, to);
+    reorder_particles();
   }
 
   std::size_t contact_count() const override { return static_cast<std::size_t>(n_contacts_); }
@@ -681,18 +702,8 @@ class KokkosEngine final : public Engine {
           from(k) = static_cast<int>(sorted(k));
           to(static_cast<int>(sorted(k))) = k;
         });
-    for (View<double* [3]>* v : {&x_, &v_, &w_, &f_, &t_}) permute_rows(*v, spare_rows3_, from, n_);
-    permute_rows(q_, spare_rows4_, from, n_);
-    permute_rows(id_, spare_ints_, from, n_);
-    permute_rows(group_, spare_ints_, from, n_);
-    permute_wall_contacts(from);
-    // Contacts: renumbered, then ordered by their first particle's new position.
-    ContactArrays a = cur_;
-    Kokkos::parallel_for(
-        "dustagg::renumber_contacts", Kokkos::RangePolicy<Space>(0, n_contacts_), KOKKOS_LAMBDA(const int c) {
-          a.ci(c) = to(a.ci(c));
-          a.cj(c) = to(a.cj(c));
-        });
+    reorder_particles();
+    // Contacts: ordered by their first particle's new position.
     ensure_extent(contact_order_, "contact_order", capacity_);
     const View<int*> cfrom = contact_order_;
     if (n_contacts_ > 0) {
@@ -725,6 +736,23 @@ class KokkosEngine final : public Engine {
     geometry_valid_ = false;
     rebuild_slots();
     permute_candidates(from, to);
+  }
+
+  // Every particle row moves from order_from_(k) to k (order_to_ the inverse), its wall contacts with it,
+  // and the contacts are renumbered (their own order is left as it is).
+  void reorder_particles() {
+    const View<int*> from = order_from_, to = order_to_;
+    for (View<double* [3]>* v : {&x_, &v_, &w_, &f_, &t_}) permute_rows(*v, spare_rows3_, from, n_);
+    permute_rows(q_, spare_rows4_, from, n_);
+    permute_rows(id_, spare_ints_, from, n_);
+    permute_rows(group_, spare_ints_, from, n_);
+    permute_wall_contacts(from);
+    ContactArrays a = cur_;
+    Kokkos::parallel_for(
+        "dustagg::renumber_contacts", Kokkos::RangePolicy<Space>(0, n_contacts_), KOKKOS_LAMBDA(const int c) {
+          a.ci(c) = to(a.ci(c));
+          a.cj(c) = to(a.cj(c));
+        });
   }
 
   // The skin candidates follow their particles, renumbered (each list stays sorted: it is ordered by

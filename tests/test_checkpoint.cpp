@@ -27,8 +27,9 @@ EngineState some_state() {
 }
 
 TEST(Checkpoint, RoundTripIsExactAndTheEngineContinuesIdentically) {
-  const EngineState state = some_state();
+  EngineState state = some_state();
   ASSERT_FALSE(state.contacts.empty());
+  state.storage_order = {2, 0, 1};  // as a sorting engine saves it
   const std::string path = temp("dustagg_checkpoint.h5");
   EnergyLedger initial;
   initial.kinetic_translational_J = 1.0 / 3.0, initial.elastic_normal_J = -2e-15, initial.dissipated_contact_J = 7e-19;
@@ -43,6 +44,7 @@ TEST(Checkpoint, RoundTripIsExactAndTheEngineContinuesIdentically) {
   EXPECT_EQ(info.max_contacts, 17u);
   EXPECT_EQ(info.max_compression_m, 1.0 / 7.0 * 1e-9);
   EXPECT_EQ(back.step, state.step);
+  EXPECT_EQ(back.storage_order, state.storage_order);
   EXPECT_EQ(back.particles.position_m, state.particles.position_m);
   EXPECT_EQ(back.force_N, state.force_N);
   ASSERT_EQ(back.contacts.size(), state.contacts.size());

@@ -6,9 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <numeric>
+
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <numeric>
 
 #include "experiments/pair_collision.hpp"
 #include "generators/generators.hpp"
@@ -266,6 +269,36 @@ TEST_P(Equivalence, GroupedMembersInOneEngineFollowTheirOwnRunsToTheBit) {
     interacted = true;  // more contacts than a monomer can hold
   }
   EXPECT_TRUE(interacted);
+}
+
+TEST_P(Equivalence, AStateRestoresInTheStorageOrderItWasSavedInAndABadOrderIsRefused) {
+  // 120 steps of a bombarded cake: sorted at steps 50 and 100, so the state's storage order is a
+  // Morton order, not the original one. A second engine restored from it continues to the bit, energies
+  // included (their sums run in storage order).
+  const Material mat = silicate();
+  const Ensemble cake = bombarded_cake(mat);
+  const EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, cake.walls, {}};
+  const auto saved = make_kokkos_engine(GetParam(), config, cake.particles);
+  for (int k = 0; k < 120; ++k) saved->step();
+  const EngineState state = saved->state();
+  std::vector<std::int64_t> original(state.storage_order.size());
+  std::iota(original.begin(), original.end(), 0);
+  ASSERT_NE(state.storage_order, original) << "no locality sort reordered the particles: the test tests nothing";
+  const auto restored = make_kokkos_engine(GetParam(), config, cake.particles);
+  restored->restore(state);
+  EXPECT_EQ(restored->state().storage_order, state.storage_order);
+  for (int k = 0; k < 30; ++k) saved->step(), restored->step();
+  EXPECT_EQ(restored->particles().position_m, saved->particles().position_m);
+  for (std::size_t c = 0; c < saved->energies().channels().size(); ++c)
+    EXPECT_EQ(restored->energies().channels()[c].second, saved->energies().channels()[c].second) << saved->energies().channels()[c].first;
+  EngineState bad = state;
+  bad.storage_order[1] = bad.storage_order[0];
+  try {
+    restored->restore(bad);
+    FAIL() << "a storage order with a particle twice was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not a permutation"), std::string::npos) << e.what();
+  }
 }
 
 TEST_P(Equivalence, CapacityOverflowAndNonFiniteStatesAreReportedLikeTheReference) {

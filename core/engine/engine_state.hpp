@@ -28,6 +28,10 @@ struct EngineState {
   std::vector<ContactRecord> contacts;   // in the engine's storage order
   std::vector<WallContact> wall_contacts;  // particle-major: [particle * walls + wall], original order
   EnergyLedger ledger;                   // dissipated channels accumulated so far
+  // The original indices in the engine's storage order (its locality sort), so that a restored engine
+  // stores, and so sums its energies, exactly as the one saved did; empty: the original order. Engines
+  // that never reorder (the reference) leave it empty and ignore it.
+  std::vector<std::int64_t> storage_order;
 };
 
 }  // namespace dustagg

@@ -64,8 +64,8 @@ std::string read_text(hid_t object, const char* name, const std::string& path) {
   return buffer.data();
 }
 
-// 3: the run's initial energy and its maxima, for summaries of resumed runs.
-constexpr const char* checkpoint_format = "dustagg-checkpoint-3";
+// 3: the run's initial energy and its maxima, for summaries of resumed runs; 4: the engine's storage order.
+constexpr const char* checkpoint_format = "dustagg-checkpoint-4";
 
 void write_ledger(hid_t file, const char* name, const EnergyLedger& ledger) {
   std::vector<double> values;
@@ -131,6 +131,7 @@ void write_checkpoint(const std::string& path, const EngineState& s, const Check
                                  w.springs_old.sliding_J, w.springs_old.twisting_J});
     }
     write_table(file, "wall_contacts", walls, wall_columns);
+    write_table(file, "storage_order", std::vector<double>(s.storage_order.begin(), s.storage_order.end()), 1);
     write_ledger(file, "ledger", s.ledger);
     write_ledger(file, "initial_ledger", info.initial_energy);
     write_text(file, "max_contacts", std::to_string(info.max_contacts));
@@ -214,6 +215,12 @@ EngineState read_checkpoint(const std::string& path, CheckpointInfo& info) {
       for (int k = 0; k < 11; ++k) *channel[k] = values[k];
       return ledger;
     };
+    const hsize_t ordered = rows_of("storage_order");
+    if (ordered != 0 && ordered != n) throw fail("storage_order does not match the particles");
+    for (const double index : read_table(file, "storage_order", 1, ordered, path)) {
+      if (!(index >= 0.0 && index < static_cast<double>(n))) throw fail("storage_order names a particle that is not there");
+      s.storage_order.push_back(static_cast<std::int64_t>(index));
+    }
     s.ledger = read_ledger("ledger");
     info.initial_energy = read_ledger("initial_ledger");
     info.max_contacts = std::stoull(read_text(file, "max_contacts", path));

@@ -16,7 +16,7 @@ foreach(candidate "$ENV{DUSTAGG_PYTHON}" python3 /usr/bin/python3)  # as dustagg
   endif()
 endforeach()
 
-foreach(suite readers figures real_readers plot_command bad_samples sweep_outputs h5md_conformance workers slurm size_trend)
+foreach(suite readers figures real_readers plot_command bad_samples sweep_outputs h5md_conformance workers slurm size_trend resume_energies)
   if(test_python)
     add_test(NAME python.${suite}
              COMMAND ${test_python} -m pytest -q -rs -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp_${suite}
