@@ -91,8 +91,6 @@ struct WallMotion {
 };
 
 DUSTAGG_FORMULAS_BEGIN
-// The whole step of one monomer-wall pair. first_evaluation: the engine's construction, where touching
-// monomers start in contact with delta_old = delta (§10.6) and nothing is booked.
 // Whether wall_contact_step can do anything for a particle at x and this wall: act on a contact, or
 // make one with a particle that touches the wall within its reach. Otherwise it returns nothing and
 // changes nothing, and an engine may skip it (most monomers of a cake are far from every wall).
@@ -100,6 +98,8 @@ DUSTAGG_HD bool wall_contact_may_act(double radius_m, const Wall& wall, const Ve
   return active || (wall_compression(radius_m, (x - wall.point_m).dot(wall.normal)) > 0.0 && x.y() <= wall.top_y_m);
 }
 
+// The whole step of one monomer-wall pair. first_evaluation: the engine's construction, where touching
+// monomers start in contact with delta_old = delta (§10.6) and nothing is booked.
 DUSTAGG_HD WallStepResult wall_contact_step(const ContactLaw& law, DampingModel damping_model, TangentialSwitches fx,
                                             double radius_m, double inertia_kg_m2, double dt_s, const Wall& wall,
                                             const WallMotion& m, bool first_evaluation, WallContact& c) {
