@@ -26,7 +26,7 @@ void write_interim_tables(const fs::path& sweep_dir, const fs::path& output, boo
   const std::vector<SweepRun> runs = sweep_runs(sweep.sweep);
   std::vector<SweepRun> finished;
   for (const SweepRun& run : runs)
-    if (fs::exists(run_result_file(staging, run))) finished.push_back(run);
+    if (fs::exists(run_result_file(staging, run.id))) finished.push_back(run);
   if (finished.empty()) throw std::runtime_error(fmt::format("no run of '{}' has finished yet", sweep_dir.string()));
 
   StagedDirectory out(output, overwrite);

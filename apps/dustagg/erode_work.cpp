@@ -37,12 +37,10 @@ void write_picture_sample(const fs::path& path, const Sample& sample, const Mate
   staged.commit();
 }
 
-fs::path run_file(const SweepWork& work, const SweepRun& run) { return run_result_file(work.path(), run); }
-
 std::vector<SweepRun> unfinished(const SweepWork& work, const std::vector<SweepRun>& runs) {
   std::vector<SweepRun> out;
   for (const SweepRun& run : runs)
-    if (!fs::exists(run_file(work, run))) out.push_back(run);
+    if (!fs::exists(run_result_file(work.path(), run.id))) out.push_back(run);
   return out;
 }
 
@@ -144,7 +142,7 @@ LaunchOutcome run_launch(const SweepWork& work, int launch, const std::function<
         write_picture_sample(runs_dir / (run.id + ".after.h5"), body_after(results[k]), mat);
       }
       // Last: a run counts as finished only with its result file.
-      write_run_file(run_file(work, run).string(), result_rows(work.sweep, run, results[k], work.backend));
+      write_run_file(run_result_file(work.path(), run.id).string(), result_rows(work.sweep, run, results[k], work.backend));
     }
   } catch (const std::exception& e) {
     claim->failed(e.what());
@@ -154,12 +152,10 @@ LaunchOutcome run_launch(const SweepWork& work, int launch, const std::function<
   return LaunchOutcome::ran;
 }
 
-fs::path run_result_file(const fs::path& dir, const SweepRun& run) { return dir / "runs" / (run.id + ".json"); }
-
 std::vector<ResultRow> result_rows_of(const fs::path& dir, const std::vector<SweepRun>& runs) {
   std::vector<ResultRow> rows;
   for (const SweepRun& run : runs)
-    for (const ResultRow& row : read_run_file(run_result_file(dir, run).string())) rows.push_back(row);
+    for (const ResultRow& row : read_run_file(run_result_file(dir, run.id).string())) rows.push_back(row);
   return rows;
 }
 

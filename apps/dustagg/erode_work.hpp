@@ -53,9 +53,7 @@ enum class LaunchOutcome { ran, already_done, busy };
 // `--status` and rethrown. `report` receives every line of progress.
 LaunchOutcome run_launch(const SweepWork& work, int launch, const std::function<void(const std::string&)>& report);
 
-// A run's result file in a sweep directory (it exists once the run has finished), and the rows of such
-// runs in the order given.
-std::filesystem::path run_result_file(const std::filesystem::path& dir, const SweepRun& run);
+// The rows of finished runs (run_result_file), in the order given.
 std::vector<ResultRow> result_rows_of(const std::filesystem::path& dir, const std::vector<SweepRun>& runs);
 // results.csv, results.h5, fits.json and fits.csv of `rows` in `dir`.
 void write_sweep_tables(const std::filesystem::path& dir, const std::vector<ResultRow>& rows, bool fit_unresolved);

@@ -128,11 +128,13 @@ const char* launch_state_name(LaunchState state) {
   return "?";
 }
 
+fs::path run_result_file(const fs::path& sweep_dir, const std::string& run_id) { return sweep_dir / "runs" / (run_id + ".json"); }
+
 LaunchStatus launch_status(const fs::path& sweep_dir, const LaunchPlan& plan, int launch) {
   LaunchStatus s;
   s.launch = launch;
   for (const std::string& id : plan.launches.at(static_cast<std::size_t>(launch)))
-    if (!fs::exists(sweep_dir / "runs" / (id + ".json"))) s.runs_left.push_back(id);
+    if (!fs::exists(run_result_file(sweep_dir, id))) s.runs_left.push_back(id);
   if (s.runs_left.empty()) {
     s.state = LaunchState::done;
     return s;

@@ -64,6 +64,9 @@ struct LaunchStatus {
 // "barrage 1 of 2, 1.2 of at most 3 us simulated, 3400 steps/s" (empty before the first report).
 std::string describe_clock(const LaunchClock& clock);
 
+// A run's result file under sweep_dir: it exists once the run has finished (a run counts as done by it alone).
+std::filesystem::path run_result_file(const std::filesystem::path& sweep_dir, const std::string& run_id);
+
 // Launch I of the plan, and every launch, by their files under sweep_dir.
 LaunchStatus launch_status(const std::filesystem::path& sweep_dir, const LaunchPlan& plan, int launch);
 std::vector<LaunchStatus> launch_statuses(const std::filesystem::path& sweep_dir, const LaunchPlan& plan);
