@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "physics/verlet.hpp"
 #include "reference/cell_list.hpp"
 
 namespace dustagg::reference {
@@ -61,25 +62,21 @@ void ReferenceEngine::step() {
   torque_old_Nm_ = torque_Nm_;
   position_old_m_ = particles_.position_m;
 
+  // 1. Predictor and 2. exact rotation (physics/verlet.hpp).
   for (std::size_t p = 0; p < particles_.size(); ++p) {
-    // 1. Predictor: x += v dt + F dt^2 / (2m).
-    particles_.position_m[p] += particles_.velocity_m_s[p] * dt + force_old_N_[p] * (dt * dt / (2.0 * m));
-    // 2. Exact rotation by the mean angular velocity of the step, omega + tau dt / (2I): second-order
-    //    like the position update, and the quaternion stays a rotation (physics.md §10.5).
-    const Vec3 spin = particles_.angular_velocity_rad_s[p] + torque_old_Nm_[p] * (dt / (2.0 * inertia));
-    const double angle = spin.norm() * dt;
-    if (angle > 0.0) {
-      particles_.orientation[p] = Eigen::AngleAxisd(angle, spin.normalized()) * particles_.orientation[p];
-      particles_.orientation[p].normalize();
-    }
+    particles_.position_m[p] =
+        predicted_position_m(particles_.position_m[p], particles_.velocity_m_s[p], force_old_N_[p], dt, m);
+    particles_.orientation[p] =
+        rotated_orientation(particles_.orientation[p], particles_.angular_velocity_rad_s[p], torque_old_Nm_[p], dt, inertia);
   }
   // 3. Contact update, 4. forces.
   update_contacts();
   compute_forces(false);
   // 5. Corrector.
   for (std::size_t p = 0; p < particles_.size(); ++p) {
-    particles_.velocity_m_s[p] += (force_old_N_[p] + force_N_[p]) * (dt / (2.0 * m));
-    particles_.angular_velocity_rad_s[p] += (torque_old_Nm_[p] + torque_Nm_[p]) * (dt / (2.0 * inertia));
+    particles_.velocity_m_s[p] = corrected_velocity(particles_.velocity_m_s[p], force_old_N_[p], force_N_[p], dt, m);
+    particles_.angular_velocity_rad_s[p] =
+        corrected_velocity(particles_.angular_velocity_rad_s[p], torque_old_Nm_[p], torque_Nm_[p], dt, inertia);
   }
   ++step_count_;
   check_finite();

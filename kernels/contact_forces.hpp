@@ -1,0 +1,195 @@
+// Step 4 of physics.md §5.1: every contact's force and torques, contact-parallel, with one JKR solve per
+// contact (the geometry comes from contact_update.hpp's measure_contacts). The results are stored per
+// contact for the gather (deterministic), or added to the particles with atomics; the energy channels
+// are reduced in the same pass.
+#pragma once
+
+#include "contact_arrays.hpp"
+#include "contact_update.hpp"
+#include "energy_channels.hpp"
+#include "lane_batch.hpp"
+#include "views.hpp"
+
+namespace dustagg::kernels {
+
+// Each contact's force on its first particle and the torques on both, for the gather.
+template <class Space>
+struct ContactLoads {
+  ViewOf<Space, double* [3]> force, torque_i, torque_j;
+  explicit ContactLoads(int capacity = 0)
+      : force("contact_force", capacity), torque_i("contact_torque_i", capacity), torque_j("contact_torque_j", capacity) {}
+};
+
+// What the force kernel reads and writes. contact_force evaluates one contact on any backend;
+// contact_forces_in_lanes (host compilers) evaluates a batch in SIMD lanes with the same formulas.
+template <class Space, class Fx>
+struct ForceKernel {
+  ContactArrays<Space, Fx> a;
+  ViewOf<Space, double* [4]> q;
+  ViewOf<Space, double* [3]> w, t_old, f, t;
+  ContactLoads<Space> loads;
+  ContactGeometry<Space> g;
+  ContactLaw law;
+  double r, dt, inertia;
+  bool first_evaluation, atomics;
+  int n_contacts;
+};
+
+// How far ahead the force kernel prefetches partner rows on host backends: 16 contacts (about five
+// particles) measured best on a 5e4 BAM2 aggregate, 16.2 -> 14.5 ms (4 and 8: 15 ms).
+inline constexpr int prefetch_distance = 16;
+
+template <class Kernel>
+KOKKOS_INLINE_FUNCTION void prefetch_partner(const Kernel& k, int c) {
+  // Partner j's rows, a few contacts ahead: j jumps about in storage, i walks through it in order.
+  if (c + prefetch_distance < k.n_contacts) {
+    const int ahead = k.a.cj(c + prefetch_distance);
+    kokkos_compat::prefetch(&k.q(ahead, 0)), kokkos_compat::prefetch(&k.w(ahead, 0));
+    kokkos_compat::prefetch(&k.t_old(ahead, 0));
+  }
+}
+
+// The history a contact keeps from this evaluation for the next one.
+template <class Fx, class Arrays>
+KOKKOS_INLINE_FUNCTION void keep_evaluation(const Arrays& a, int c, const Vec3& normal, double compression, double damping_N) {
+  set_row(a.normal_old, c, normal);
+  a.delta_old(c) = compression;
+  if (a.is_new(c)) a.is_new(c) = 0;
+  if (Fx::damping_history) a.damping_old(c) = damping_N;
+}
+
+template <class Space, class Fx>
+KOKKOS_INLINE_FUNCTION void contact_force(const ForceKernel<Space, Fx>& k, int c, const Channels& s) {
+  prefetch_partner(k, c);
+  const ContactArrays<Space, Fx>& a = k.a;
+  const int i = a.ci(c), j = a.cj(c);
+  const double distance = k.g.distance(c);
+  const Vec3 normal = row(k.g.normal, c);
+  const double compression = 2.0 * k.r - distance;
+  const double damping_old = Fx::damping_history ? a.damping_old(c) : 0.0;
+  const NormalInteraction nrm = normal_interaction_at(k.law, Fx::damping, k.dt, k.g.radius(c), compression, a.delta_old(c),
+                                                      a.is_new(c) != 0, damping_old);
+  Vec3 force = nrm.force_N * normal, torque_i = Vec3::Zero(), torque_j = Vec3::Zero();
+  SpringEnergies elastic, dissipated;
+  if (Fx::pointers || Fx::twisting) {
+    TangentialHistory h = a.history(c);
+    const SpinState spin{row(k.w, i), row(k.w, j), row(k.t_old, i), row(k.t_old, j)};
+    const TangentialInteraction t =
+        tangential_interaction(k.law, TangentialSwitches{Fx::rolling, Fx::sliding, Fx::twisting}, k.r, k.inertia, k.dt, quat(k.q, i),
+                               quat(k.q, j), spin, row(a.normal_old, c), normal, distance, k.first_evaluation, h);
+    // Only what changed is written back: the pointers move only in an inelastic correction.
+    if (t.pointers_moved) a.store_pointers(c, h);
+    if (Fx::twisting) a.twist(c) = h.twist_rad;
+    force += t.force_i, torque_i = t.torque_i, torque_j = t.torque_j;
+    elastic = t.elastic, dissipated = t.dissipated;
+    a.springs_old(c, 0) = elastic.rolling_J, a.springs_old(c, 1) = elastic.sliding_J, a.springs_old(c, 2) = elastic.twisting_J;
+  }
+  if (k.atomics) {
+    for (int d = 0; d < 3; ++d) {
+      Kokkos::atomic_add(&k.f(i, d), force[d]), Kokkos::atomic_add(&k.f(j, d), -force[d]);
+      Kokkos::atomic_add(&k.t(i, d), torque_i[d]), Kokkos::atomic_add(&k.t(j, d), torque_j[d]);
+    }
+  } else {
+    set_row(k.loads.force, c, force), set_row(k.loads.torque_i, c, torque_i), set_row(k.loads.torque_j, c, torque_j);
+  }
+  s.e_n += nrm.potential_J, s.e_r += elastic.rolling_J, s.e_s += elastic.sliding_J, s.e_t += elastic.twisting_J;
+  s.d_d += nrm.damping_work_J, s.d_r += dissipated.rolling_J, s.d_s += dissipated.sliding_J, s.d_t += dissipated.twisting_J;
+  keep_evaluation<Fx>(a, c, normal, compression, nrm.damping_N);
+}
+
+#if defined(DUSTAGG_HOST_LANES)
+// Contacts c0 ... c0 + lane_count - 1 in the lanes of one register, with stored forces (no atomics) and
+// after the first evaluation. Each lane computes what contact_force computes, to the bit, and the
+// energies are added lane by lane in contact order, as contact_force adds them. Returns false, having
+// written nothing, when a spring of the batch slips: the inelastic corrections run per contact.
+// Everything it calls is inlined (flatten): the lanes then stay in registers instead of passing through
+// the stack between the helpers (forces of a 5e4 BAM2 aggregate 10.5 -> 9.4 ms on one core).
+template <class Space, class Fx>
+__attribute__((flatten)) bool contact_forces_in_lanes(const ForceKernel<Space, Fx>& k, int c0, const Channels& s) {
+  const ContactArrays<Space, Fx>& a = k.a;
+  const LaneBatch batch{c0};
+  const auto contact = [](int c) { return c; };
+  const auto first = [&](int c) { return a.ci(c); };
+  const auto second = [&](int c) { return a.cj(c); };
+  const auto orientation = [&](const auto& index) {
+    const auto component = [&](int d) { return batch.lanes([&](int c) { return k.q(index(c), d); }); };
+    return Eigen::Quaternion<Lanes>(component(0), component(1), component(2), component(3));
+  };
+  const TangentialSwitches fx{Fx::rolling, Fx::sliding, Fx::twisting};
+  for (int l = 0; l < lane_count; ++l) prefetch_partner(k, c0 + l);
+  const Vector3<Lanes> normal = batch.vector(k.g.normal, contact);
+  const Lanes distance = batch.lanes([&](int c) { return k.g.distance(c); });
+  TangentialInteractionOf<Lanes> tan;
+  Lanes twist(0.0);
+  if constexpr (Fx::pointers || Fx::twisting) {
+    SpringStretch<Lanes> stretch{Vector3<Lanes>::Zero(), Vector3<Lanes>::Zero()};
+    if constexpr (Fx::pointers) {
+      stretch = spring_stretch(k.law, fx, k.r, rotate(orientation(first), batch.vector(a.b1, contact)),
+                               rotate(orientation(second), batch.vector(a.b2, contact)), normal);
+      if (any(slips(k.law, stretch))) return false;
+    }
+    if constexpr (Fx::twisting) twist = batch.lanes([&](int c) { return a.twist(c); });
+    const SpinStateOf<Lanes> spin{batch.vector(k.w, first), batch.vector(k.w, second), batch.vector(k.t_old, first),
+                                  batch.vector(k.t_old, second)};
+    add_spring_forces(k.law, fx, k.r, k.inertia, k.dt, spin, batch.vector(a.normal_old, contact), normal, distance, false, stretch,
+                      twist, tan);
+  }
+  const Lanes compression = 2.0 * k.r - distance;
+  const Lanes damping_old = Fx::damping_history ? batch.lanes([&](int c) { return a.damping_old(c); }) : Lanes(0.0);
+  const LaneMask is_new = batch.lanes([&](int c) { return a.is_new(c); }) != 0.0;
+  const NormalInteractionOf<Lanes> nrm =
+      normal_interaction_at(k.law, Fx::damping, k.dt, batch.lanes([&](int c) { return k.g.radius(c); }), compression,
+                            batch.lanes([&](int c) { return a.delta_old(c); }), is_new, damping_old);
+  const Vector3<Lanes> force = nrm.force_N * normal + tan.force_i;
+  for (int l = 0; l < lane_count; ++l) {
+    const int c = c0 + l;
+    for (int d = 0; d < 3; ++d)
+      k.loads.force(c, d) = force[d][l], k.loads.torque_i(c, d) = tan.torque_i[d][l], k.loads.torque_j(c, d) = tan.torque_j[d][l];
+    if constexpr (Fx::twisting) a.twist(c) = twist[l];
+    if constexpr (Fx::pointers || Fx::twisting) {
+      a.springs_old(c, 0) = tan.elastic.rolling_J[l], a.springs_old(c, 1) = tan.elastic.sliding_J[l];
+      a.springs_old(c, 2) = tan.elastic.twisting_J[l];
+    }
+    s.e_n += nrm.potential_J[l], s.e_r += tan.elastic.rolling_J[l], s.e_s += tan.elastic.sliding_J[l];
+    s.e_t += tan.elastic.twisting_J[l], s.d_d += nrm.damping_work_J[l], s.d_r += tan.dissipated.rolling_J[l];
+    s.d_s += tan.dissipated.sliding_J[l], s.d_t += tan.dissipated.twisting_J[l];
+    keep_evaluation<Fx>(a, c, Vec3(normal[0][l], normal[1][l], normal[2][l]), compression[l], nrm.damping_N[l]);
+  }
+  return true;
+}
+#endif
+
+// The host force kernel: batches of lane_count contacts, each in SIMD lanes unless it is the last,
+// incomplete one or a spring in it slips (then contact by contact).
+template <class Space, class Fx>
+void contact_forces_by_batch(const ForceKernel<Space, Fx>& k, double* sums) {
+#if defined(DUSTAGG_HOST_LANES)
+  const int batches = (k.n_contacts + lane_count - 1) / lane_count;
+  Kokkos::parallel_reduce(
+      "dustagg::contact_forces_in_lanes", Kokkos::RangePolicy<Space>(0, batches),
+      [=](const int b, double& e_n, double& e_r, double& e_s, double& e_t, double& d_d, double& d_r, double& d_s, double& d_t) {
+        const Channels channels{e_n, e_r, e_s, e_t, d_d, d_r, d_s, d_t};
+        const int c0 = b * lane_count, c_end = c0 + lane_count < k.n_contacts ? c0 + lane_count : k.n_contacts;
+        if (c_end - c0 == lane_count && contact_forces_in_lanes(k, c0, channels)) return;
+        for (int c = c0; c < c_end; ++c) contact_force(k, c, channels);
+      },
+      sums[e_normal], sums[e_rolling], sums[e_sliding], sums[e_twisting], sums[d_damping], sums[d_rolling], sums[d_sliding],
+      sums[d_twisting]);
+#else
+  (void)k, (void)sums;
+#endif
+}
+
+// Every contact's force and torques, and this evaluation's energy channels into sums (n_channels of them).
+template <class Space, class Fx>
+void contact_forces(const ForceKernel<Space, Fx>& k, double* sums) {
+  if (contacts_in_lanes<Space>() && !k.atomics && !k.first_evaluation) return contact_forces_by_batch(k, sums);
+  Kokkos::parallel_reduce(
+      "dustagg::contact_forces", Kokkos::RangePolicy<Space>(0, k.n_contacts),
+      KOKKOS_LAMBDA(const int c, double& e_n, double& e_r, double& e_s, double& e_t, double& d_d, double& d_r, double& d_s,
+                    double& d_t) { contact_force(k, c, Channels{e_n, e_r, e_s, e_t, d_d, d_r, d_s, d_t}); },
+      sums[e_normal], sums[e_rolling], sums[e_sliding], sums[e_twisting], sums[d_damping], sums[d_rolling], sums[d_sliding],
+      sums[d_twisting]);
+}
+
+}  // namespace dustagg::kernels

@@ -1,0 +1,264 @@
+// Step 3b of physics.md §5.1 and §2.4: the contact list. Every contact's geometry at the new positions;
+// broken contacts book their losses and are dropped, the survivors keep their order and history; the new
+// touching pairs of the neighbour search are appended in (i, j) order; and each particle's slots list its
+// contacts in partner order, so that the gather adds contributions in the reference engine's order.
+#pragma once
+
+#include <fmt/format.h>
+#include <stdexcept>
+
+#include "contact_arrays.hpp"
+#include "lane_batch.hpp"
+#include "neighbour_search.hpp"
+#include "views.hpp"
+
+#include "state/energy.hpp"
+
+namespace dustagg::kernels {
+
+// This evaluation's normal, distance and contact radius of every contact.
+template <class Space>
+struct ContactGeometry {
+  ViewOf<Space, double* [3]> normal;
+  ViewOf<Space, double*> distance, radius;
+  explicit ContactGeometry(int capacity = 0)
+      : normal("contact_normal", capacity), distance("contact_distance", capacity), radius("contact_radius", capacity) {}
+};
+
+// Per particle its contacts, sorted by partner original id; beside each slot its partner's stored index,
+// encoded -1 - index where the particle is the contact's second: the gather reads its role there, the
+// neighbour search its known partners.
+template <class Space>
+struct ContactSlots {
+  ViewOf<Space, int**> slot, partner;
+  ViewOf<Space, int*> count;
+  explicit ContactSlots(int n = 0)
+      : slot("slot", n, slots_per_particle), partner("slot_partner", n, slots_per_particle), count("slot_count", n) {}
+};
+
+struct PairPhysics {
+  ContactLaw law;  // the sphere-sphere law
+  double radius_m, inertia_kg_m2, dt_s;
+};
+
+// The geometry of contact c (of i and j) into g; returns its compression.
+template <class Rows, class Geometry>
+KOKKOS_INLINE_FUNCTION double measure(const Rows& x, int i, int j, int c, const Geometry& g, const ContactLaw& law, double r) {
+  const Vec3 separation = row(x, i) - row(x, j);
+  const double d = separation.norm();
+  set_row(g.normal, c, separation / d);
+  g.distance(c) = d;
+  g.radius(c) = jkr_contact_radius(law, 2.0 * r - d);
+  return 2.0 * r - d;
+}
+
+#if defined(DUSTAGG_HOST_LANES)
+// measure() for a batch of contacts in lanes (the contact-radius solve stops lane by lane where the
+// scalar one stops); returns how many of them are stretched beyond breaking.
+template <class Rows, class Arrays, class Geometry>
+__attribute__((flatten)) int measure_in_lanes(const Rows& x, const Arrays& a, int c0, const Geometry& g, const ContactLaw& law,
+                                              double r) {
+  const LaneBatch batch{c0};
+  const Vector3<Lanes> separation = batch.vector(x, [&](int c) { return a.ci(c); }) - batch.vector(x, [&](int c) { return a.cj(c); });
+  const Lanes d = math::sqrt(squared_norm(separation));
+  const Vector3<Lanes> unit = separation / d;
+  const Lanes compression = 2.0 * r - d;
+  const Lanes contact_radius = jkr_contact_radius(law, compression);
+  int broken = 0;
+  for (int l = 0; l < lane_count; ++l) {
+    const int c = c0 + l;
+    for (int k = 0; k < 3; ++k) g.normal(c, k) = unit[k][l];
+    g.distance(c) = d[l], g.radius(c) = contact_radius[l];
+    broken += jkr_contact_breaks(law, compression[l]);
+  }
+  return broken;
+}
+#endif
+
+// The host form of measure_contacts: batches of lane_count contacts in SIMD lanes, the last, incomplete
+// one contact by contact.
+template <class Space, class Fx>
+int measure_contacts_in_lanes(const PairPhysics& s, int n_contacts, const ViewOf<Space, double* [3]>& x,
+                              const ContactArrays<Space, Fx>& a, const ContactGeometry<Space>& g) {
+  int broken = 0;
+#if defined(DUSTAGG_HOST_LANES)
+  const ContactLaw law = s.law;
+  const double r = s.radius_m;
+  const int batches = (n_contacts + lane_count - 1) / lane_count;
+  Kokkos::parallel_reduce(
+      "dustagg::contact_geometry_in_lanes", Kokkos::RangePolicy<Space>(0, batches),
+      [=](const int b, int& count) {
+        const int c0 = b * lane_count;
+        if (c0 + lane_count <= n_contacts) {
+          count += measure_in_lanes(x, a, c0, g, law, r);
+          return;
+        }
+        for (int c = c0; c < n_contacts; ++c)
+          if (jkr_contact_breaks(law, measure(x, a.ci(c), a.cj(c), c, g, law, r))) ++count;
+      },
+      broken);
+#else
+  (void)s, (void)n_contacts, (void)x, (void)a, (void)g;
+#endif
+  return broken;
+}
+
+// Every contact's geometry at the current positions, in a loop of its own: its short body lets a core
+// overlap the chains of divisions and square roots (distance, normal, Newton iterations) of consecutive
+// contacts, which the long force kernel cannot, and the force kernel then reads no partner positions.
+// Returns how many contacts are stretched beyond breaking.
+template <class Space, class Fx>
+int measure_contacts(const PairPhysics& s, int n_contacts, const ViewOf<Space, double* [3]>& x, const ContactArrays<Space, Fx>& a,
+                     const ContactGeometry<Space>& g) {
+  if (contacts_in_lanes<Space>()) return measure_contacts_in_lanes(s, n_contacts, x, a, g);
+  const ContactLaw law = s.law;
+  const double r = s.radius_m;
+  int broken = 0;
+  Kokkos::parallel_reduce(
+      "dustagg::contact_geometry", Kokkos::RangePolicy<Space>(0, n_contacts),
+      KOKKOS_LAMBDA(const int c, int& count) {
+        if (jkr_contact_breaks(law, measure(x, a.ci(c), a.cj(c), c, g, law, r))) ++count;
+      },
+      broken);
+  return broken;
+}
+
+// The losses of the contacts that break at this geometry (physics.md §2.4, contact_interaction.hpp),
+// into the ledger.
+template <class Space, class Fx>
+void book_broken_contacts(const PairPhysics& s, int n_contacts, const ParticleViews<Space>& p, const ContactArrays<Space, Fx>& a,
+                          const ContactGeometry<Space>& g, EnergyLedger& ledger) {
+  const ContactLaw law = s.law;
+  const double r = s.radius_m, inertia = s.inertia_kg_m2, dt = s.dt_s;
+  const TangentialSwitches fx{Fx::rolling, Fx::sliding, Fx::twisting};
+  const auto q = p.q;
+  const auto w = p.w, t_old = p.t_old;
+  double lost_contact = 0, lost_damping = 0, lost_rolling = 0, lost_sliding = 0, lost_twisting = 0;
+  const double potential_at_break = jkr_potential(law, law.a_break_m);
+  Kokkos::parallel_reduce(
+      "dustagg::broken_contacts", Kokkos::RangePolicy<Space>(0, n_contacts),
+      KOKKOS_LAMBDA(const int c, double& contact, double& damping, double& rolling, double& sliding, double& twisting) {
+        const int i = a.ci(c), j = a.cj(c);
+        const double compression = 2.0 * r - g.distance(c);  // as measured by measure_contacts
+        if (!jkr_contact_breaks(law, compression)) return;
+        contact += potential_at_break;
+        if (Fx::damping_history) damping += 0.5 * a.damping_old(c) * (compression - a.delta_old(c));
+        if (Fx::pointers || Fx::twisting) {
+          TangentialHistory h = a.history(c);
+          const SpinState spin{row(w, i), row(w, j), row(t_old, i), row(t_old, j)};
+          const TangentialInteraction end = tangential_interaction(law, fx, r, inertia, dt, quat(q, i), quat(q, j), spin,
+                                                                   row(a.normal_old, c), row(g.normal, c), g.distance(c), false, h);
+          const SpringEnergies last{a.springs_old(c, 0), a.springs_old(c, 1), a.springs_old(c, 2)};
+          const SpringEnergies lost = broken_spring_loss(last, end);
+          rolling += lost.rolling_J, sliding += lost.sliding_J, twisting += lost.twisting_J;
+        }
+      },
+      lost_contact, lost_damping, lost_rolling, lost_sliding, lost_twisting);
+  ledger.dissipated_contact_J += lost_contact;
+  ledger.dissipated_damping_J += lost_damping;
+  ledger.dissipated_rolling_J += lost_rolling;
+  ledger.dissipated_sliding_J += lost_sliding;
+  ledger.dissipated_twisting_J += lost_twisting;
+}
+
+// The contacts of `from` that do not break, in order, into `to`; returns how many.
+template <class Space, class Fx>
+int keep_survivors(const PairPhysics& s, int n_contacts, const ContactArrays<Space, Fx>& from, const ContactArrays<Space, Fx>& to,
+                   const ContactGeometry<Space>& g) {
+  const ContactLaw law = s.law;
+  const double r = s.radius_m;
+  int kept = 0;
+  Kokkos::parallel_scan(
+      "dustagg::keep_contacts", Kokkos::RangePolicy<Space>(0, n_contacts),
+      KOKKOS_LAMBDA(const int c, int& position, const bool final) {
+        if (jkr_contact_breaks(law, 2.0 * r - g.distance(c))) return;
+        if (final) from.copy_to(c, to, position);
+        ++position;
+      },
+      kept);
+  return kept;
+}
+
+// New contacts for the search's new touching pairs, appended after the first `base` in (i, j) order, with
+// their geometry. initial: a loaded sample's contacts, at delta_old = delta (physics.md §10.6); else made
+// in a step, from the true compression at the step's start and the damping rate counted from 0 (§4a).
+template <class Space, class Fx>
+void append_new_contacts(const PairPhysics& s, int n, int base, const ParticleViews<Space>& p, const NeighbourSearch<Space>& search,
+                         const ContactArrays<Space, Fx>& a, const ContactGeometry<Space>& g, bool initial) {
+  const ContactLaw law = s.law;
+  const double r = s.radius_m;
+  const auto x = p.x, x_old = p.x_old;
+  const auto q = p.q;
+  const auto count = search.new_pair_count;
+  const auto partners = search.new_partners;
+  Kokkos::parallel_scan(
+      "dustagg::new_offsets", Kokkos::RangePolicy<Space>(0, n + 1),
+      KOKKOS_LAMBDA(const int i, int& sum, const bool final) {
+        const int here = i < n ? count(i) : 0;
+        if (final) count(i) = sum;
+        sum += here;
+      });
+  Kokkos::parallel_for(
+      "dustagg::create_contacts", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
+        for (int k = count(i); k < count(i + 1); ++k) {
+          const int j = partners(i, k - count(i)), c = base + k;
+          const double compression = measure(x, i, j, c, g, law, r);
+          const Vec3 normal = row(g.normal, c);
+          a.ci(c) = i, a.cj(c) = j;
+          set_row(a.normal_old, c, normal);
+          a.delta_old(c) = initial ? compression : 2.0 * r - (row(x_old, i) - row(x_old, j)).norm();
+          a.is_new(c) = initial ? 0 : 1;
+          a.store_history(c, {quat(q, i).conjugate() * (-normal), quat(q, j).conjugate() * normal, 0.0});
+          if (Fx::damping_history) a.damping_old(c) = 0.0;
+        }
+      });
+}
+
+// Every particle's slots from the first n_contacts contacts, sorted by partner original id. More
+// contacts on a particle than `max_contacts` is a capacity error naming the lowest such particle, as
+// the reference engine does.
+template <class Space, class Fx>
+void rebuild_slots(int n, int n_contacts, int max_contacts, const ContactArrays<Space, Fx>& a, const ContactSlots<Space>& slots,
+                   const ViewOf<Space, int*>& id, std::int64_t step) {
+  const auto slot = slots.slot, slot_partner = slots.partner;
+  const auto slot_count = slots.count;
+  Kokkos::deep_copy(slot_count, 0);
+  Kokkos::parallel_for(
+      "dustagg::slots", Kokkos::RangePolicy<Space>(0, n_contacts), KOKKOS_LAMBDA(const int c) {
+        const int si = Kokkos::atomic_fetch_add(&slot_count(a.ci(c)), 1);
+        if (si < slots_per_particle) slot(a.ci(c), si) = c;
+        const int sj = Kokkos::atomic_fetch_add(&slot_count(a.cj(c)), 1);
+        if (sj < slots_per_particle) slot(a.cj(c), sj) = c;
+      });
+  int most = 0;
+  Kokkos::parallel_reduce(
+      "dustagg::slot_overflow", Kokkos::RangePolicy<Space>(0, n),
+      KOKKOS_LAMBDA(const int k, int& largest) {
+        if (slot_count(k) > largest) largest = slot_count(k);
+      },
+      Kokkos::Max<int>(most));
+  if (most > max_contacts) {
+    auto counts = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), slot_count);
+    auto ids = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), id);
+    int first = n;
+    for (int k = 0; k < n; ++k)
+      if (counts(k) > max_contacts) first = std::min(first, ids(k));
+    throw std::runtime_error(
+        fmt::format("contact capacity exceeded: particle {} has more than {} contacts at step {}", first, max_contacts, step));
+  }
+  Kokkos::parallel_for(
+      "dustagg::sort_slots", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
+        const auto partner = [&](int c) { return id(a.ci(c) == k ? a.cj(c) : a.ci(c)); };  // original id
+        for (int u = 1; u < slot_count(k); ++u)
+          for (int v = u; v > 0 && partner(slot(k, v - 1)) > partner(slot(k, v)); --v) {
+            const int tmp = slot(k, v);
+            slot(k, v) = slot(k, v - 1), slot(k, v - 1) = tmp;
+          }
+        for (int u = 0; u < slot_count(k); ++u) {
+          const int c = slot(k, u);
+          slot_partner(k, u) = a.ci(c) == k ? a.cj(c) : -1 - a.ci(c);
+        }
+      });
+}
+
+}  // namespace dustagg::kernels

@@ -1,0 +1,260 @@
+// Step 3a of physics.md §5.1: the cell grid and the touching pairs (§5.3). A hashed cell grid built by
+// counting sort gives every particle its candidate partners within 2r + skin (a Verlet skin, searched
+// again only when the particles have moved far enough); every step filters the candidates that are not
+// contacts yet down to the pairs that touch (d < 2r). Pairs are i < j by original id, lists in that order.
+#pragma once
+
+#include <fmt/format.h>
+#include <stdexcept>
+
+#include "integration.hpp"
+#include "views.hpp"
+
+#include "physics/cell_index.hpp"
+
+namespace dustagg::kernels {
+
+// The x cell index of a particle of `group`: each group gets its own region of the cell grid, a million
+// cells apart (an odd stride, so the regions also land in different buckets of the hash), and
+// overlapping ensemble members rarely share a bucket.
+KOKKOS_INLINE_FUNCTION std::int64_t group_cell(int group, double x, double width) {
+  return cell_index(x, width) + static_cast<std::int64_t>(group) * 1000003;
+}
+
+// Linear cell hash, bucket = (ix A + iy B + iz) mod 2^k. A and B are chosen on the host so that the 27
+// cells around any cell fall into 27 different buckets; a bucket may still hold far-away cells, which
+// the distance check rejects.
+struct CellHash {
+  std::uint64_t a, b, mask;
+  KOKKOS_INLINE_FUNCTION int operator()(std::int64_t ix, std::int64_t iy, std::int64_t iz) const {
+    return static_cast<int>((static_cast<std::uint64_t>(ix) * a + static_cast<std::uint64_t>(iy) * b +
+                             static_cast<std::uint64_t>(iz)) & mask);
+  }
+};
+
+inline CellHash make_cell_hash(int buckets) {
+  const std::uint64_t mask = static_cast<std::uint64_t>(buckets) - 1;
+  const auto neighbours_distinct = [mask](std::uint64_t a, std::uint64_t b) {
+    // No difference of two neighbour offsets (each coordinate in -2..2) may vanish modulo 2^k.
+    for (int dx = -2; dx <= 2; ++dx)
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dz = -2; dz <= 2; ++dz)
+          if ((dx || dy || dz) &&
+              ((static_cast<std::uint64_t>(dx) * a + static_cast<std::uint64_t>(dy) * b + static_cast<std::uint64_t>(dz)) & mask) == 0)
+            return false;
+    return true;
+  };
+  // Large odd multipliers (golden-ratio fractions of 2^k) spread cells over the buckets; the first pair
+  // that keeps neighbours apart wins. (25, 5) always does for 2^k >= 128, as a last resort.
+  std::uint64_t a = static_cast<std::uint64_t>(0.618034 * buckets) | 1, b = static_cast<std::uint64_t>(0.381966 * buckets) | 1;
+  for (int attempt = 0; attempt < 1000; ++attempt, a += 2, b += 4)
+    if (neighbours_distinct(a, b)) return {a, b, mask};
+  return {25, 5, mask};
+}
+
+// The search's buffers and what it found. A pair can have come from beyond 2r + skin to within 2r unseen
+// only if the two together moved more than the skin since the search.
+template <class Space>
+struct NeighbourSearch {
+  static constexpr int candidates_per_particle = 32;
+
+  // Per particle: its candidates j (id(j) > id(i), sorted by id) and those of them that are not contacts.
+  ViewOf<Space, int**> candidates, free_candidates;
+  ViewOf<Space, int*> candidate_count, free_count;
+  bool free_valid = false;  // free_candidates agree with the candidates and the contact slots
+  // This step's new touching pairs: their number per particle (then its prefix sum) and partners.
+  ViewOf<Space, int*> new_pair_count;
+  ViewOf<Space, int**> new_partners;
+  int n_new_pairs = 0;
+  // The positions at the last search, and the largest move since (measured by the predictor).
+  ViewOf<Space, double* [3]> x_at_search;
+  typename LargestMove::value_type largest_move{};
+  // The cell grid: particles counting-sorted by hashed cell.
+  ViewOf<Space, int*> bucket_start, bucket_fill, sorted;
+  CellHash hash{};
+
+  bool searched() const { return candidate_count.extent(0) != 0; }
+  void forget() { candidate_count = ViewOf<Space, int*>(); }  // positions changed wholesale: search afresh
+
+  // The largest move is measured in predict(); the next largest is looked for only when the largest
+  // alone passes half the skin (one fast projectile over a resting cake then waits twice as long).
+  bool candidates_valid(int n, const ViewOf<Space, double* [3]>& x, double skin_m) const {
+    if (!searched()) return false;
+    const double largest2 = largest_move.val;
+    if (largest2 < 0.25 * skin_m * skin_m) return true;
+    if (!(largest2 < skin_m * skin_m)) return false;  // also NaN
+    const auto x_search = x_at_search;
+    const int mover = largest_move.loc;
+    double next2 = 0.0;
+    Kokkos::parallel_reduce(
+        "dustagg::next_largest_move", Kokkos::RangePolicy<Space>(0, n),
+        KOKKOS_LAMBDA(const int p, double& below) {
+          const double d2 = (row(x, p) - row(x_search, p)).squaredNorm();
+          if (p != mover && d2 > below) below = d2;
+        },
+        Kokkos::Max<double>(next2));
+    return std::sqrt(largest2) + std::sqrt(std::max(0.0, next2)) < skin_m;
+  }
+
+  // Every particle's candidates within `reach` (2r + skin), from the cell grid of that width.
+  void search(int n, const ParticleViews<Space>& p, double reach_m, std::int64_t step) {
+    const double width = reach_m, reach2 = reach_m * reach_m;
+    int buckets = 128;
+    while (buckets < 2 * n) buckets *= 2;
+    if (static_cast<int>(bucket_start.extent(0)) != buckets + 1 || !searched()) allocate(n, buckets);
+    const CellHash h = hash;
+    const auto x = p.x;
+    const auto id = p.id, group = p.group;
+    const auto start = bucket_start, fill = bucket_fill, order = sorted;
+    const auto found_in = candidates;
+    const auto found_count = candidate_count;
+    Kokkos::deep_copy(start, 0);
+    Kokkos::deep_copy(fill, 0);
+    Kokkos::deep_copy(x_at_search, x);
+    largest_move.val = 0.0;
+    Kokkos::parallel_for(
+        "dustagg::cell_count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
+          Kokkos::atomic_add(&start(h(group_cell(group(k), x(k, 0), width), cell_index(x(k, 1), width), cell_index(x(k, 2), width)) + 1), 1);
+        });
+    Kokkos::parallel_scan(
+        "dustagg::cell_offsets", Kokkos::RangePolicy<Space>(0, buckets + 1),
+        KOKKOS_LAMBDA(const int b, int& sum, const bool final) {
+          const int here = start(b);
+          sum += here;
+          if (final) start(b) = sum;
+        });
+    Kokkos::parallel_for(
+        "dustagg::cell_fill", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
+          const int b = h(group_cell(group(k), x(k, 0), width), cell_index(x(k, 1), width), cell_index(x(k, 2), width));
+          order(start(b) + Kokkos::atomic_fetch_add(&fill(b), 1)) = k;
+        });
+    int most = 0;
+    Kokkos::parallel_reduce(
+        "dustagg::candidate_pairs", Kokkos::RangePolicy<Space>(0, n),
+        KOKKOS_LAMBDA(const int i, int& largest) {
+          const std::int64_t cx = group_cell(group(i), x(i, 0), width), cy = cell_index(x(i, 1), width), cz = cell_index(x(i, 2), width);
+          int found = 0;
+          for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+              for (int dz = -1; dz <= 1; ++dz) {
+                const int b = h(cx + dx, cy + dy, cz + dz);
+                for (int k = start(b); k < start(b + 1); ++k) {
+                  const int j = order(k);
+                  if (id(j) <= id(i)) continue;        // each pair once, the lower original id first
+                  if (group(j) != group(i)) continue;  // a hash collision with another ensemble member
+                  const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
+                  if (!(ddx * ddx + ddy * ddy + ddz * ddz < reach2)) continue;  // NaN is never a candidate
+                  if (found < candidates_per_particle) {
+                    int u = found;  // insertion into the sorted list
+                    for (; u > 0 && id(found_in(i, u - 1)) > id(j); --u) found_in(i, u) = found_in(i, u - 1);
+                    found_in(i, u) = j;
+                  }
+                  ++found;
+                }
+              }
+          found_count(i) = found;
+          if (found > largest) largest = found;
+        },
+        Kokkos::Max<int>(most));
+    free_valid = false;
+    if (most > candidates_per_particle)
+      throw std::runtime_error(fmt::format("more than {} particles within 2r + skin of one particle at step {} (overlapping state?)",
+                                           int(candidates_per_particle), step));
+  }
+
+  // The touching pairs (d < 2r) among the candidates that are not contacts yet, per particle in candidate
+  // order, into new_pair_count and new_partners; a step in which nothing touches anew (most steps) ends
+  // here. A contact's partner needs no distance check. slot_partner and slot_count: the contact slots.
+  void filter(int n, const ViewOf<Space, double* [3]>& x, double touch_m, const ViewOf<Space, int**>& slot_partner,
+              const ViewOf<Space, int*>& slot_count, std::int64_t step) {
+    if (!free_valid) list_free(n, slot_partner, slot_count);
+    const double touch2 = touch_m * touch_m;
+    const auto free_in = free_candidates;
+    const auto free_n = free_count;
+    const auto count = new_pair_count;
+    const auto partners = new_partners;
+    int overfull = 0;
+    Kokkos::parallel_reduce(
+        "dustagg::new_touching_pairs", Kokkos::RangePolicy<Space>(0, n),
+        KOKKOS_LAMBDA(const int i, int& found_total, int& overfull_particles) {
+          int found = 0;
+          for (int c = 0; c < free_n(i); ++c) {
+            const int j = free_in(i, c);
+            const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
+            if (!(ddx * ddx + ddy * ddy + ddz * ddz < touch2)) continue;  // NaN never touches
+            if (found < slots_per_particle) partners(i, found) = j;
+            ++found;
+          }
+          count(i) = found;
+          found_total += found;
+          if (found > slots_per_particle) ++overfull_particles;
+        },
+        n_new_pairs, overfull);
+    // More new touching partners than a particle has slots cannot all become contacts: a capacity error.
+    if (overfull > 0)
+      throw std::runtime_error(
+          fmt::format("contact capacity exceeded: a particle touches more than {} others at step {}", int(slots_per_particle), step));
+  }
+
+  // Each particle's candidates that are not its contacts (a contact is known when i's slots hold j as a
+  // second particle), in candidate order. Listed anew after the candidates or the contacts changed.
+  void list_free(int n, const ViewOf<Space, int**>& slot_partner, const ViewOf<Space, int*>& slot_count) {
+    const auto all = candidates;
+    const auto all_count = candidate_count;
+    const auto free_in = free_candidates;
+    const auto free_n = free_count;
+    Kokkos::parallel_for(
+        "dustagg::free_candidates", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
+          int kept = 0;
+          for (int c = 0; c < all_count(i) && c < candidates_per_particle; ++c) {
+            const int j = all(i, c);
+            bool known = false;
+            for (int s = 0; s < slot_count(i); ++s) known = known || slot_partner(i, s) == j;
+            if (!known) free_in(i, kept++) = j;
+          }
+          free_n(i) = kept;
+        });
+    free_valid = true;
+  }
+
+  // The candidates follow their particles when the storage is permuted (row k from row from(k), to the
+  // inverse), renumbered; each list stays sorted (it is ordered by original id), so a reordering costs
+  // no new search. spare_lists and spare_counts: scratch of the same shapes, swapped in.
+  void permute(int n, const ViewOf<Space, int*>& from, const ViewOf<Space, int*>& to, ViewOf<Space, int**>& spare_lists,
+               ViewOf<Space, int*>& spare_counts) {
+    if (!searched()) return;
+    if (spare_lists.extent(0) != candidates.extent(0))
+      spare_lists = ViewOf<Space, int**>(Kokkos::view_alloc(Kokkos::WithoutInitializing, candidates.label()), n,
+                                         int(candidates_per_particle));
+    ensure_extent(spare_counts, candidate_count.label(), n);
+    const auto moved = spare_lists;
+    const auto moved_count = spare_counts;
+    const auto source = candidates;
+    const auto source_count = candidate_count;
+    Kokkos::parallel_for(
+        "dustagg::permute_candidates", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
+          const int old = from(k);
+          moved_count(k) = source_count(old);
+          for (int u = 0; u < source_count(old); ++u) moved(k, u) = to(source(old, u));
+        });
+    std::swap(candidates, spare_lists);
+    std::swap(candidate_count, spare_counts);
+    free_valid = false;
+  }
+
+  void allocate(int n, int buckets) {
+    bucket_start = ViewOf<Space, int*>("bucket_start", buckets + 1);
+    bucket_fill = ViewOf<Space, int*>("bucket_fill", buckets);
+    sorted = ViewOf<Space, int*>("sorted", n);
+    new_pair_count = ViewOf<Space, int*>("new_pair_count", n + 1);
+    new_partners = ViewOf<Space, int**>("new_partners", n, slots_per_particle);
+    candidates = ViewOf<Space, int**>("candidates", n, candidates_per_particle);
+    candidate_count = ViewOf<Space, int*>("candidate_count", n);
+    free_candidates = ViewOf<Space, int**>("free_candidates", n, candidates_per_particle);
+    free_count = ViewOf<Space, int*>("free_candidate_count", n);
+    x_at_search = ViewOf<Space, double* [3]>("x_at_search", n);
+    hash = make_cell_hash(buckets);
+  }
+};
+
+}  // namespace dustagg::kernels

@@ -1,0 +1,81 @@
+// The view types of the kernels and the access to one particle's or contact's row of them.
+#pragma once
+
+#include "kokkos_compat.hpp"
+
+#include <string>
+
+#include "physics/portability.hpp"
+
+namespace dustagg::kernels {
+
+// Contact slots per particle: the kissing number of equal spheres.
+inline constexpr int slots_per_particle = 12;
+
+// A view in the memory of execution space Space.
+template <class Space, class T>
+using ViewOf = Kokkos::View<T, typename Space::memory_space>;
+
+// The particles' rows in storage order (the locality sort permutes them; id maps back).
+template <class Space>
+struct ParticleViews {
+  ViewOf<Space, double* [3]> x, v, w, f, t;  // position, velocity, angular velocity, force, torque
+  ViewOf<Space, double* [3]> f_old, t_old, x_old;  // at the start of the step
+  ViewOf<Space, double* [4]> q;  // orientation
+  ViewOf<Space, int*> id;     // original index of each stored particle
+  ViewOf<Space, int*> group;  // its ensemble group: particles of different groups never interact
+};
+
+template <class Rows>
+KOKKOS_INLINE_FUNCTION Vec3 row(const Rows& a, int i) {
+  return Vec3(a(i, 0), a(i, 1), a(i, 2));
+}
+template <class Rows>
+KOKKOS_INLINE_FUNCTION void set_row(const Rows& a, int i, const Vec3& v) {
+  a(i, 0) = v.x(), a(i, 1) = v.y(), a(i, 2) = v.z();
+}
+// Orientations are stored w, x, y, z.
+template <class Rows>
+KOKKOS_INLINE_FUNCTION Quat quat(const Rows& q, int i) {
+  return Quat(q(i, 0), q(i, 1), q(i, 2), q(i, 3));
+}
+template <class Rows>
+KOKKOS_INLINE_FUNCTION void set_quat(const Rows& q, int i, const Quat& v) {
+  q(i, 0) = v.w(), q(i, 1) = v.x(), q(i, 2) = v.y(), q(i, 3) = v.z();
+}
+
+// A view of `extent` rows, allocated (uninitialised) only when it has another size: a step allocates
+// nothing after the first (a fresh allocation costs page faults and a clear on a CPU, a synchronising
+// cudaMalloc on a GPU).
+template <class V>
+void ensure_extent(V& view, const std::string& label, int extent) {
+  if (static_cast<int>(view.extent(0)) != extent) view = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), extent);
+}
+
+// view(k) = old view(from(k)) for k < count, written into `spare` (of the same shape) and swapped in, so
+// that `spare` then holds the old storage for the next view of that shape; rows from count on are unused
+// (two overloads: nvcc rejects first captures in if constexpr).
+template <class Space, class Row, class... Properties>
+void permute_rows(Kokkos::View<Row*, Properties...>& view, Kokkos::View<Row*, Properties...>& spare,
+                  const ViewOf<Space, int*>& from, int count) {
+  ensure_extent(spare, view.label(), static_cast<int>(view.extent(0)));
+  const auto moved = spare;
+  const auto source = view;
+  Kokkos::parallel_for(
+      "dustagg::permute", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(const int k) { moved(k) = source(from(k)); });
+  std::swap(view, spare);
+}
+template <class Space, int Columns, class... Properties>
+void permute_rows(Kokkos::View<double* [Columns], Properties...>& view, Kokkos::View<double* [Columns], Properties...>& spare,
+                  const ViewOf<Space, int*>& from, int count) {
+  ensure_extent(spare, view.label(), static_cast<int>(view.extent(0)));
+  const auto moved = spare;
+  const auto source = view;
+  Kokkos::parallel_for(
+      "dustagg::permute", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(const int k) {
+        for (int c = 0; c < Columns; ++c) moved(k, c) = source(from(k), c);
+      });
+  std::swap(view, spare);
+}
+
+}  // namespace dustagg::kernels

@@ -1,0 +1,104 @@
+// Monomer-wall contacts (physics.md §7.1, core/physics/wall_interaction.hpp), particle-parallel: each
+// particle owns its wall contacts, and their forces are added to its force after its pair contributions,
+// wall by wall, as the reference engine does.
+#pragma once
+
+#include "energy_channels.hpp"
+#include "views.hpp"
+
+#include "physics/wall_interaction.hpp"
+
+namespace dustagg::kernels {
+
+template <class Space>
+struct WallViews {
+  ViewOf<Space, Wall*> walls;
+  ViewOf<Space, WallContact*> contacts;  // [stored particle * count + wall]
+  ViewOf<Space, WallContact*> spare;     // the locality sort's target, swapped with contacts
+  ViewOf<Space, int*> in_contact;        // per stored particle: bit k set while it is in contact with wall k
+  int count = 0;
+};
+
+// The contact bits from the wall contacts themselves (after they were loaded).
+template <class Space>
+void refresh_wall_bits(int n, const WallViews<Space>& walls) {
+  if (walls.count == 0) return;
+  const auto contacts = walls.contacts;
+  const auto in_contact = walls.in_contact;
+  const int count = walls.count;
+  Kokkos::parallel_for(
+      "dustagg::wall_bits", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int p) {
+        int bits = 0;
+        for (int k = 0; k < count; ++k) bits |= contacts(p * count + k).active << k;
+        in_contact(p) = bits;
+      });
+}
+
+// A particle's wall contacts move with it when the storage is permuted (row k from row from(k)).
+template <class Space>
+void permute_wall_contacts(int n, WallViews<Space>& walls, const ViewOf<Space, int*>& from, ViewOf<Space, int*>& spare_ints) {
+  if (walls.count == 0) return;
+  const auto moved = walls.spare;
+  const auto source = walls.contacts;
+  const int count = walls.count;
+  Kokkos::parallel_for(
+      "dustagg::permute_walls", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
+        for (int u = 0; u < count; ++u) moved(k * count + u) = source(from(k) * count + u);
+      });
+  std::swap(walls.contacts, walls.spare);
+  permute_rows<Space>(walls.in_contact, spare_ints, from, n);
+}
+
+struct WallPhysics {
+  ContactLaw law;  // the sphere-wall law
+  double radius_m, inertia_kg_m2, dt_s;
+};
+
+// Adds every wall's force and torque to the particles' and books the walls' energy terms; the effects
+// are the effect set Fx's constants.
+template <class Space, class Fx>
+void wall_forces(const WallPhysics& s, int n, const ParticleViews<Space>& p, const WallViews<Space>& walls,
+                 bool first_evaluation, EnergyLedger& ledger) {
+  if (walls.count == 0) return;
+  const int count = walls.count;
+  const auto wall = walls.walls;
+  const auto wc = walls.contacts;
+  const auto in_contact = walls.in_contact;
+  const auto x = p.x, x_old = p.x_old, w = p.w, t_old = p.t_old, f = p.f, t = p.t;
+  const auto q = p.q;
+  double sums[n_wall_channels] = {};
+  Kokkos::parallel_reduce(
+      "dustagg::wall_forces", Kokkos::RangePolicy<Space>(0, n),
+      KOKKOS_LAMBDA(const int k, double& e_n, double& e_r, double& e_s, double& e_t, double& d_d, double& d_r, double& d_s,
+                    double& d_t, double& d_c) {
+        // The walls whose step can do something (the others would add zeros), from the particle's contact
+        // bits and its position, without reading its wall contacts; most particles of a cake have none.
+        const Vec3 xp = row(x, k);
+        const int contacts = in_contact(k);
+        int acting = contacts;
+        for (int u = 0; u < count; ++u)
+          if (!((acting >> u) & 1) && wall_contact_may_act(s.radius_m, wall(u), xp, false)) acting |= 1 << u;
+        if (acting == 0) return;
+        const WallMotion motion{xp, row(x_old, k), quat(q, k), row(w, k), row(t_old, k)};
+        Vec3 force = row(f, k), torque = row(t, k);
+        int now_in_contact = 0;
+        for (int u = 0; u < count; ++u) {
+          if (!((acting >> u) & 1)) continue;
+          WallContact& c = wc(k * count + u);
+          const WallStepResult res = wall_contact_step(s.law, Fx::damping, TangentialSwitches{Fx::rolling, Fx::sliding, Fx::twisting},
+                                                       s.radius_m, s.inertia_kg_m2, s.dt_s, wall(u), motion, first_evaluation, c);
+          now_in_contact |= c.active << u;
+          force += res.force_N, torque += res.torque_Nm;
+          e_n += res.potential_J, e_r += res.elastic.rolling_J, e_s += res.elastic.sliding_J, e_t += res.elastic.twisting_J;
+          d_d += res.damping_work_J, d_r += res.dissipated.rolling_J, d_s += res.dissipated.sliding_J;
+          d_t += res.dissipated.twisting_J, d_c += res.contact_J;
+        }
+        in_contact(k) = now_in_contact;
+        set_row(f, k, force), set_row(t, k, torque);
+      },
+      sums[e_normal], sums[e_rolling], sums[e_sliding], sums[e_twisting], sums[d_damping], sums[d_rolling], sums[d_sliding],
+      sums[d_twisting], sums[d_contact]);
+  book(ledger, sums, sums[d_contact]);
+}
+
+}  // namespace dustagg::kernels
