@@ -13,6 +13,7 @@
 #include <limits>
 #include <numeric>
 
+#include "effect_set.hpp"
 #include "experiments/pair_collision.hpp"
 #include "generators/generators.hpp"
 #include "kokkos/kokkos_engines.hpp"
@@ -94,18 +95,30 @@ TEST_P(Equivalence, WallImpactsFollowTheReferenceStepByStep) {
   }
 }
 
+// Every set of the list is accepted (the dispatch instantiates each of them).
+template <class... Sets>
+void expect_accepted(EffectSetList<Sets...>, const std::string& backend, EngineConfig config, const Particles& start) {
+  const auto expect_one = [&](const Effects& fx, const std::string& set) {
+    config.effects = fx;
+    EXPECT_NO_THROW(make_kokkos_engine(backend, config, start)) << set;
+  };
+  (expect_one({Sets::damping, Sets::rolling, Sets::sliding, Sets::twisting}, Sets::describe()), ...);
+}
+
 TEST_P(Equivalence, UnsupportedEffectCombinationsAreRefusedWithTheList) {
   const Material mat = silicate();
   PairCollisionSetup setup;
   setup.engine = {mat, {DampingModel::constant, false, false, false}, characteristic_scales(mat).dt_default_s, 12, {}, {}};
   const Particles start = pair_collision_particles(setup);
+  expect_accepted(SupportedEffectSets{}, GetParam(), setup.engine, start);
   for (const Effects fx : {Effects{DampingModel::constant, false, false, false}, Effects{DampingModel::viscoelastic, true, false, true}}) {
     setup.engine.effects = fx;
     try {
       make_kokkos_engine(GetParam(), setup.engine, start);
       FAIL() << "an effect set that is not compiled in was accepted";
     } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("supported:"), std::string::npos) << e.what();
+      // The list is the one the dispatch instantiates (kernels/effect_set.hpp's SupportedEffectSets).
+      EXPECT_NE(std::string(e.what()).find("supported: " + supported_effect_sets()), std::string::npos) << e.what();
     }
   }
 }

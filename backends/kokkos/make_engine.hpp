@@ -3,29 +3,29 @@
 #pragma once
 
 #include <memory>
+#include <stdexcept>
 
 #include "kokkos_engine.hpp"
 
 namespace dustagg {
 
+// The engine of the first set of the list whose effects are the run's (the engine of every set of the
+// list is compiled in).
+template <class Space, class... Sets>
+std::unique_ptr<Engine> make_engine_of(EffectSetList<Sets...> list, const EngineConfig& config, const Particles& particles,
+                                       const std::string& name) {
+  std::unique_ptr<Engine> engine;
+  ((!engine && Sets::matches(config.effects) ? (engine = std::make_unique<KokkosEngine<Space, Sets>>(config, particles, name), 0) : 0),
+   ...);
+  if (!engine)
+    throw std::invalid_argument("this combination of effects is not compiled into the Kokkos engine; supported: " +
+                                describe_effect_sets(list));
+  return engine;
+}
+
 template <class Space>
 std::unique_ptr<Engine> make_engine_for(const EngineConfig& config, const Particles& particles, const std::string& name) {
-  const Effects& fx = config.effects;
-  const bool all_tangential = fx.rolling && fx.sliding && fx.twisting;
-  const bool no_tangential = !fx.rolling && !fx.sliding && !fx.twisting;
-  if (all_tangential) {
-    switch (fx.damping) {
-      case DampingModel::viscoelastic: return std::make_unique<KokkosEngine<Space, FullViscoelastic>>(config, particles, name);
-      case DampingModel::constant: return std::make_unique<KokkosEngine<Space, FullConstant>>(config, particles, name);
-      case DampingModel::none: return std::make_unique<KokkosEngine<Space, FullUndamped>>(config, particles, name);
-    }
-  }
-  if (no_tangential && fx.damping == DampingModel::viscoelastic)
-    return std::make_unique<KokkosEngine<Space, NormalViscoelastic>>(config, particles, name);
-  if (no_tangential && fx.damping == DampingModel::none)
-    return std::make_unique<KokkosEngine<Space, NormalUndamped>>(config, particles, name);
-  throw std::invalid_argument("this combination of effects is not compiled into the Kokkos engine; supported: " +
-                              supported_effect_sets());
+  return make_engine_of<Space>(SupportedEffectSets{}, config, particles, name);
 }
 
 }  // namespace dustagg
