@@ -5,7 +5,7 @@ add_executable(dustagg_bench_generators generators.cpp)
 target_link_libraries(dustagg_bench_generators PRIVATE dustagg_core nlohmann_json::nlohmann_json)
 find_package(benchmark REQUIRED)
 add_executable(dustagg_bench_kernels kernels.cpp)
-target_link_libraries(dustagg_bench_kernels PRIVATE dustagg_kernels dustagg_reference benchmark::benchmark)
+target_link_libraries(dustagg_bench_kernels PRIVATE dustagg_kernels dustagg_kokkos dustagg_reference benchmark::benchmark)
 # A smoke run at the smallest size keeps the benchmark from rotting (label: bench, not in the default run).
 add_test(NAME bench.kernels_smoke COMMAND dustagg_bench_kernels --benchmark_filter=/10000$ --benchmark_min_time=0.01)
 set_tests_properties(bench.kernels_smoke PROPERTIES LABELS "bench;slow")

@@ -280,6 +280,7 @@ SolverPoint time_solver(const std::string& name, const ContactLaw& law, Solve so
 }  // namespace
 
 int main(int argc, char** argv) {
+  dustagg::KokkosSession kokkos;  // Kokkos starts with the first Kokkos engine
   std::filesystem::path dir = ".";
   for (int k = 1; k < argc; ++k) {
     const std::string arg = argv[k];

@@ -15,6 +15,7 @@
 #include "erosion/erosion_run.hpp"
 #include "erosion/placement.hpp"
 #include "generators/generators.hpp"
+#include "kokkos/kokkos_engines.hpp"
 #include "kokkos_engine.hpp"
 #include "physics/characteristic.hpp"
 #include "reference/reference_engine.hpp"
@@ -162,7 +163,8 @@ void register_space(const std::string& space) {
 }  // namespace dustagg
 
 int main(int argc, char** argv) {
-  dustagg::kokkos_compat::initialize(0);
+  dustagg::KokkosSession kokkos;
+  kokkos.start();
   {
     for (const std::string kind : {"pca", "bam2"})
       dustagg::sized(benchmark::RegisterBenchmark(("step/reference/full_viscoelastic/" + kind).c_str(), dustagg::reference_step, kind));
@@ -181,5 +183,4 @@ int main(int argc, char** argv) {
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
   }
-  Kokkos::finalize();
 }

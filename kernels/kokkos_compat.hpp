@@ -40,15 +40,18 @@ inline void fence(const std::string& label) {
 #endif
 }
 
-// Initialises Kokkos with a thread count (0: Kokkos's default) and nothing else from argv.
-inline void initialize(int num_threads) {
+// Initialises Kokkos with a thread count (0: Kokkos's default) and a device (-1: Kokkos's default), and
+// nothing else from argv.
+inline void initialize(int num_threads, int device_id) {
 #if KOKKOS_VERSION >= 30700
   Kokkos::InitializationSettings settings;
   if (num_threads > 0) settings.set_num_threads(num_threads);
+  if (device_id >= 0) settings.set_device_id(device_id);
   Kokkos::initialize(settings);
 #else
   Kokkos::InitArguments arguments;
   if (num_threads > 0) arguments.num_threads = num_threads;
+  if (device_id >= 0) arguments.device_id = device_id;
   Kokkos::initialize(arguments);
 #endif
 }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "host_flavour.hpp"
+#include "kokkos/kokkos_engines.hpp"
 #include "physics/jkr.hpp"
 #include "physics/tangential.hpp"
 
@@ -61,8 +62,7 @@ TEST(PhysicsInKokkos, TheKokkosFlavourOfAFormulaIsADifferentFunctionFromTheHostO
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  dustagg::kokkos_compat::initialize(0);
-  const int result = RUN_ALL_TESTS();
-  Kokkos::finalize();
-  return result;
+  dustagg::KokkosSession kokkos;  // every suite of this program runs on Kokkos
+  kokkos.start();
+  return RUN_ALL_TESTS();
 }

@@ -1,7 +1,6 @@
 #include "kokkos/kokkos_engines.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 #include <fmt/format.h>
 #include <stdexcept>
 
@@ -42,19 +41,30 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
   };
   return entries;
 }
-void ensure_kokkos_initialized() {
-  static const bool initialized_here = [] {
-    if (Kokkos::is_initialized()) return false;
-    kokkos_compat::initialize(0);
-    std::atexit([] {
-      if (Kokkos::is_initialized()) Kokkos::finalize();
-    });
-    return true;
-  }();
-  (void)initialized_here;
-}
+KokkosSession* current_session = nullptr;
 
 }  // namespace
+
+KokkosSession::KokkosSession(KokkosSettings settings) : settings_(settings) {
+  if (current_session) throw std::logic_error("a program holds one KokkosSession");
+  current_session = this;
+}
+
+KokkosSession::~KokkosSession() {
+  if (started_here_ && Kokkos::is_initialized()) Kokkos::finalize();
+  current_session = nullptr;
+}
+
+void KokkosSession::configure(KokkosSettings settings) {
+  if (started_here_) throw std::logic_error("Kokkos settings changed after Kokkos started");
+  settings_ = settings;
+}
+
+void KokkosSession::start() {
+  if (Kokkos::is_initialized()) return;
+  kokkos_compat::initialize(settings_.threads, settings_.device);
+  started_here_ = true;
+}
 
 std::vector<std::string> kokkos_backends() {
   std::vector<std::string> names;
@@ -77,7 +87,10 @@ int kokkos_device_count() {
 std::unique_ptr<Engine> make_kokkos_engine(const std::string& backend, const EngineConfig& config, const Particles& particles) {
   for (const auto& [name, factory] : registry())
     if (name == backend) {
-      ensure_kokkos_initialized();
+      if (!Kokkos::is_initialized()) {
+        if (!current_session) throw std::logic_error("a Kokkos engine was asked for outside a KokkosSession (main holds one)");
+        current_session->start();
+      }
       return factory(config, particles);
     }
   throw std::invalid_argument(fmt::format("backend '{}' is not in this build (Kokkos backends: {})", backend,

@@ -20,6 +20,11 @@ dustagg_cli_error(no_speed "--speed" pair --output ${out}/no_speed)
 dustagg_cli_error(missing_material "nonexistent.toml" pair --speed 1 --material ${out}/nonexistent.toml --output ${out}/missing_material)
 dustagg_cli_error(incomplete_material "missing field 'youngs_modulus'" pair --speed 1 --material ${bad_material} --output ${out}/incomplete_material)
 dustagg_cli_error(unknown_command "pear" pear --speed 1)
+dustagg_cli_error(zero_threads "--threads: Value 0" --threads 0 pair --speed 1 --output ${out}/zero_threads)
+dustagg_cli_error(negative_device "--device: Value -2" pair --speed 1 --device -2 --output ${out}/negative_device)
+# The Kokkos options before or after the command; Kokkos starts with the first Kokkos engine.
+add_test(NAME cli.kokkos_options COMMAND dustagg pair --speed 1 --backend kokkos-serial --threads 1 --device 0)
+set_tests_properties(cli.kokkos_options PROPERTIES PASS_REGULAR_EXPRESSION "kinetic_translational")
 
 add_test(NAME cli.output_directory COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_output.sh $<TARGET_FILE:dustagg> ${out}/output_directory)
 add_test(NAME cli.version COMMAND dustagg --version)
