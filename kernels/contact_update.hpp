@@ -134,7 +134,7 @@ void book_broken_contacts(const PairPhysics& s, int n_contacts, const ParticleVi
   const auto q = p.q;
   const auto w = p.w, t_old = p.t_old;
   double lost_contact = 0, lost_damping = 0, lost_rolling = 0, lost_sliding = 0, lost_twisting = 0;
-  const double potential_at_break = jkr_potential(law, law.a_break_m);
+  const double potential_at_break = contact_breaking_J(law);
   Kokkos::parallel_reduce(
       "dustagg::broken_contacts", Kokkos::RangePolicy<Space>(0, n_contacts),
       KOKKOS_LAMBDA(const int c, double& contact, double& damping, double& rolling, double& sliding, double& twisting) {
@@ -142,7 +142,7 @@ void book_broken_contacts(const PairPhysics& s, int n_contacts, const ParticleVi
         const double compression = 2.0 * r - g.distance(c);  // as measured by measure_contacts
         if (!jkr_contact_breaks(law, compression)) return;
         contact += potential_at_break;
-        if (Fx::damping_history) damping += 0.5 * a.damping_old(c) * (compression - a.delta_old(c));
+        if (Fx::damping_history) damping += broken_damping_work_J(a.damping_old(c), compression, a.delta_old(c));
         if (Fx::pointers || Fx::twisting) {
           TangentialHistory h = a.history(c);
           const SpinState spin{row(w, i), row(w, j), row(t_old, i), row(t_old, j)};
@@ -208,7 +208,7 @@ void append_new_contacts(const PairPhysics& s, int n, int base, const ParticleVi
           set_row(a.normal_old, c, normal);
           a.delta_old(c) = initial ? compression : 2.0 * r - (row(x_old, i) - row(x_old, j)).norm();
           a.is_new(c) = initial ? 0 : 1;
-          a.store_history(c, {quat(q, i).conjugate() * (-normal), quat(q, j).conjugate() * normal, 0.0});
+          a.store_history(c, new_contact_history(quat(q, i), quat(q, j), normal));
           if (Fx::damping_history) a.damping_old(c) = 0.0;
         }
       });

@@ -387,13 +387,13 @@ class KokkosEngine final : public Engine {
   }
 
   // New contacts for the search's new touching pairs, appended in (i, j) order; returns how many. Each
-  // new contact books -U at creation (the JKR hysteresis, physics.md §2.4).
+  // contact made in a step books the JKR hysteresis of its making (physics.md §2.4).
   int append_new_contacts(bool initial) {
     const int added = search_.n_new_pairs, base = n_contacts_;
     if (added == 0) return 0;
     if (base + added > capacity_) throw std::runtime_error("contact capacity exceeded");
     kernels::append_new_contacts<Space, Fx>(pair_physics(), n_, base, p_, search_, cur_, geometry_, initial);
-    if (!initial) ledger_.dissipated_contact_J -= added * jkr_potential(law_, jkr_contact_radius(law_, 0.0));
+    if (!initial) ledger_.dissipated_contact_J += added * contact_making_J(law_);
     n_contacts_ = base + added;
     return added;
   }

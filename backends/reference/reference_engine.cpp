@@ -45,9 +45,7 @@ Contact ReferenceEngine::make_contact(int i, int j, double compression_old_m) co
   c.i = i;
   c.j = j;
   // Initial pointers n1 = -nc, n2 = +nc (physics.md §2.4), stored in the body frames.
-  c.tangential.pointer_i_body = particles_.orientation[i].conjugate() * (-normal);
-  c.tangential.pointer_j_body = particles_.orientation[j].conjugate() * normal;
-  c.tangential.twist_rad = 0.0;
+  c.tangential = new_contact_history(particles_.orientation[i], particles_.orientation[j], normal);
   c.normal_old = normal;
   c.compression_old_m = compression_old_m;
   c.is_new = false;
@@ -92,7 +90,6 @@ void ReferenceEngine::update_contacts() {
     else kept.push_back(c);
   }
   // New contacts for touching pairs, merged in (i, j) order so the list stays sorted.
-  const double potential_at_touch = jkr_potential(law_, jkr_contact_radius(law_, 0.0));
   std::vector<Contact> merged;
   merged.reserve(kept.size());
   auto old = kept.begin();
@@ -105,9 +102,7 @@ void ReferenceEngine::update_contacts() {
     Contact created = make_contact(i, j, contact_distance - (position_old_m_[i] - position_old_m_[j]).norm());
     created.is_new = true;
     merged.push_back(created);
-    // -U(0) is booked at creation (physics.md §2.4): the surfaces touch, on average, in mid-step,
-    // where the Verlet half-kick of this step supplies the work of the attraction while in contact.
-    ledger_.dissipated_contact_J -= potential_at_touch;
+    ledger_.dissipated_contact_J += contact_making_J(law_);  // the JKR hysteresis (physics.md §2.4)
   }
   merged.insert(merged.end(), old, kept.end());
   contacts_ = std::move(merged);
@@ -115,13 +110,11 @@ void ReferenceEngine::update_contacts() {
 }
 
 void ReferenceEngine::book_broken_contact(const Contact& c) {
-  // The JKR potential at the pull-off point leaves with the contact (physics.md §2.4); as at creation,
-  // the surfaces part on average in mid-step, where the last half-kick has done the work up to it.
-  ledger_.dissipated_contact_J += jkr_potential(law_, law_.a_break_m);
+  // The JKR potential at the pull-off point leaves with the contact (physics.md §2.4).
+  ledger_.dissipated_contact_J += contact_breaking_J(law_);
   const Vec3 separation = particles_.position_m[c.i] - particles_.position_m[c.j];
-  // The damping force of the last evaluation also acted in that half-kick: trapezoid with zero.
   const double compression = 2.0 * monomer_.radius_m - separation.norm();
-  ledger_.dissipated_damping_J += 0.5 * c.damping_force_old_N * (compression - c.compression_old_m);
+  ledger_.dissipated_damping_J += broken_damping_work_J(c.damping_force_old_N, compression, c.compression_old_m);
   // The tangential springs vanish too (contact_interaction.hpp: broken_spring_loss).
   Contact at_end = c;
   add(ledger_, broken_spring_loss(c.springs_old, tangential(at_end, separation.normalized(), separation.norm(), false)));

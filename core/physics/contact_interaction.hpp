@@ -177,6 +177,28 @@ DUSTAGG_HD SpringEnergies broken_spring_loss(const SpringEnergies& last, const T
           0.5 * (last.sliding_J + at_end.elastic.sliding_J + at_end.dissipated.sliding_J),
           0.5 * (last.twisting_J + at_end.elastic.twisting_J + at_end.dissipated.twisting_J)};
 }
+
+// Making and breaking a contact (physics.md §2.4), for monomer pairs and monomer-wall pairs in both
+// engines. The JKR hysteresis: -U(a(0)) is booked when the surfaces touch and +U(a_break) when they
+// part; either happens, on average, in mid-step, where the Verlet half-kick of the step supplies the work.
+DUSTAGG_HD double contact_making_J(const ContactLaw& law) { return -jkr_potential(law, jkr_contact_radius(law, 0.0)); }
+DUSTAGG_HD double contact_breaking_J(const ContactLaw& law) { return jkr_potential(law, law.a_break_m); }
+
+// The damping force of the last evaluation also acted in the breaking step's half-kick: the trapezoid
+// with zero over the compression change.
+DUSTAGG_HD double broken_damping_work_J(double damping_force_old_N, double compression_m, double compression_old_m) {
+  return 0.5 * damping_force_old_N * (compression_m - compression_old_m);
+}
+
+// A new contact's pointer for one particle: toward its partner (-n_c for i and +n_c for j of a pair, -n_w
+// against a wall), stored in the particle's body frame.
+DUSTAGG_HD Vec3 initial_pointer_body(const Quat& orientation, const Vec3& toward_partner) {
+  return orientation.conjugate() * toward_partner;
+}
+// The history of a new pair contact of normal n_c (from j to i): initial pointers, no twist.
+DUSTAGG_HD TangentialHistory new_contact_history(const Quat& qi, const Quat& qj, const Vec3& normal) {
+  return {initial_pointer_body(qi, -normal), initial_pointer_body(qj, normal), 0.0};
+}
 DUSTAGG_FORMULAS_END
 
 }  // namespace dustagg

@@ -111,8 +111,8 @@ DUSTAGG_HD WallStepResult wall_contact_step(const ContactLaw& law, DampingModel 
   if (c.active && (jkr_contact_breaks(law, compression) || !within_reach)) {
     // As for monomer pairs (§2.4 and broken_spring_loss): the potential at pull-off, the damping
     // force's last half-kick, and the springs' energy leave with the contact.
-    out.contact_J = jkr_potential(law, law.a_break_m);
-    out.damping_work_J = 0.5 * c.damping_force_old_N * (compression - c.compression_m);
+    out.contact_J = contact_breaking_J(law);
+    out.damping_work_J = broken_damping_work_J(c.damping_force_old_N, compression, c.compression_m);
     if (any_tangential) {
       WallContact at_end = c;
       out.dissipated = broken_spring_loss(c.springs_old, wall_tangential(law, fx, radius_m, inertia_kg_m2, dt_s, nw, m.x,
@@ -125,13 +125,13 @@ DUSTAGG_HD WallStepResult wall_contact_step(const ContactLaw& law, DampingModel 
     if (!wall_contact_may_act(radius_m, wall, m.x, false)) return out;
     c.active = 1;
     c.is_new = first_evaluation ? 0 : 1;
-    c.pointer_body = m.q.conjugate() * (-nw);
+    c.pointer_body = initial_pointer_body(m.q, -nw);
     c.anchor_m = m.x - radius_m * nw;
     c.twist_rad = 0.0;
     c.compression_m = first_evaluation ? compression : wall_compression(radius_m, (m.x_old - wall.point_m).dot(nw));
     c.damping_force_old_N = 0.0;
     c.springs_old = SpringEnergies();
-    if (!first_evaluation) out.contact_J = -jkr_potential(law, jkr_contact_radius(law, 0.0));
+    if (!first_evaluation) out.contact_J = contact_making_J(law);
   }
   const NormalInteraction nrm = normal_interaction(law, damping_model, dt_s, compression, c.compression_m, c.is_new != 0,
                                                    c.damping_force_old_N);
