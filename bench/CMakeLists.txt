@@ -14,3 +14,22 @@ add_executable(dustagg_bench_accuracy accuracy.cpp)
 target_link_libraries(dustagg_bench_accuracy PRIVATE dustagg_core dustagg_reference dustagg_kokkos nlohmann_json::nlohmann_json)
 add_test(NAME bench.accuracy_quick COMMAND dustagg_bench_accuracy --quick --output ${CMAKE_CURRENT_BINARY_DIR}/accuracy_quick)
 set_tests_properties(bench.accuracy_quick PROPERTIES LABELS "bench;slow")
+# The one-shot GPU check (bench/gpu_check.sh): it refuses, saying what it lacks, where it cannot run, and
+# leaves nothing behind; its quick form runs on a host backend (label bench: a smoke run of a few minutes).
+add_test(NAME bench.gpu_check_refuses_an_absent_backend
+         COMMAND ${PROJECT_SOURCE_DIR}/bench/gpu_check.sh --prebuilt ${CMAKE_BINARY_DIR} --backend kokkos-absent
+                 --output ${CMAKE_CURRENT_BINARY_DIR}/gpu_check_refused)
+set_tests_properties(bench.gpu_check_refuses_an_absent_backend PROPERTIES
+                     PASS_REGULAR_EXPRESSION "cannot run: backend kokkos-absent is not in this build \\(backends: reference")
+if(NOT "CUDA" IN_LIST Kokkos_DEVICES AND NOT "HIP" IN_LIST Kokkos_DEVICES)
+  add_test(NAME bench.gpu_check_refuses_a_build_without_gpu
+           COMMAND ${PROJECT_SOURCE_DIR}/bench/gpu_check.sh --prebuilt ${CMAKE_BINARY_DIR}
+                   --output ${CMAKE_CURRENT_BINARY_DIR}/gpu_check_refused)
+  set_tests_properties(bench.gpu_check_refuses_a_build_without_gpu PROPERTIES
+                       PASS_REGULAR_EXPRESSION "cannot run: this build has no GPU backend")
+endif()
+set(gpu_check_quick ${CMAKE_CURRENT_BINARY_DIR}/gpu_check_quick)
+add_test(NAME bench.gpu_check_quick_on_host
+         COMMAND sh -c "rm -rf '${gpu_check_quick}' && '${PROJECT_SOURCE_DIR}/bench/gpu_check.sh' --prebuilt '${CMAKE_BINARY_DIR}' \
+                        --backend kokkos-serial --quick --output '${gpu_check_quick}'")
+set_tests_properties(bench.gpu_check_quick_on_host PROPERTIES LABELS "bench;slow")

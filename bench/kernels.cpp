@@ -2,8 +2,9 @@
 // contact rebuild alone, on PCA and BAM2 samples, with the backend and the effect set in each name; and
 // the work of the erosion paper (issue 17): a porous RBD cake at the paper's density (1e5 monomers on
 // 100 x 100 um), static without walls, static in its box of walls, and an erosion launch (walls and 100
-// projectiles at 15 m/s, with the driver's state read every check, as run_erosion_launch does).
-// Counters: particle-steps/s and contact-updates/s (contacts evaluated per second).
+// projectiles at 15 m/s, with the driver's state read every check, as run_erosion_launch does); and
+// ensembles of 1, 16 and 128 members of a 1e4 sample in one launch. Device backends add 1e6 monomers.
+// Counters: particle-steps/s and contact-updates/s (contacts evaluated per second), member-steps/s.
 // Run: build/bench/dustagg_bench_kernels --benchmark_out=kernels.json --benchmark_out_format=json
 #include "kokkos_compat.hpp"
 
@@ -11,6 +12,7 @@
 
 #include <cmath>
 #include <map>
+#include <type_traits>
 
 #include "erosion/erosion_run.hpp"
 #include "erosion/placement.hpp"
@@ -138,21 +140,52 @@ void kokkos_cake(benchmark::State& state, CakeScene scene) {
   set_counters(state, engine.particles().size(), engine.contacts().size());
 }
 
+// An ensemble of `members` copies of the 1e4-monomer PCA sample in one launch, each its own group (groups
+// never interact, so the copies may overlap in space). Counter: member_steps_per_s.
+template <class Space>
+void kokkos_ensemble(benchmark::State& state) {
+  const int members = static_cast<int>(state.range(0));
+  const Particles& one = sample("pca", 10000);
+  EngineConfig config = full_model();
+  Particles all;
+  for (int m = 0; m < members; ++m)
+    for (std::size_t k = 0; k < one.size(); ++k) all.add(one.position_m[k], Vec3::Zero()), config.particle_group.push_back(m);
+  KokkosEngine<Space, FullViscoelastic> engine(config, all, "bench");
+  for (auto _ : state) {
+    engine.step();
+    Kokkos::fence();
+  }
+  set_counters(state, engine.particles().size(), engine.contacts().size());
+  state.counters["members"] = members;
+  state.counters["member_steps_per_s"] = benchmark::Counter(members, benchmark::Counter::kIsIterationInvariantRate);
+}
+
 // Sample sizes of issue 4's range, 1e4 to 1e5 monomers.
 benchmark::internal::Benchmark* sized(benchmark::internal::Benchmark* b) {
   return b->Arg(10000)->Arg(50000)->Arg(100000)->Unit(benchmark::kMillisecond);
+}
+// Device backends also at 1e6 monomers, the size a GPU is for (bench/gpu_check.sh).
+template <class Space>
+benchmark::internal::Benchmark* sized_for(benchmark::internal::Benchmark* b) {
+  if (!std::is_same<typename Space::memory_space, Kokkos::HostSpace>::value) b->Arg(1000000);
+  return sized(b);
 }
 
 template <class Space>
 void register_space(const std::string& space) {
   for (const std::string kind : {"pca", "bam2"}) {
     const std::string suffix = "/" + space + "/full_viscoelastic/" + kind;
-    sized(benchmark::RegisterBenchmark(("step" + suffix).c_str(), kokkos_step<Space>, kind));
-    sized(benchmark::RegisterBenchmark(("forces" + suffix).c_str(), kokkos_forces<Space>, kind, false));
+    sized_for<Space>(benchmark::RegisterBenchmark(("step" + suffix).c_str(), kokkos_step<Space>, kind));
+    sized_for<Space>(benchmark::RegisterBenchmark(("forces" + suffix).c_str(), kokkos_forces<Space>, kind, false));
     // The same with atomic adds into the particles instead of the ordered gather (measure and choose).
-    sized(benchmark::RegisterBenchmark(("forces_atomics" + suffix).c_str(), kokkos_forces<Space>, kind, true));
-    sized(benchmark::RegisterBenchmark(("rebuild" + suffix).c_str(), kokkos_rebuild<Space>, kind));
+    sized_for<Space>(benchmark::RegisterBenchmark(("forces_atomics" + suffix).c_str(), kokkos_forces<Space>, kind, true));
+    sized_for<Space>(benchmark::RegisterBenchmark(("rebuild" + suffix).c_str(), kokkos_rebuild<Space>, kind));
   }
+  benchmark::RegisterBenchmark(("ensemble/" + space + "/full_viscoelastic/pca10000").c_str(), kokkos_ensemble<Space>)
+      ->Arg(1)
+      ->Arg(16)
+      ->Arg(128)
+      ->Unit(benchmark::kMillisecond);
   const std::string cake_suffix = "/" + space + "/full_viscoelastic/rbd";
   sized(benchmark::RegisterBenchmark(("cake_static" + cake_suffix).c_str(), kokkos_cake<Space>, CakeScene::static_cake));
   sized(benchmark::RegisterBenchmark(("cake_in_walls" + cake_suffix).c_str(), kokkos_cake<Space>, CakeScene::static_in_walls));
