@@ -57,7 +57,7 @@ program() {  # the path, or a runner command, of one program of the build or kit
 app=$(program dustagg) || lacks "no dustagg program in $prebuilt"
 tests=$(program dustagg_kokkos_tests) || lacks "no dustagg_kokkos_tests program in $prebuilt"
 bench=$(program dustagg_bench_kernels) || lacks "no dustagg_bench_kernels program in $prebuilt"
-backends=$($app info | sed -n 's/^backends: //p') || lacks "$app does not run here (a library missing? use a kit of pack-for-gpu.sh)"
+backends=$($app info | sed -n 's/^backends: //p') || lacks "$app does not run here (the loader says why above: on a machine without our libraries use a kit of ../shared/tools/pack-for-gpu.sh; a kit of a CUDA build needs the GPU driver's libcuda)"
 if [ -z "$backend" ]; then
   for b in kokkos-cuda kokkos-hip; do [[ ", $backends, " == *", $b, "* ]] && backend=$b; done
   [ -n "$backend" ] || lacks "this build has no GPU backend (backends: $backends); build with the cuda or hip preset"
