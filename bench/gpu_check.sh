@@ -85,6 +85,7 @@ echo "gpu_check: backend $backend, programs from $prebuilt, results in $output"
 } > "$output/machine.txt"
 $app info > "$output/info.txt" 2>&1
 
+# The steps' time limits (180 + 180 + 60 + 50 s) add up to under 8 minutes: the check's promise.
 status=0
 step() {  # name seconds command...: runs one step under a time limit, records its exit status
   local name=$1 limit=$2; shift 2
@@ -99,7 +100,7 @@ step() {  # name seconds command...: runs one step under a time limit, records i
 # ---- 1. equivalence --------------------------------------------------------------------------------------
 # The test program runs every backend of the build; the filter keeps the backend's instances and the
 # suites that run on the default execution space or the build's last backend (the device in a GPU build).
-step equivalence 240 $tests --gtest_filter="Backends/Equivalence.*/${backend//-/_}:NeighbourSearch.*:PhysicsInKokkos.*:StabilityKokkos.*" \
+step equivalence 180 $tests --gtest_filter="Backends/Equivalence.*/${backend//-/_}:NeighbourSearch.*:PhysicsInKokkos.*:StabilityKokkos.*" \
   --gtest_output="json:$output/equivalence.json"
 
 # ---- 2-4. benchmarks ----------------------------------------------------------------------------------------
@@ -107,11 +108,11 @@ if [ $quick -eq 1 ]; then sizes='10000' members='1|16' min_time=0.01; else sizes
 kernels="^(step|forces|rebuild)/$backend/full_viscoelastic/(pca|bam2)/($sizes)\$"
 ensembles="^ensemble/$backend/full_viscoelastic/pca10000/($members)\$"
 launch="^erosion_launch/$backend/full_viscoelastic/rbd/$([ $quick -eq 1 ] && echo 10000 || echo 100000)\$"
-step kernels 240 $bench --benchmark_filter="$kernels" --benchmark_min_time=$min_time \
+step kernels 180 $bench --benchmark_filter="$kernels" --benchmark_min_time=$min_time \
   --benchmark_out="$output/kernels.json" --benchmark_out_format=json
-step ensembles 90 $bench --benchmark_filter="$ensembles" --benchmark_min_time=$min_time \
+step ensembles 60 $bench --benchmark_filter="$ensembles" --benchmark_min_time=$min_time \
   --benchmark_out="$output/ensembles.json" --benchmark_out_format=json
-step erosion_launch 90 $bench --benchmark_filter="$launch" --benchmark_min_time=$([ $quick -eq 1 ] && echo 0.01 || echo 2) \
+step erosion_launch 50 $bench --benchmark_filter="$launch" --benchmark_min_time=$([ $quick -eq 1 ] && echo 0.01 || echo 2) \
   --benchmark_out="$output/erosion_launch.json" --benchmark_out_format=json
 
 # ---- the tables ---------------------------------------------------------------------------------------------

@@ -104,8 +104,8 @@ def main(directory: str) -> int:
     md += ["", "| kernel benchmark | ms per call | particles | contacts | particle-steps/s | contact-updates/s |", "|---|---|---|---|---|---|"]
     md += [f"| {r['name']} | {number(1e3 * r['seconds_per_step'])} | {number(r['particles'])} | {number(r['contacts'])} | "
            f"{number(r['particle_steps_per_s'])} | {number(r['contact_updates_per_s'])} |" for r in kernels]
-    md += ["", "| ensemble of 1e4 PCA | ms per step | member-steps/s | particle-steps/s |", "|---|---|---|---|"]
-    md += [f"| {r['name'].rsplit('/', 1)[-1]} members | {number(1e3 * r['seconds_per_step'])} | {number(r['member_steps_per_s'])} | "
+    md += ["", "| members (1e4 PCA each) | ms per step | member-steps/s | particle-steps/s |", "|---|---|---|---|"]
+    md += [f"| {r['name'].rsplit('/', 1)[-1]} | {number(1e3 * r['seconds_per_step'])} | {number(r['member_steps_per_s'])} | "
            f"{number(r['particle_steps_per_s'])} |" for r in ensembles]
     md += ["", "| erosion launch | steps/s | particle-steps/s | hours for 120 µs |", "|---|---|---|---|"]
     md += [f"| {r['name']} | {number(r['steps_per_s'])} | {number(r['particle_steps_per_s'])} | {number(r['paper_run_hours'])} |"
