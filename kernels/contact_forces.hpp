@@ -59,7 +59,7 @@ KOKKOS_INLINE_FUNCTION void keep_evaluation(const Arrays& a, int c, const Vec3& 
 }
 
 template <class Space, class Fx>
-KOKKOS_INLINE_FUNCTION void contact_force(const ForceKernel<Space, Fx>& k, int c, const Channels& s) {
+KOKKOS_INLINE_FUNCTION void contact_force(const ForceKernel<Space, Fx>& k, int c, EnergyChannels& s) {
   prefetch_partner(k, c);
   const ContactArrays<Space, Fx>& a = k.a;
   const int i = a.ci(c), j = a.cj(c);
@@ -92,8 +92,10 @@ KOKKOS_INLINE_FUNCTION void contact_force(const ForceKernel<Space, Fx>& k, int c
   } else {
     set_row(k.loads.force, c, force), set_row(k.loads.torque_i, c, torque_i), set_row(k.loads.torque_j, c, torque_j);
   }
-  s.e_n += nrm.potential_J, s.e_r += elastic.rolling_J, s.e_s += elastic.sliding_J, s.e_t += elastic.twisting_J;
-  s.d_d += nrm.damping_work_J, s.d_r += dissipated.rolling_J, s.d_s += dissipated.sliding_J, s.d_t += dissipated.twisting_J;
+  s.elastic_normal_J += nrm.potential_J, s.elastic_rolling_J += elastic.rolling_J, s.elastic_sliding_J += elastic.sliding_J;
+  s.elastic_twisting_J += elastic.twisting_J, s.dissipated_damping_J += nrm.damping_work_J;
+  s.dissipated_rolling_J += dissipated.rolling_J, s.dissipated_sliding_J += dissipated.sliding_J;
+  s.dissipated_twisting_J += dissipated.twisting_J;
   keep_evaluation<Fx>(a, c, normal, compression, nrm.damping_N);
 }
 
@@ -105,7 +107,7 @@ KOKKOS_INLINE_FUNCTION void contact_force(const ForceKernel<Space, Fx>& k, int c
 // Everything it calls is inlined (flatten): the lanes then stay in registers instead of passing through
 // the stack between the helpers (forces of a 5e4 BAM2 aggregate 10.5 -> 9.4 ms on one core).
 template <class Space, class Fx>
-__attribute__((flatten)) bool contact_forces_in_lanes(const ForceKernel<Space, Fx>& k, int c0, const Channels& s) {
+__attribute__((flatten)) bool contact_forces_in_lanes(const ForceKernel<Space, Fx>& k, int c0, EnergyChannels& s) {
   const ContactArrays<Space, Fx>& a = k.a;
   const LaneBatch batch{c0};
   const auto contact = [](int c) { return c; };
@@ -150,9 +152,10 @@ __attribute__((flatten)) bool contact_forces_in_lanes(const ForceKernel<Space, F
       a.springs_old(c, 0) = tan.elastic.rolling_J[l], a.springs_old(c, 1) = tan.elastic.sliding_J[l];
       a.springs_old(c, 2) = tan.elastic.twisting_J[l];
     }
-    s.e_n += nrm.potential_J[l], s.e_r += tan.elastic.rolling_J[l], s.e_s += tan.elastic.sliding_J[l];
-    s.e_t += tan.elastic.twisting_J[l], s.d_d += nrm.damping_work_J[l], s.d_r += tan.dissipated.rolling_J[l];
-    s.d_s += tan.dissipated.sliding_J[l], s.d_t += tan.dissipated.twisting_J[l];
+    s.elastic_normal_J += nrm.potential_J[l], s.elastic_rolling_J += tan.elastic.rolling_J[l];
+    s.elastic_sliding_J += tan.elastic.sliding_J[l], s.elastic_twisting_J += tan.elastic.twisting_J[l];
+    s.dissipated_damping_J += nrm.damping_work_J[l], s.dissipated_rolling_J += tan.dissipated.rolling_J[l];
+    s.dissipated_sliding_J += tan.dissipated.sliding_J[l], s.dissipated_twisting_J += tan.dissipated.twisting_J[l];
     keep_evaluation<Fx>(a, c, Vec3(normal[0][l], normal[1][l], normal[2][l]), compression[l], nrm.damping_N[l]);
   }
   return true;
@@ -162,34 +165,34 @@ __attribute__((flatten)) bool contact_forces_in_lanes(const ForceKernel<Space, F
 // The host force kernel: batches of lane_count contacts, each in SIMD lanes unless it is the last,
 // incomplete one or a spring in it slips (then contact by contact).
 template <class Space, class Fx>
-void contact_forces_by_batch(const ForceKernel<Space, Fx>& k, double* sums) {
+void contact_forces_by_batch(const ForceKernel<Space, Fx>& k, const DeviceLedger<Space>& ledger) {
 #if defined(DUSTAGG_HOST_LANES)
   const int batches = (k.n_contacts + lane_count - 1) / lane_count;
   Kokkos::parallel_reduce(
       "dustagg::contact_forces_in_lanes", Kokkos::RangePolicy<Space>(0, batches),
-      [=](const int b, double& e_n, double& e_r, double& e_s, double& e_t, double& d_d, double& d_r, double& d_s, double& d_t) {
-        const Channels channels{e_n, e_r, e_s, e_t, d_d, d_r, d_s, d_t};
+      [=](const int b, EnergyChannels& s) {
         const int c0 = b * lane_count, c_end = c0 + lane_count < k.n_contacts ? c0 + lane_count : k.n_contacts;
-        if (c_end - c0 == lane_count && contact_forces_in_lanes(k, c0, channels)) return;
-        for (int c = c0; c < c_end; ++c) contact_force(k, c, channels);
+        if (c_end - c0 == lane_count && contact_forces_in_lanes(k, c0, s)) return;
+        for (int c = c0; c < c_end; ++c) contact_force(k, c, s);
       },
-      sums[e_normal], sums[e_rolling], sums[e_sliding], sums[e_twisting], sums[d_damping], sums[d_rolling], sums[d_sliding],
-      sums[d_twisting]);
+      ledger.sums());
 #else
-  (void)k, (void)sums;
+  (void)k, (void)ledger;
 #endif
 }
 
-// Every contact's force and torques, and this evaluation's energy channels into sums (n_channels of them).
+// Every contact's force and torques; this evaluation's energy channels replace the ledger's elastic ones
+// and add to its dissipated ones.
 template <class Space, class Fx>
-void contact_forces(const ForceKernel<Space, Fx>& k, double* sums) {
-  if (contacts_in_lanes<Space>() && !k.atomics && !k.first_evaluation) return contact_forces_by_batch(k, sums);
-  Kokkos::parallel_reduce(
-      "dustagg::contact_forces", Kokkos::RangePolicy<Space>(0, k.n_contacts),
-      KOKKOS_LAMBDA(const int c, double& e_n, double& e_r, double& e_s, double& e_t, double& d_d, double& d_r, double& d_s,
-                    double& d_t) { contact_force(k, c, Channels{e_n, e_r, e_s, e_t, d_d, d_r, d_s, d_t}); },
-      sums[e_normal], sums[e_rolling], sums[e_sliding], sums[e_twisting], sums[d_damping], sums[d_rolling], sums[d_sliding],
-      sums[d_twisting]);
+void contact_forces(const ForceKernel<Space, Fx>& k, const DeviceLedger<Space>& ledger) {
+  if (contacts_in_lanes<Space>() && !k.atomics && !k.first_evaluation) {
+    contact_forces_by_batch(k, ledger);
+  } else {
+    Kokkos::parallel_reduce(
+        "dustagg::contact_forces", Kokkos::RangePolicy<Space>(0, k.n_contacts),
+        KOKKOS_LAMBDA(const int c, EnergyChannels& s) { contact_force(k, c, s); }, ledger.sums());
+  }
+  ledger.book(/*replaces_elastic=*/true);
 }
 
 }  // namespace dustagg::kernels

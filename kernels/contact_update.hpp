@@ -8,11 +8,11 @@
 #include <stdexcept>
 
 #include "contact_arrays.hpp"
+#include "energy_channels.hpp"
+#include "host_copies.hpp"
 #include "lane_batch.hpp"
 #include "neighbour_search.hpp"
 #include "views.hpp"
-
-#include "state/energy.hpp"
 
 namespace dustagg::kernels {
 
@@ -124,41 +124,37 @@ int measure_contacts(const PairPhysics& s, int n_contacts, const ViewOf<Space, d
 }
 
 // The losses of the contacts that break at this geometry (physics.md §2.4, contact_interaction.hpp),
-// into the ledger.
+// booked into the ledger.
 template <class Space, class Fx>
 void book_broken_contacts(const PairPhysics& s, int n_contacts, const ParticleViews<Space>& p, const ContactArrays<Space, Fx>& a,
-                          const ContactGeometry<Space>& g, EnergyLedger& ledger) {
+                          const ContactGeometry<Space>& g, const DeviceLedger<Space>& ledger) {
   const ContactLaw law = s.law;
   const double r = s.radius_m, inertia = s.inertia_kg_m2, dt = s.dt_s;
   const TangentialSwitches fx{Fx::rolling, Fx::sliding, Fx::twisting};
   const auto q = p.q;
   const auto w = p.w, t_old = p.t_old;
-  double lost_contact = 0, lost_damping = 0, lost_rolling = 0, lost_sliding = 0, lost_twisting = 0;
   const double potential_at_break = contact_breaking_J(law);
   Kokkos::parallel_reduce(
       "dustagg::broken_contacts", Kokkos::RangePolicy<Space>(0, n_contacts),
-      KOKKOS_LAMBDA(const int c, double& contact, double& damping, double& rolling, double& sliding, double& twisting) {
+      KOKKOS_LAMBDA(const int c, EnergyChannels& lost) {
         const int i = a.ci(c), j = a.cj(c);
         const double compression = 2.0 * r - g.distance(c);  // as measured by measure_contacts
         if (!jkr_contact_breaks(law, compression)) return;
-        contact += potential_at_break;
-        if (Fx::damping_history) damping += broken_damping_work_J(a.damping_old(c), compression, a.delta_old(c));
+        lost.dissipated_contact_J += potential_at_break;
+        if (Fx::damping_history) lost.dissipated_damping_J += broken_damping_work_J(a.damping_old(c), compression, a.delta_old(c));
         if (Fx::pointers || Fx::twisting) {
           TangentialHistory h = a.history(c);
           const SpinState spin{row(w, i), row(w, j), row(t_old, i), row(t_old, j)};
           const TangentialInteraction end = tangential_interaction(law, fx, r, inertia, dt, quat(q, i), quat(q, j), spin,
                                                                    row(a.normal_old, c), row(g.normal, c), g.distance(c), false, h);
           const SpringEnergies last{a.springs_old(c, 0), a.springs_old(c, 1), a.springs_old(c, 2)};
-          const SpringEnergies lost = broken_spring_loss(last, end);
-          rolling += lost.rolling_J, sliding += lost.sliding_J, twisting += lost.twisting_J;
+          const SpringEnergies springs = broken_spring_loss(last, end);
+          lost.dissipated_rolling_J += springs.rolling_J, lost.dissipated_sliding_J += springs.sliding_J;
+          lost.dissipated_twisting_J += springs.twisting_J;
         }
       },
-      lost_contact, lost_damping, lost_rolling, lost_sliding, lost_twisting);
-  ledger.dissipated_contact_J += lost_contact;
-  ledger.dissipated_damping_J += lost_damping;
-  ledger.dissipated_rolling_J += lost_rolling;
-  ledger.dissipated_sliding_J += lost_sliding;
-  ledger.dissipated_twisting_J += lost_twisting;
+      ledger.sums());
+  ledger.book(/*replaces_elastic=*/false);
 }
 
 // The contacts of `from` that do not break, in order, into `to`; returns how many.
@@ -238,8 +234,8 @@ void rebuild_slots(int n, int n_contacts, int max_contacts, const ContactArrays<
       },
       Kokkos::Max<int>(most));
   if (most > max_contacts) {
-    auto counts = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), slot_count);
-    auto ids = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), id);
+    auto counts = host_copy(slot_count);
+    auto ids = host_copy(id);
     int first = n;
     for (int k = 0; k < n; ++k)
       if (counts(k) > max_contacts) first = std::min(first, ids(k));

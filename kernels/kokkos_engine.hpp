@@ -29,6 +29,7 @@
 #include "effect_set.hpp"
 #include "energy_channels.hpp"
 #include "gather.hpp"
+#include "host_copies.hpp"
 #include "integration.hpp"
 #include "locality_sort.hpp"
 #include "neighbour_search.hpp"
@@ -88,7 +89,7 @@ class KokkosEngine final : public Engine {
     ++step_count_;
     host_valid_ = false;
     if (first_non_finite < n_) {
-      auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.id);
+      auto id = kernels::host_copy(p_.id);
       throw NonFiniteState(static_cast<std::size_t>(id(first_non_finite)), step_count_);
     }
   }
@@ -99,7 +100,7 @@ class KokkosEngine final : public Engine {
   }
 
   EnergyLedger energies() const override {
-    EnergyLedger out = ledger_;
+    EnergyLedger out = ledger_.read();
     out.kinetic_translational_J = kernels::kinetic_energy_J<Space>(n_, p_.v, monomer_.mass_kg);
     out.kinetic_rotational_J = kernels::kinetic_energy_J<Space>(n_, p_.w, monomer_.inertia_kg_m2);
     return out;
@@ -109,10 +110,10 @@ class KokkosEngine final : public Engine {
   double max_compression_m() const override { return kernels::largest_value<Space>(n_contacts_, cur_.delta_old); }
 
   std::vector<ContactSnapshot> contacts() const override {
-    auto ci = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.ci);
-    auto cj = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.cj);
-    auto delta = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cur_.delta_old);  // as of the last evaluation
-    auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.id);
+    auto ci = kernels::host_copy(cur_.ci);
+    auto cj = kernels::host_copy(cur_.cj);
+    auto delta = kernels::host_copy(cur_.delta_old);  // as of the last evaluation
+    auto id = kernels::host_copy(p_.id);
     std::vector<ContactSnapshot> out;
     for (int c = 0; c < n_contacts_; ++c) out.push_back({id(ci(c)), id(cj(c)), delta(c)});
     std::sort(out.begin(), out.end(), [](const ContactSnapshot& a, const ContactSnapshot& b) {
@@ -125,13 +126,13 @@ class KokkosEngine final : public Engine {
     EngineState s;
     s.step = step_count_;
     s.particles = particles();
-    s.ledger = ledger_;
+    s.ledger = ledger_.read();
     const int n_walls = walls_.count;
-    auto wc = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), walls_.contacts);
+    auto wc = kernels::host_copy(walls_.contacts);
     s.wall_contacts.assign(static_cast<std::size_t>(n_) * n_walls, WallContact());
-    auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.f);
-    auto t = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.t);
-    auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.id);
+    auto f = kernels::host_copy(p_.f);
+    auto t = kernels::host_copy(p_.t);
+    auto id = kernels::host_copy(p_.id);
     s.force_N.assign(n_, Vec3::Zero());
     s.torque_Nm.assign(n_, Vec3::Zero());
     s.storage_order.assign(id.data(), id.data() + n_);
@@ -140,13 +141,13 @@ class KokkosEngine final : public Engine {
       s.torque_Nm[id(k)] = Vec3(t(k, 0), t(k, 1), t(k, 2));
       for (int w = 0; w < n_walls; ++w) s.wall_contacts[static_cast<std::size_t>(id(k)) * n_walls + w] = wc(k * n_walls + w);
     }
-    const auto host = [](const auto& view) { return Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), view); };
-    auto ci = host(cur_.ci), cj = host(cur_.cj);
-    auto normal = host(cur_.normal_old);
-    auto delta = host(cur_.delta_old);
-    auto b1 = host(cur_.b1), b2 = host(cur_.b2);
-    auto twist = host(cur_.twist), damping = host(cur_.damping_old);
-    auto springs = host(cur_.springs_old);
+    using kernels::host_copy;
+    auto ci = host_copy(cur_.ci), cj = host_copy(cur_.cj);
+    auto normal = host_copy(cur_.normal_old);
+    auto delta = host_copy(cur_.delta_old);
+    auto b1 = host_copy(cur_.b1), b2 = host_copy(cur_.b2);
+    auto twist = host_copy(cur_.twist), damping = host_copy(cur_.damping_old);
+    auto springs = host_copy(cur_.springs_old);
     for (int c = 0; c < n_contacts_; ++c) {
       ContactRecord r{id(ci(c)), id(cj(c)), {Vec3::Zero(), Vec3::Zero(), 0.0}, Vec3(normal(c, 0), normal(c, 1), normal(c, 2)),
                       delta(c), 0.0, {}};
@@ -168,23 +169,23 @@ class KokkosEngine final : public Engine {
     if (s.wall_contacts.size() != static_cast<std::size_t>(n_) * walls_.count)
       throw std::invalid_argument("state has a different number of monomer-wall pairs");
     upload(s.particles);  // stored in the original order: wall contacts go in as they are
-    auto wc = Kokkos::create_mirror_view(walls_.contacts);
+    auto wc = kernels::host_buffer(walls_.contacts);
     for (std::size_t k = 0; k < s.wall_contacts.size(); ++k) wc(k) = s.wall_contacts[k];
     Kokkos::deep_copy(walls_.contacts, wc);
     kernels::refresh_wall_bits<Space>(n_, walls_);
-    auto f = Kokkos::create_mirror_view(p_.f);
-    auto t = Kokkos::create_mirror_view(p_.t);
+    auto f = kernels::host_buffer(p_.f);
+    auto t = kernels::host_buffer(p_.t);
     for (int p = 0; p < n_; ++p)
       for (int k = 0; k < 3; ++k) f(p, k) = s.force_N[p][k], t(p, k) = s.torque_Nm[p][k];
     Kokkos::deep_copy(p_.f, f);
     Kokkos::deep_copy(p_.t, t);
-    const auto mirror = [](const auto& view) { return Kokkos::create_mirror_view(view); };
-    auto ci = mirror(cur_.ci), cj = mirror(cur_.cj), is_new = mirror(cur_.is_new);
-    auto normal = mirror(cur_.normal_old);
-    auto delta_old = mirror(cur_.delta_old);
-    auto b1 = mirror(cur_.b1), b2 = mirror(cur_.b2);
-    auto twist = mirror(cur_.twist), damping = mirror(cur_.damping_old);
-    auto springs = mirror(cur_.springs_old);
+    using kernels::host_buffer;
+    auto ci = host_buffer(cur_.ci), cj = host_buffer(cur_.cj), is_new = host_buffer(cur_.is_new);
+    auto normal = host_buffer(cur_.normal_old);
+    auto delta_old = host_buffer(cur_.delta_old);
+    auto b1 = host_buffer(cur_.b1), b2 = host_buffer(cur_.b2);
+    auto twist = host_buffer(cur_.twist), damping = host_buffer(cur_.damping_old);
+    auto springs = host_buffer(cur_.springs_old);
     for (std::size_t c = 0; c < s.contacts.size(); ++c) {
       const ContactRecord& r = s.contacts[c];
       ci(c) = r.i, cj(c) = r.j, is_new(c) = 0;
@@ -206,7 +207,7 @@ class KokkosEngine final : public Engine {
     rebuild_slots();
     search_.forget();
     geometry_valid_ = false;
-    ledger_ = s.ledger;
+    ledger_.write(s.ledger);
     step_count_ = s.step;
     host_valid_ = false;
   }
@@ -216,8 +217,8 @@ class KokkosEngine final : public Engine {
   void restore_storage_order(const std::vector<std::int64_t>& order) {
     if (static_cast<int>(order.size()) != n_) throw std::invalid_argument("state's storage order has a different number of particles");
     kernels::ensure_extent(locality_.from, "particle_order", n_), kernels::ensure_extent(locality_.to, "particle_inverse", n_);
-    auto from = Kokkos::create_mirror_view(locality_.from);
-    auto to = Kokkos::create_mirror_view(locality_.to);
+    auto from = kernels::host_buffer(locality_.from);
+    auto to = kernels::host_buffer(locality_.to);
     for (int k = 0; k < n_; ++k) to(k) = -1;
     for (int k = 0; k < n_; ++k) {
       const std::int64_t original = order[k];
@@ -281,7 +282,7 @@ class KokkosEngine final : public Engine {
     const int n_walls = static_cast<int>(config_.walls.size());
     walls_.count = n_walls;
     walls_.walls = View<Wall*>("walls", n_walls);
-    auto walls = Kokkos::create_mirror_view(walls_.walls);
+    auto walls = kernels::host_buffer(walls_.walls);
     for (int w = 0; w < n_walls; ++w) walls(w) = config_.walls[w];
     Kokkos::deep_copy(walls_.walls, walls);
     walls_.contacts = View<WallContact*>("wall_contacts", static_cast<std::size_t>(n) * n_walls);
@@ -290,29 +291,29 @@ class KokkosEngine final : public Engine {
   }
 
   void upload(const Particles& p) {
-    auto x = Kokkos::create_mirror_view(p_.x);
-    auto v = Kokkos::create_mirror_view(p_.v);
-    auto w = Kokkos::create_mirror_view(p_.w);
-    auto q = Kokkos::create_mirror_view(p_.q);
+    auto x = kernels::host_buffer(p_.x);
+    auto v = kernels::host_buffer(p_.v);
+    auto w = kernels::host_buffer(p_.w);
+    auto q = kernels::host_buffer(p_.q);
     for (int i = 0; i < n_; ++i) {
       for (int k = 0; k < 3; ++k) x(i, k) = p.position_m[i][k], v(i, k) = p.velocity_m_s[i][k], w(i, k) = p.angular_velocity_rad_s[i][k];
       q(i, 0) = p.orientation[i].w(), q(i, 1) = p.orientation[i].x(), q(i, 2) = p.orientation[i].y(), q(i, 3) = p.orientation[i].z();
     }
     Kokkos::deep_copy(p_.x, x), Kokkos::deep_copy(p_.v, v), Kokkos::deep_copy(p_.w, w), Kokkos::deep_copy(p_.q, q);
     Kokkos::deep_copy(p_.x_old, p_.x);
-    auto id = Kokkos::create_mirror_view(p_.id);
-    auto group = Kokkos::create_mirror_view(p_.group);
+    auto id = kernels::host_buffer(p_.id);
+    auto group = kernels::host_buffer(p_.group);
     for (int i = 0; i < n_; ++i) id(i) = i, group(i) = group_of(config_, i);  // original order until the next sort
     Kokkos::deep_copy(p_.id, id);
     Kokkos::deep_copy(p_.group, group);
   }
 
   void download() const {
-    auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.x);
-    auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.v);
-    auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.w);
-    auto q = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.q);
-    auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.id);
+    auto x = kernels::host_copy(p_.x);
+    auto v = kernels::host_copy(p_.v);
+    auto w = kernels::host_copy(p_.w);
+    auto q = kernels::host_copy(p_.q);
+    auto id = kernels::host_copy(p_.id);
     host_ = Particles();
     for (int i = 0; i < n_; ++i) host_.add(Vec3::Zero(), Vec3::Zero());
     for (int k = 0; k < n_; ++k) {
@@ -393,7 +394,7 @@ class KokkosEngine final : public Engine {
     if (added == 0) return 0;
     if (base + added > capacity_) throw std::runtime_error("contact capacity exceeded");
     kernels::append_new_contacts<Space, Fx>(pair_physics(), n_, base, p_, search_, cur_, geometry_, initial);
-    if (!initial) ledger_.dissipated_contact_J += added * contact_making_J(law_);
+    if (!initial) ledger_.add_contact_J(added * contact_making_J(law_));
     n_contacts_ = base + added;
     return added;
   }
@@ -412,11 +413,8 @@ class KokkosEngine final : public Engine {
     const kernels::ForceKernel<Space, Fx> k{cur_, p_.q, p_.w, p_.t_old, p_.f, p_.t, loads_, geometry_, law_, monomer_.radius_m,
                                             config_.dt_s, monomer_.inertia_kg_m2, first_evaluation, atomics, n_contacts_};
     // The energy channels are summed in the kernel (one pass, no per-contact energy terms stored).
-    double sums[kernels::n_channels] = {};
-    kernels::contact_forces<Space, Fx>(k, sums);
+    kernels::contact_forces<Space, Fx>(k, ledger_);
     if (!atomics) kernels::gather<Space>(n_, slots_, loads_, p_);
-    ledger_.elastic_normal_J = ledger_.elastic_rolling_J = ledger_.elastic_sliding_J = ledger_.elastic_twisting_J = 0.0;
-    kernels::book(ledger_, sums, 0.0);
     kernels::wall_forces<Space, Fx>({wall_law_, monomer_.radius_m, monomer_.inertia_kg_m2, config_.dt_s}, n_, p_, walls_,
                                     first_evaluation, ledger_);
   }
@@ -442,7 +440,7 @@ class KokkosEngine final : public Engine {
   View<double* [4]> spare_rows4_;
   View<int**> spare_lists_;
   int n_contacts_ = 0;
-  EnergyLedger ledger_;
+  kernels::DeviceLedger<Space> ledger_;  // read only by energies() and state()
   std::int64_t step_count_ = 0;
   mutable Particles host_;
   mutable bool host_valid_ = false;

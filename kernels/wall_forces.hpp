@@ -58,7 +58,7 @@ struct WallPhysics {
 // are the effect set Fx's constants.
 template <class Space, class Fx>
 void wall_forces(const WallPhysics& s, int n, const ParticleViews<Space>& p, const WallViews<Space>& walls,
-                 bool first_evaluation, EnergyLedger& ledger) {
+                 bool first_evaluation, const DeviceLedger<Space>& ledger) {
   if (walls.count == 0) return;
   const int count = walls.count;
   const auto wall = walls.walls;
@@ -66,11 +66,9 @@ void wall_forces(const WallPhysics& s, int n, const ParticleViews<Space>& p, con
   const auto in_contact = walls.in_contact;
   const auto x = p.x, x_old = p.x_old, w = p.w, t_old = p.t_old, f = p.f, t = p.t;
   const auto q = p.q;
-  double sums[n_wall_channels] = {};
   Kokkos::parallel_reduce(
       "dustagg::wall_forces", Kokkos::RangePolicy<Space>(0, n),
-      KOKKOS_LAMBDA(const int k, double& e_n, double& e_r, double& e_s, double& e_t, double& d_d, double& d_r, double& d_s,
-                    double& d_t, double& d_c) {
+      KOKKOS_LAMBDA(const int k, EnergyChannels& e) {
         // The walls whose step can do something (the others would add zeros), from the particle's contact
         // bits and its position, without reading its wall contacts; most particles of a cake have none.
         const Vec3 xp = row(x, k);
@@ -89,16 +87,17 @@ void wall_forces(const WallPhysics& s, int n, const ParticleViews<Space>& p, con
                                                        s.radius_m, s.inertia_kg_m2, s.dt_s, wall(u), motion, first_evaluation, c);
           now_in_contact |= c.active << u;
           force += res.force_N, torque += res.torque_Nm;
-          e_n += res.potential_J, e_r += res.elastic.rolling_J, e_s += res.elastic.sliding_J, e_t += res.elastic.twisting_J;
-          d_d += res.damping_work_J, d_r += res.dissipated.rolling_J, d_s += res.dissipated.sliding_J;
-          d_t += res.dissipated.twisting_J, d_c += res.contact_J;
+          e.elastic_normal_J += res.potential_J, e.elastic_rolling_J += res.elastic.rolling_J;
+          e.elastic_sliding_J += res.elastic.sliding_J, e.elastic_twisting_J += res.elastic.twisting_J;
+          e.dissipated_damping_J += res.damping_work_J, e.dissipated_rolling_J += res.dissipated.rolling_J;
+          e.dissipated_sliding_J += res.dissipated.sliding_J, e.dissipated_twisting_J += res.dissipated.twisting_J;
+          e.dissipated_contact_J += res.contact_J;
         }
         in_contact(k) = now_in_contact;
         set_row(f, k, force), set_row(t, k, torque);
       },
-      sums[e_normal], sums[e_rolling], sums[e_sliding], sums[e_twisting], sums[d_damping], sums[d_rolling], sums[d_sliding],
-      sums[d_twisting], sums[d_contact]);
-  book(ledger, sums, sums[d_contact]);
+      ledger.sums());
+  ledger.book(/*replaces_elastic=*/false);  // the wall terms add to the pair contacts' ones
 }
 
 }  // namespace dustagg::kernels
