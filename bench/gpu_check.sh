@@ -100,19 +100,19 @@ step() {  # name seconds command...: runs one step under a time limit, records i
 # ---- 1. equivalence --------------------------------------------------------------------------------------
 # The test program runs every backend of the build; the filter keeps the backend's instances and the
 # suites that run on the default execution space or the build's last backend (the device in a GPU build).
-step equivalence 180 $tests --gtest_filter="Backends/Equivalence.*/${backend//-/_}:NeighbourSearch.*:PhysicsInKokkos.*:StabilityKokkos.*" \
+step equivalence 180 $tests --gtest_filter="Backends/Equivalence.*/${backend//-/_}:NeighbourSearch.*:PhysicsInKokkos.*:StabilityKokkos.*:DeviceResidency.*" \
   --gtest_output="json:$output/equivalence.json"
 
 # ---- 2-4. benchmarks ----------------------------------------------------------------------------------------
 if [ $quick -eq 1 ]; then sizes='10000' members='1|16' min_time=0.01; else sizes='10000|100000|1000000' members='1|16|128' min_time=0.2; fi
 kernels="^(step|forces|rebuild)/$backend/full_viscoelastic/(pca|bam2)/($sizes)\$"
 ensembles="^ensemble/$backend/full_viscoelastic/pca10000/($members)\$"
-launch="^erosion_launch/$backend/full_viscoelastic/rbd/$([ $quick -eq 1 ] && echo 10000 || echo 100000)\$"
+launch="^erosion_(launch|check)/$backend/full_viscoelastic/rbd/$([ $quick -eq 1 ] && echo 10000 || echo 100000)\$"
 step kernels 180 $bench --benchmark_filter="$kernels" --benchmark_min_time=$min_time \
   --benchmark_out="$output/kernels.json" --benchmark_out_format=json
 step ensembles 60 $bench --benchmark_filter="$ensembles" --benchmark_min_time=$min_time \
   --benchmark_out="$output/ensembles.json" --benchmark_out_format=json
-step erosion_launch 50 $bench --benchmark_filter="$launch" --benchmark_min_time=$([ $quick -eq 1 ] && echo 0.01 || echo 2) \
+step erosion_launch 50 $bench --benchmark_filter="$launch" --benchmark_min_time=$([ $quick -eq 1 ] && echo 0.01 || echo 1) \
   --benchmark_out="$output/erosion_launch.json" --benchmark_out_format=json
 
 # ---- the tables ---------------------------------------------------------------------------------------------

@@ -86,13 +86,17 @@ def main(directory: str) -> int:
     tests = read_tests(out / "equivalence.json")
     kernels = read_benchmarks(out / "kernels.json")
     ensembles = read_benchmarks(out / "ensembles.json")
-    launch = read_benchmarks(out / "erosion_launch.json")
+    launch_and_check = read_benchmarks(out / "erosion_launch.json")
+    launch = [r for r in launch_and_check if r["name"].startswith("erosion_launch/")]
+    checks = [r for r in launch_and_check if r["name"].startswith("erosion_check/")]
     dt = dt_default_s(out / "info.txt")
     for row in launch:
         row["steps_per_s"] = 1.0 / row["seconds_per_step"]
         row["paper_run_hours"] = PAPER_RUN_S / dt * row["seconds_per_step"] / 3600.0
+    for row, step in zip(checks, launch):  # the same sizes, in the same order
+        row["steps_per_check"] = row["seconds_per_step"] / step["seconds_per_step"]
     summary = {"machine": machine, "steps": steps, "tests": tests, "kernels": kernels, "ensembles": ensembles,
-               "erosion_launch": launch, "dt_s": dt}
+               "erosion_launch": launch, "erosion_check": checks, "dt_s": dt}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
 
     md = [f"# GPU check: {machine.get('backend', '?')}, {machine.get('gpu', machine.get('cpu', '?'))}", "",
@@ -110,11 +114,13 @@ def main(directory: str) -> int:
     md += ["", "| erosion launch | steps/s | particle-steps/s | hours for 120 µs |", "|---|---|---|---|"]
     md += [f"| {r['name']} | {number(r['steps_per_s'])} | {number(r['particle_steps_per_s'])} | {number(r['paper_run_hours'])} |"
            for r in launch]
+    md += ["", "| erosion check (the whole state read) | ms per check | cost in steps of the launch |", "|---|---|---|"]
+    md += [f"| {r['name']} | {number(1e3 * r['seconds_per_step'])} | {number(r.get('steps_per_check'))} |" for r in checks]
     md += ["", f"Memory roofline of the performance model (docs/kernels.md): {H100_HBM_BYTES_S:.3g} B/s on an H100."]
     (out / "summary.md").write_text("\n".join(md) + "\n")
     print("\n".join(md))
     failed = any(s["exit"] != 0 for s in steps.values()) or tests["failed"] > 0 or tests["ran"] == 0
-    failed = failed or any(r["error"] for r in kernels + ensembles + launch) or not (kernels and ensembles and launch)
+    failed = failed or any(r["error"] for r in kernels + ensembles + launch_and_check) or not (kernels and ensembles and launch and checks)
     return 1 if failed else 0
 
 

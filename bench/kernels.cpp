@@ -2,8 +2,9 @@
 // contact rebuild alone, on PCA and BAM2 samples, with the backend and the effect set in each name; and
 // the work of the erosion paper (issue 17): a porous RBD cake at the paper's density (1e5 monomers on
 // 100 x 100 um), static without walls, static in its box of walls, and an erosion launch (walls and 100
-// projectiles at 15 m/s, with the driver's state read every check, as run_erosion_launch does); and
-// ensembles of 1, 16 and 128 members of a 1e4 sample in one launch. Device backends add 1e6 monomers.
+// projectiles at 15 m/s, with the driver's state read every check, as run_erosion_launch does), and that
+// check's read alone; and ensembles of 1, 16 and 128 members of a 1e4 sample in one launch. Device
+// backends add 1e6 monomers.
 // Counters: particle-steps/s and contact-updates/s (contacts evaluated per second), member-steps/s.
 // Run: build/bench/dustagg_bench_kernels --benchmark_out=kernels.json --benchmark_out_format=json
 #include "kokkos_compat.hpp"
@@ -140,6 +141,23 @@ void kokkos_cake(benchmark::State& state, CakeScene scene) {
   set_counters(state, engine.particles().size(), engine.contacts().size());
 }
 
+// An erosion check's read alone (the whole state, as run_erosion_launch reads it at every check) on the
+// erosion launch's cake, to set against a step of it (erosion_launch); each state is read after a fresh
+// step (not timed), so that no copy is cached.
+template <class Space>
+void kokkos_check(benchmark::State& state) {
+  const auto [config, particles] = cake_scene(state.range(0), CakeScene::erosion_launch);
+  KokkosEngine<Space, FullViscoelastic> engine(config, particles, "bench");
+  for (auto _ : state) {
+    state.PauseTiming();
+    engine.step();
+    Kokkos::fence();
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(engine.state());
+  }
+  set_counters(state, engine.particles().size(), engine.contacts().size());
+}
+
 // An ensemble of `members` copies of the 1e4-monomer PCA sample in one launch, each its own group (groups
 // never interact, so the copies may overlap in space). Counter: member_steps_per_s.
 template <class Space>
@@ -190,6 +208,7 @@ void register_space(const std::string& space) {
   sized(benchmark::RegisterBenchmark(("cake_static" + cake_suffix).c_str(), kokkos_cake<Space>, CakeScene::static_cake));
   sized(benchmark::RegisterBenchmark(("cake_in_walls" + cake_suffix).c_str(), kokkos_cake<Space>, CakeScene::static_in_walls));
   sized(benchmark::RegisterBenchmark(("erosion_launch" + cake_suffix).c_str(), kokkos_cake<Space>, CakeScene::erosion_launch));
+  sized(benchmark::RegisterBenchmark(("erosion_check" + cake_suffix).c_str(), kokkos_check<Space>));
 }
 
 }  // namespace

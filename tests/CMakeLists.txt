@@ -1,5 +1,9 @@
 include(GoogleTest)
 
+# Scenes that several test programs run.
+add_library(dustagg_test_scenes STATIC test_scenes.cpp)
+target_link_libraries(dustagg_test_scenes PUBLIC dustagg_core)
+
 # Host-only suites: physics formulas, materials, the reference engine, experiments and I/O.
 add_executable(dustagg_tests
   test_constants.cpp
@@ -21,7 +25,7 @@ add_executable(dustagg_tests
   test_checkpoint.cpp
   test_ensemble.cpp
 )
-target_link_libraries(dustagg_tests PRIVATE dustagg_core dustagg_reference hdf5::hdf5 tomlplusplus::tomlplusplus GTest::gtest_main)
+target_link_libraries(dustagg_tests PRIVATE dustagg_core dustagg_test_scenes dustagg_reference hdf5::hdf5 tomlplusplus::tomlplusplus GTest::gtest_main)
 target_compile_definitions(dustagg_tests PRIVATE DUSTAGG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                  DUSTAGG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 # PRE_TEST: list the tests when ctest runs, not at build time (a CUDA build may lack a GPU to run on).
@@ -29,8 +33,8 @@ gtest_discover_tests(dustagg_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 # The physics headers compiled as Kokkos kernels, and every Kokkos backend against the reference.
 add_executable(dustagg_kokkos_tests test_physics_in_kokkos.cpp host_flavour.cpp test_equivalence.cpp test_stability_kokkos.cpp
-                                   test_neighbour_search.cpp)
-target_link_libraries(dustagg_kokkos_tests PRIVATE dustagg_kernels dustagg_kokkos dustagg_reference GTest::gtest)
+                                   test_neighbour_search.cpp test_device_residency.cpp)
+target_link_libraries(dustagg_kokkos_tests PRIVATE dustagg_kernels dustagg_kokkos dustagg_reference dustagg_test_scenes GTest::gtest)
 gtest_discover_tests(dustagg_kokkos_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 # The long versions of the hard cases (1e5 steps at rest, the whole 256-monomer impact): minutes.
 add_test(NAME stability.long COMMAND dustagg_kokkos_tests --gtest_filter=StabilityKokkos.*)

@@ -20,6 +20,7 @@
 #include "physics/characteristic.hpp"
 #include "reference/reference_engine.hpp"
 #include "scene/scene.hpp"
+#include "test_scenes.hpp"
 
 namespace dustagg {
 namespace {
@@ -121,22 +122,6 @@ TEST_P(Equivalence, UnsupportedEffectCombinationsAreRefusedWithTheList) {
       EXPECT_NE(std::string(e.what()).find("supported: " + supported_effect_sets()), std::string::npos) << e.what();
     }
   }
-}
-
-// A small RBD cake (about 2000 monomers) in its box of walls with 10 monomers falling on it at 15 m/s,
-// placed as a scene places them (examples/cake_bombardment.toml).
-Ensemble bombarded_cake(const Material& mat) {
-  Scene scene;
-  scene.material = mat;
-  GeneratorOptions o;
-  o.kind = "rbd";
-  o.n = 2000;
-  o.base_x_m = o.base_z_m = 15e-6;
-  o.seed = 3;
-  scene.generator = o;
-  scene.seed = 99;
-  scene.projectiles = {10, 15.0, 0.0, 1e-6};
-  return build_ensemble(scene);
 }
 
 std::vector<std::pair<int, int>> pairs_of(const std::vector<ContactSnapshot>& contacts) {

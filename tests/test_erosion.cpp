@@ -13,6 +13,7 @@
 #include "physics/characteristic.hpp"
 #include "physics/contact_law.hpp"
 #include "reference/reference_engine.hpp"
+#include "test_scenes.hpp"
 
 namespace dustagg {
 namespace {
@@ -153,38 +154,6 @@ TEST(ErosionPlacement, CakeProjectilesStartAboveTheFootprintOutOfContact) {
   }
 }
 
-// A 200-monomer RBD cake with one monomer falling straight down onto its highest monomer.
-ErosionRunInput falling_monomer(double speed_m_s) {
-  GeneratorOptions g;
-  g.kind = "rbd";
-  g.n = 200;
-  g.base_x_m = g.base_z_m = 6e-6;
-  const Sample s = generate(g, mat);
-  const TargetBody cake{s.position_m, s.floor_y_m};
-  ProjectileOptions o;
-  o.protocol = ErosionProtocol::cake_normal;
-  o.count = 1;
-  o.speed_m_s = speed_m_s;
-  o.edge_margin_m = 1e-6;
-  o.injection_m = 0.05e-6;
-  // Aimed straight down at the highest monomer (a random fall line may pass through a pore).
-  Vec3 highest = cake.position_m.front();
-  for (const Vec3& x : cake.position_m)
-    if (x.y() > highest.y()) highest = x;
-  const Vec3 start = highest + Vec3(0.1 * mat.radius_m, 2.05 * mat.radius_m, 0.0);
-  const ErosionWalls walls = erosion_walls(cake, mat, o);
-  ErosionRunInput in;
-  in.config = {mat, {}, characteristic_scales(mat).dt_default_s, 12, walls.walls, {}};
-  in.holding_walls = walls.holding_walls;
-  in.cake = true;
-  for (const Vec3& x : cake.position_m) in.particles.add(x, Vec3::Zero());
-  in.particles.add(start, Vec3(0.0, -o.speed_m_s, 0.0));
-  in.n_target = cake.position_m.size();
-  in.projectile_first = {in.n_target, in.n_target + 1};
-  in.speed_m_s = o.speed_m_s;
-  return in;
-}
-
 StoppingRule short_rule(double max_duration_s) {
   StoppingRule rule;
   rule.max_duration_s = max_duration_s;
@@ -198,7 +167,7 @@ const EngineFactory reference_engines = [](const EngineConfig& c, Particles x) {
 };
 
 TEST(ErosionRun, SlowMonomerSticksToACakeAndTheStoppingRuleEndsTheRun) {
-  const ErosionRunInput in = falling_monomer(0.5);  // far below the accretion-erosion crossover: it sticks
+  const ErosionRunInput in = falling_monomer(mat, 0.5);  // far below the accretion-erosion crossover: it sticks
   const StoppingRule rule = short_rule(2e-6);
   const ErosionRunResult r = run_erosion(in, reference_engines, rule);
   EXPECT_DOUBLE_EQ(r.count.epsilon, -1.0) << "eroded " << r.count.eroded_target << ", bounced " << r.count.bounced_projectile
@@ -211,7 +180,7 @@ TEST(ErosionRun, SlowMonomerSticksToACakeAndTheStoppingRuleEndsTheRun) {
 // Members of one launch end at different times (one by the stopping rule, one at a short maximum
 // duration, one at a long one) and must each give what they give alone, to the bit.
 TEST(ErosionRun, MembersOfALaunchGiveTheirOwnResults) {
-  const std::vector<ErosionRunInput> inputs{falling_monomer(0.5), falling_monomer(2.0), falling_monomer(0.5)};
+  const std::vector<ErosionRunInput> inputs{falling_monomer(mat, 0.5), falling_monomer(mat, 2.0), falling_monomer(mat, 0.5)};
   const std::vector<StoppingRule> rules{short_rule(2e-6), short_rule(3e-7), short_rule(2e-6)};
   const std::vector<ErosionRunResult> together = run_erosion_launch(inputs, reference_engines, rules);
   ASSERT_EQ(together.size(), inputs.size());
@@ -227,7 +196,7 @@ TEST(ErosionRun, MembersOfALaunchGiveTheirOwnResults) {
   EXPECT_FALSE(together[1].stopped_by_rule);  // the short maximum duration ended it first
   EXPECT_LT(together[1].steps, together[0].steps);
   // Runs whose walls differ cannot share an engine.
-  ErosionRunInput moved = falling_monomer(0.5);
+  ErosionRunInput moved = falling_monomer(mat, 0.5);
   moved.config.walls.front().point_m.y() += mat.radius_m;
   EXPECT_FALSE(can_share_a_launch(inputs[0], moved));
   EXPECT_THROW(run_erosion_launch({inputs[0], moved}, reference_engines, {rules[0], rules[0]}), std::invalid_argument);

@@ -1,0 +1,187 @@
+// A step keeps its data where the engine keeps it (issue 15): Kokkos's tool hooks count every copy
+// between the engine's views and a host mirror and every allocation while an engine steps, for a
+// bombarded cake, an ensemble of two cakes in one engine, and an erosion launch between its checks.
+// The engine makes its host copies through separate host views on every backend (kernels/host_copies.hpp),
+// so a host backend shows the copies a GPU makes; each case also shows that a check's copies are seen,
+// so the count can fail. Run on the build's last backend (the GPU in a device build).
+#include "kokkos_compat.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+
+#include "erosion/erosion_run.hpp"
+#include "kokkos/kokkos_engines.hpp"
+#include "physics/characteristic.hpp"
+#include "test_scenes.hpp"
+
+namespace dustagg {
+namespace {
+
+const Material mat = silicate();
+
+// What the hooks saw since the counter was installed.
+struct EventCounts {
+  std::int64_t transfers = 0, transfer_bytes = 0;  // deep copies from or to a host mirror
+  std::int64_t allocations = 0;                    // of anything, mirrors included, but ...
+  std::int64_t sort_allocations = 0;               // ... Kokkos::BinSort's own (its bins, at each locality sort)
+  std::int64_t reductions = 0;                     // parallel_reduce launches
+};
+EventCounts counted;
+
+bool is_mirror(const char* label) {
+  const std::size_t n = std::strlen(label), suffix = std::strlen("_mirror");
+  return n >= suffix && std::strcmp(label + n - suffix, "_mirror") == 0;
+}
+
+void on_deep_copy(Kokkos_Profiling_SpaceHandle, const char* dst_label, const void*, Kokkos_Profiling_SpaceHandle,
+                  const char* src_label, const void*, std::uint64_t bytes) {
+  if (is_mirror(dst_label) || is_mirror(src_label)) ++counted.transfers, counted.transfer_bytes += static_cast<std::int64_t>(bytes);
+}
+void on_allocation(Kokkos_Profiling_SpaceHandle, const char* label, const void*, std::uint64_t) {
+  if (std::strncmp(label, "Kokkos::SortImpl::", std::strlen("Kokkos::SortImpl::")) == 0) ++counted.sort_allocations;
+  else ++counted.allocations;
+}
+void on_reduction(const char*, std::uint32_t, std::uint64_t* kernel_id) {
+  *kernel_id = 0;
+  ++counted.reductions;
+}
+
+// Installs the hooks for its lifetime.
+class KokkosEventCounter {
+ public:
+  KokkosEventCounter() {
+    counted = {};
+    Kokkos::Tools::Experimental::set_begin_deep_copy_callback(on_deep_copy);
+    Kokkos::Tools::Experimental::set_allocate_data_callback(on_allocation);
+    Kokkos::Tools::Experimental::set_begin_parallel_reduce_callback(on_reduction);
+  }
+  ~KokkosEventCounter() {
+    Kokkos::Tools::Experimental::set_begin_deep_copy_callback(nullptr);
+    Kokkos::Tools::Experimental::set_allocate_data_callback(nullptr);
+    Kokkos::Tools::Experimental::set_begin_parallel_reduce_callback(nullptr);
+  }
+  KokkosEventCounter(const KokkosEventCounter&) = delete;
+  KokkosEventCounter& operator=(const KokkosEventCounter&) = delete;
+};
+
+EventCounts operator-(const EventCounts& a, const EventCounts& b) {
+  return {a.transfers - b.transfers, a.transfer_bytes - b.transfer_bytes, a.allocations - b.allocations,
+          a.sort_allocations - b.sort_allocations, a.reductions - b.reductions};
+}
+
+// The first 60 steps include the first locality sort (step 50), which allocates its spare storage.
+constexpr int warm_up_steps = 60, counted_steps = 200;
+
+// Steps an engine past its warm-up, counts counted_steps more, then a check (its state, as an erosion
+// check reads it) and its energies.
+void expect_resident_steps(Engine& engine, const std::string& what) {
+  for (int k = 0; k < warm_up_steps; ++k) engine.step();
+  const KokkosEventCounter counter;
+  for (int k = 0; k < counted_steps; ++k) engine.step();
+  const EventCounts steps = counted;
+  EXPECT_EQ(steps.transfers, 0) << what << ": host copies in " << counted_steps << " steps";
+  EXPECT_EQ(steps.allocations, 0) << what << ": allocations in " << counted_steps << " steps";
+  const EngineState state = engine.state();
+  const EnergyLedger energies = engine.energies();
+  const EventCounts check = counted - steps;
+  EXPECT_GT(check.transfers, 0) << what << ": the hooks did not see the check's copies";
+  EXPECT_GE(check.transfer_bytes, static_cast<std::int64_t>(state.particles.size() * 13 * sizeof(double)))
+      << what << ": a state holds at least positions, velocities, spins, orientations";
+  std::printf("[ counted  ] %s (%s, %zu monomers, %zu contacts): %d steps: %lld host copies, %lld allocations (and %lld "
+              "of Kokkos::BinSort in the locality sorts), %.1f reductions a step; one check: %lld host copies, %.2f MB "
+              "(total energy %.3g J)\n",
+              what.c_str(), engine.name().c_str(), state.particles.size(), state.contacts.size(), counted_steps,
+              static_cast<long long>(steps.transfers), static_cast<long long>(steps.allocations),
+              static_cast<long long>(steps.sort_allocations),
+              static_cast<double>(steps.reductions) / counted_steps, static_cast<long long>(check.transfers),
+              static_cast<double>(check.transfer_bytes) / 1e6, energies.total());
+}
+
+// The build's last backend: the device in a GPU build (bench/gpu_check.sh runs these tests there).
+std::string backend() { return kokkos_backends().back(); }
+
+TEST(DeviceResidency, ABombardedCakeStepsWithoutHostCopiesOrAllocations) {
+  const Ensemble cake = bombarded_cake(mat);
+  const EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, cake.walls, {}};
+  const auto engine = make_kokkos_engine(backend(), config, cake.particles);
+  expect_resident_steps(*engine, "bombarded cake");
+}
+
+TEST(DeviceResidency, AnEnsembleOfTwoCakesStepsWithoutHostCopiesOrAllocations) {
+  const Ensemble cake = bombarded_cake(mat);
+  Particles both = cake.particles;
+  for (std::size_t p = 0; p < cake.particles.size(); ++p) both.add(cake.particles.position_m[p], 0.5 * cake.particles.velocity_m_s[p]);
+  EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, cake.walls, {}};
+  config.particle_group.assign(both.size(), 1);
+  std::fill(config.particle_group.begin(), config.particle_group.begin() + cake.particles.size(), 0);
+  const auto engine = make_kokkos_engine(backend(), config, both);
+  expect_resident_steps(*engine, "two-member ensemble");
+}
+
+// An engine that counts what its inner engine's steps and checks (state()) make.
+class CountedEngine final : public Engine {
+ public:
+  explicit CountedEngine(std::unique_ptr<Engine> inner) : inner_(std::move(inner)) {}
+  std::string name() const override { return inner_->name(); }
+  void step() override {
+    const EventCounts before = counted;
+    inner_->step();
+    const EventCounts made = counted - before;
+    // The first steps of each engine (the launch builds a new one when a member ends or freezes) make its
+    // first neighbour search's storage: only transfers are judged there.
+    in_steps.transfers += made.transfers;
+    if (++own_steps_ > warm_up_steps) in_steps.allocations += made.allocations;
+    ++steps;
+  }
+  const Particles& particles() const override { return inner_->particles(); }
+  EnergyLedger energies() const override { return inner_->energies(); }
+  std::vector<ContactSnapshot> contacts() const override { return inner_->contacts(); }
+  std::size_t contact_count() const override { return inner_->contact_count(); }
+  double max_compression_m() const override { return inner_->max_compression_m(); }
+  double time_s() const override { return inner_->time_s(); }
+  std::int64_t step_count() const override { return inner_->step_count(); }
+  std::size_t bytes_per_particle() const override { return inner_->bytes_per_particle(); }
+  std::size_t bytes_per_contact() const override { return inner_->bytes_per_contact(); }
+  EngineState state() const override {
+    const EventCounts before = counted;
+    EngineState s = inner_->state();
+    in_checks.transfers += (counted - before).transfers;
+    ++checks;
+    return s;
+  }
+  void restore(const EngineState& s) override { inner_->restore(s); }
+
+  static inline EventCounts in_steps, in_checks;
+  static inline std::int64_t steps = 0, checks = 0;
+
+ private:
+  std::unique_ptr<Engine> inner_;
+  int own_steps_ = 0;
+};
+
+TEST(DeviceResidency, AnErosionLaunchCopiesOnlyAtItsChecks) {
+  // Three falling monomers on three cakes in one launch; checks every 2e-8 s (about 100 steps).
+  const std::vector<ErosionRunInput> inputs{falling_monomer(mat, 0.5), falling_monomer(mat, 2.0), falling_monomer(mat, 0.5)};
+  StoppingRule rule;
+  rule.max_duration_s = 1e-6, rule.quiet_time_s = 2e-7, rule.check_every_s = 2e-8;
+  const EngineFactory counted_engines = [](const EngineConfig& c, Particles x) -> std::unique_ptr<Engine> {
+    return std::make_unique<CountedEngine>(make_kokkos_engine(backend(), c, x));
+  };
+  const KokkosEventCounter counter;
+  const std::vector<ErosionRunResult> results = run_erosion_launch(inputs, counted_engines, {rule, rule, rule});
+  ASSERT_EQ(results.size(), 3u);
+  ASSERT_GT(CountedEngine::checks, 10);
+  EXPECT_EQ(CountedEngine::in_steps.transfers, 0) << "host copies in " << CountedEngine::steps << " steps of the launch";
+  EXPECT_EQ(CountedEngine::in_steps.allocations, 0) << "allocations in the launch's steps after each engine's warm-up";
+  EXPECT_GT(CountedEngine::in_checks.transfers, 0) << "the hooks did not see the checks' copies";
+  std::printf("[ counted  ] erosion launch of 3: %lld steps, %lld checks, no host copy in a step, %.1f host copies a check\n",
+              static_cast<long long>(CountedEngine::steps), static_cast<long long>(CountedEngine::checks),
+              static_cast<double>(CountedEngine::in_checks.transfers) / CountedEngine::checks);
+}
+
+}  // namespace
+}  // namespace dustagg

@@ -1,0 +1,16 @@
+// Small scenes that several test programs run: a bombarded cake and an erosion run's input.
+#pragma once
+
+#include "erosion/erosion_run.hpp"
+#include "scene/scene.hpp"
+
+namespace dustagg {
+
+// A small RBD cake (about 2000 monomers) in its box of walls with 10 monomers falling on it at 15 m/s,
+// placed as a scene places them (examples/cake_bombardment.toml).
+Ensemble bombarded_cake(const Material& mat);
+
+// A 200-monomer RBD cake with one monomer falling straight down onto its highest monomer.
+ErosionRunInput falling_monomer(const Material& mat, double speed_m_s);
+
+}  // namespace dustagg
