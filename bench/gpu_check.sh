@@ -107,7 +107,7 @@ step equivalence 180 $tests --gtest_filter="Backends/Equivalence.*/${backend//-/
 if [ $quick -eq 1 ]; then sizes='10000' members='1|16' min_time=0.01; else sizes='10000|100000|1000000' members='1|16|128' min_time=0.2; fi
 kernels="^(step|forces|rebuild)/$backend/full_viscoelastic/(pca|bam2)/($sizes)\$"
 ensembles="^ensemble/$backend/full_viscoelastic/pca10000/($members)\$"
-launch="^erosion_(launch|check)/$backend/full_viscoelastic/rbd/$([ $quick -eq 1 ] && echo 10000 || echo 100000)\$"
+launch="^erosion_(launch|check|state)/$backend/full_viscoelastic/rbd/$([ $quick -eq 1 ] && echo 10000 || echo 100000)\$"
 step kernels 180 $bench --benchmark_filter="$kernels" --benchmark_min_time=$min_time \
   --benchmark_out="$output/kernels.json" --benchmark_out_format=json
 step ensembles 60 $bench --benchmark_filter="$ensembles" --benchmark_min_time=$min_time \

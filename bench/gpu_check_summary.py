@@ -88,13 +88,15 @@ def main(directory: str) -> int:
     ensembles = read_benchmarks(out / "ensembles.json")
     launch_and_check = read_benchmarks(out / "erosion_launch.json")
     launch = [r for r in launch_and_check if r["name"].startswith("erosion_launch/")]
-    checks = [r for r in launch_and_check if r["name"].startswith("erosion_check/")]
+    checks = [r for r in launch_and_check if r["name"].startswith(("erosion_check/", "erosion_state/"))]
     dt = dt_default_s(out / "info.txt")
     for row in launch:
         row["steps_per_s"] = 1.0 / row["seconds_per_step"]
         row["paper_run_hours"] = PAPER_RUN_S / dt * row["seconds_per_step"] / 3600.0
-    for row, step in zip(checks, launch):  # the same sizes, in the same order
-        row["steps_per_check"] = row["seconds_per_step"] / step["seconds_per_step"]
+    step_by_size = {r["name"].rsplit("/", 1)[-1]: r["seconds_per_step"] for r in launch}
+    for row in checks:
+        step = step_by_size.get(row["name"].rsplit("/", 1)[-1])
+        row["steps_per_check"] = row["seconds_per_step"] / step if step else None
     summary = {"machine": machine, "steps": steps, "tests": tests, "kernels": kernels, "ensembles": ensembles,
                "erosion_launch": launch, "erosion_check": checks, "dt_s": dt}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
@@ -114,7 +116,7 @@ def main(directory: str) -> int:
     md += ["", "| erosion launch | steps/s | particle-steps/s | hours for 120 µs |", "|---|---|---|---|"]
     md += [f"| {r['name']} | {number(r['steps_per_s'])} | {number(r['particle_steps_per_s'])} | {number(r['paper_run_hours'])} |"
            for r in launch]
-    md += ["", "| erosion check (the whole state read) | ms per check | cost in steps of the launch |", "|---|---|---|"]
+    md += ["", "| erosion check's read (check), whole state (state) | ms per read | cost in steps of the launch |", "|---|---|---|"]
     md += [f"| {r['name']} | {number(1e3 * r['seconds_per_step'])} | {number(r.get('steps_per_check'))} |" for r in checks]
     md += ["", f"Memory roofline of the performance model (docs/kernels.md): {H100_HBM_BYTES_S:.3g} B/s on an H100."]
     (out / "summary.md").write_text("\n".join(md) + "\n")

@@ -2,8 +2,8 @@
 // contact rebuild alone, on PCA and BAM2 samples, with the backend and the effect set in each name; and
 // the work of the erosion paper (issue 17): a porous RBD cake at the paper's density (1e5 monomers on
 // 100 x 100 um), static without walls, static in its box of walls, and an erosion launch (walls and 100
-// projectiles at 15 m/s, with the driver's state read every check, as run_erosion_launch does), and that
-// check's read alone; and ensembles of 1, 16 and 128 members of a 1e4 sample in one launch. Device
+// projectiles at 15 m/s, with what the driver reads at every check, as run_erosion_launch reads it), and
+// that read alone beside a read of the whole state; and ensembles of 1, 16 and 128 members of a 1e4 sample in one launch. Device
 // backends add 1e6 monomers.
 // Counters: particle-steps/s and contact-updates/s (contacts evaluated per second), member-steps/s.
 // Run: build/bench/dustagg_bench_kernels --benchmark_out=kernels.json --benchmark_out_format=json
@@ -126,7 +126,7 @@ void kokkos_rebuild(benchmark::State& state, const std::string& kind) {
   set_counters(state, engine.particles().size(), engine.contacts().size());
 }
 
-// Full steps on a cake; for the erosion launch also the driver's check (the whole state read) every
+// Full steps on a cake; for the erosion launch also the driver's check (Engine::observe) every
 // StoppingRule::check_every_s of simulated time, its cost spread over the steps between checks.
 template <class Space>
 void kokkos_cake(benchmark::State& state, CakeScene scene) {
@@ -135,17 +135,17 @@ void kokkos_cake(benchmark::State& state, CakeScene scene) {
   const std::int64_t check_steps = std::llround(StoppingRule().check_every_s / config.dt_s);
   for (auto _ : state) {
     engine.step();
-    if (scene == CakeScene::erosion_launch && engine.step_count() % check_steps == 0) benchmark::DoNotOptimize(engine.state());
+    if (scene == CakeScene::erosion_launch && engine.step_count() % check_steps == 0) benchmark::DoNotOptimize(engine.observe());
     Kokkos::fence();
   }
   set_counters(state, engine.particles().size(), engine.contacts().size());
 }
 
-// An erosion check's read alone (the whole state, as run_erosion_launch reads it at every check) on the
-// erosion launch's cake, to set against a step of it (erosion_launch); each state is read after a fresh
-// step (not timed), so that no copy is cached.
+// An erosion check's read alone (Engine::observe, as run_erosion_launch reads it at every check), or the
+// whole state (read only when a member freezes or ends), on the erosion launch's cake, to set against a
+// step of it (erosion_launch); each read follows a fresh step (not timed), so that no copy is cached.
 template <class Space>
-void kokkos_check(benchmark::State& state) {
+void kokkos_check(benchmark::State& state, bool whole_state) {
   const auto [config, particles] = cake_scene(state.range(0), CakeScene::erosion_launch);
   KokkosEngine<Space, FullViscoelastic> engine(config, particles, "bench");
   for (auto _ : state) {
@@ -153,7 +153,8 @@ void kokkos_check(benchmark::State& state) {
     engine.step();
     Kokkos::fence();
     state.ResumeTiming();
-    benchmark::DoNotOptimize(engine.state());
+    if (whole_state) benchmark::DoNotOptimize(engine.state());
+    else benchmark::DoNotOptimize(engine.observe());
   }
   set_counters(state, engine.particles().size(), engine.contacts().size());
 }
@@ -208,7 +209,8 @@ void register_space(const std::string& space) {
   sized(benchmark::RegisterBenchmark(("cake_static" + cake_suffix).c_str(), kokkos_cake<Space>, CakeScene::static_cake));
   sized(benchmark::RegisterBenchmark(("cake_in_walls" + cake_suffix).c_str(), kokkos_cake<Space>, CakeScene::static_in_walls));
   sized(benchmark::RegisterBenchmark(("erosion_launch" + cake_suffix).c_str(), kokkos_cake<Space>, CakeScene::erosion_launch));
-  sized(benchmark::RegisterBenchmark(("erosion_check" + cake_suffix).c_str(), kokkos_check<Space>));
+  sized(benchmark::RegisterBenchmark(("erosion_check" + cake_suffix).c_str(), kokkos_check<Space>, false));
+  sized(benchmark::RegisterBenchmark(("erosion_state" + cake_suffix).c_str(), kokkos_check<Space>, true));
 }
 
 }  // namespace

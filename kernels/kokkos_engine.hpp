@@ -163,6 +163,23 @@ class KokkosEngine final : public Engine {
     return s;
   }
 
+  // What an erosion check reads: the particles, the contacts' pairs (ints) and one int of wall bits per
+  // particle, in place of the whole state's histories (tests/test_device_residency.cpp, bench erosion_check).
+  Observation observe() const override {
+    Observation o;
+    o.step = step_count_;
+    o.particles = particles();
+    auto id = kernels::host_copy(p_.id);
+    auto ci = kernels::host_copy(cur_.ci), cj = kernels::host_copy(cur_.cj);
+    for (int c = 0; c < n_contacts_; ++c) o.contacts.emplace_back(id(ci(c)), id(cj(c)));  // as state() lists them
+    o.wall_bits.assign(n_, 0);
+    if (walls_.count > 0) {
+      auto bits = kernels::host_copy(walls_.in_contact);
+      for (int k = 0; k < n_; ++k) o.wall_bits[id(k)] = bits(k);
+    }
+    return o;
+  }
+
   void restore(const EngineState& s) override {
     if (static_cast<int>(s.particles.size()) != n_) throw std::invalid_argument("state has a different number of particles");
     if (static_cast<int>(s.contacts.size()) > capacity_) throw std::runtime_error("contact capacity exceeded by the restored state");

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -76,8 +77,8 @@ EventCounts operator-(const EventCounts& a, const EventCounts& b) {
 // The first 60 steps include the first locality sort (step 50), which allocates its spare storage.
 constexpr int warm_up_steps = 60, counted_steps = 200;
 
-// Steps an engine past its warm-up, counts counted_steps more, then a check (its state, as an erosion
-// check reads it) and its energies.
+// Steps an engine past its warm-up, counts counted_steps more, then what an erosion check reads
+// (observe()), the whole state and the energies.
 void expect_resident_steps(Engine& engine, const std::string& what) {
   for (int k = 0; k < warm_up_steps; ++k) engine.step();
   const KokkosEventCounter counter;
@@ -85,20 +86,30 @@ void expect_resident_steps(Engine& engine, const std::string& what) {
   const EventCounts steps = counted;
   EXPECT_EQ(steps.transfers, 0) << what << ": host copies in " << counted_steps << " steps";
   EXPECT_EQ(steps.allocations, 0) << what << ": allocations in " << counted_steps << " steps";
-  const EngineState state = engine.state();
-  const EnergyLedger energies = engine.energies();
+  const Observation observed = engine.observe();
   const EventCounts check = counted - steps;
+  const EngineState state = engine.state();
+  const EventCounts whole = counted - steps - check;
+  const EnergyLedger energies = engine.energies();
   EXPECT_GT(check.transfers, 0) << what << ": the hooks did not see the check's copies";
-  EXPECT_GE(check.transfer_bytes, static_cast<std::int64_t>(state.particles.size() * 13 * sizeof(double)))
-      << what << ": a state holds at least positions, velocities, spins, orientations";
+  EXPECT_GE(check.transfer_bytes, static_cast<std::int64_t>(observed.particles.size() * 13 * sizeof(double)))
+      << what << ": a check reads at least positions, velocities, spins, orientations";
+  EXPECT_LT(check.transfer_bytes, whole.transfer_bytes) << what << ": a check reads less than the whole state";
+  // And it reads what the state holds.
+  const Observation of_state = observation_of(state, engine.state().wall_contacts.size() / state.particles.size());
+  EXPECT_EQ(observed.contacts, of_state.contacts) << what;
+  EXPECT_EQ(observed.wall_bits, of_state.wall_bits) << what;
+  EXPECT_EQ(observed.particles.position_m, of_state.particles.position_m) << what;
+  EXPECT_EQ(observed.particles.velocity_m_s, of_state.particles.velocity_m_s) << what;
+  EXPECT_GT(std::count(observed.wall_bits.begin(), observed.wall_bits.end(), 0), 0) << what;
   std::printf("[ counted  ] %s (%s, %zu monomers, %zu contacts): %d steps: %lld host copies, %lld allocations (and %lld "
-              "of Kokkos::BinSort in the locality sorts), %.1f reductions a step; one check: %lld host copies, %.2f MB "
-              "(total energy %.3g J)\n",
+              "of Kokkos::BinSort in the locality sorts), %.1f reductions a step; a check: %lld host copies, %.2f MB; the "
+              "whole state: %.2f MB (total energy %.3g J)\n",
               what.c_str(), engine.name().c_str(), state.particles.size(), state.contacts.size(), counted_steps,
               static_cast<long long>(steps.transfers), static_cast<long long>(steps.allocations),
               static_cast<long long>(steps.sort_allocations),
               static_cast<double>(steps.reductions) / counted_steps, static_cast<long long>(check.transfers),
-              static_cast<double>(check.transfer_bytes) / 1e6, energies.total());
+              static_cast<double>(check.transfer_bytes) / 1e6, static_cast<double>(whole.transfer_bytes) / 1e6, energies.total());
 }
 
 // The build's last backend: the device in a GPU build (bench/gpu_check.sh runs these tests there).
@@ -122,7 +133,7 @@ TEST(DeviceResidency, AnEnsembleOfTwoCakesStepsWithoutHostCopiesOrAllocations) {
   expect_resident_steps(*engine, "two-member ensemble");
 }
 
-// An engine that counts what its inner engine's steps and checks (state()) make.
+// An engine that counts what its inner engine's steps, checks (observe()) and whole-state reads make.
 class CountedEngine final : public Engine {
  public:
   explicit CountedEngine(std::unique_ptr<Engine> inner) : inner_(std::move(inner)) {}
@@ -147,23 +158,27 @@ class CountedEngine final : public Engine {
   std::size_t bytes_per_particle() const override { return inner_->bytes_per_particle(); }
   std::size_t bytes_per_contact() const override { return inner_->bytes_per_contact(); }
   EngineState state() const override {
+    ++states;
+    return inner_->state();
+  }
+  Observation observe() const override {
     const EventCounts before = counted;
-    EngineState s = inner_->state();
+    Observation o = inner_->observe();
     in_checks.transfers += (counted - before).transfers;
     ++checks;
-    return s;
+    return o;
   }
   void restore(const EngineState& s) override { inner_->restore(s); }
 
   static inline EventCounts in_steps, in_checks;
-  static inline std::int64_t steps = 0, checks = 0;
+  static inline std::int64_t steps = 0, checks = 0, states = 0;
 
  private:
   std::unique_ptr<Engine> inner_;
   int own_steps_ = 0;
 };
 
-TEST(DeviceResidency, AnErosionLaunchCopiesOnlyAtItsChecks) {
+TEST(DeviceResidency, AnErosionLaunchCopiesOnlyAtItsChecksAndReadsItsWholeStateOnlyWhenAMemberChanges) {
   // Three falling monomers on three cakes in one launch; checks every 2e-8 s (about 100 steps).
   const std::vector<ErosionRunInput> inputs{falling_monomer(mat, 0.5), falling_monomer(mat, 2.0), falling_monomer(mat, 0.5)};
   StoppingRule rule;
@@ -178,9 +193,14 @@ TEST(DeviceResidency, AnErosionLaunchCopiesOnlyAtItsChecks) {
   EXPECT_EQ(CountedEngine::in_steps.transfers, 0) << "host copies in " << CountedEngine::steps << " steps of the launch";
   EXPECT_EQ(CountedEngine::in_steps.allocations, 0) << "allocations in the launch's steps after each engine's warm-up";
   EXPECT_GT(CountedEngine::in_checks.transfers, 0) << "the hooks did not see the checks' copies";
-  std::printf("[ counted  ] erosion launch of 3: %lld steps, %lld checks, no host copy in a step, %.1f host copies a check\n",
+  // The whole state is read only when a member ends or freezes a fragment (three members: at most a few).
+  EXPECT_GE(CountedEngine::states, 1);
+  EXPECT_LT(CountedEngine::states, CountedEngine::checks / 4);
+  std::printf("[ counted  ] erosion launch of 3: %lld steps, %lld checks, no host copy in a step, %.1f host copies a check, "
+              "the whole state read %lld times\n",
               static_cast<long long>(CountedEngine::steps), static_cast<long long>(CountedEngine::checks),
-              static_cast<double>(CountedEngine::in_checks.transfers) / CountedEngine::checks);
+              static_cast<double>(CountedEngine::in_checks.transfers) / CountedEngine::checks,
+              static_cast<long long>(CountedEngine::states));
 }
 
 }  // namespace

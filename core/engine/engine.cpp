@@ -55,6 +55,22 @@ void book_wall_step(EnergyLedger& ledger, const WallStepResult& r) {
   ledger.dissipated_contact_J += r.contact_J;
 }
 
+Observation observation_of(const EngineState& s, std::size_t walls) {
+  Observation o;
+  o.step = s.step;
+  o.particles = s.particles;
+  for (const ContactRecord& c : s.contacts) o.contacts.emplace_back(c.i, c.j);
+  o.wall_bits.assign(s.particles.size(), 0);
+  for (std::size_t p = 0; p < s.particles.size(); ++p)
+    for (std::size_t w = 0; w < walls; ++w) o.wall_bits[p] |= int(s.wall_contacts[p * walls + w].active) << w;
+  return o;
+}
+
+Observation Engine::observe() const {
+  const EngineState s = state();
+  return observation_of(s, s.particles.size() > 0 ? s.wall_contacts.size() / s.particles.size() : 0);
+}
+
 NonFiniteState::NonFiniteState(std::size_t particle_index, std::int64_t step_index)
     : std::runtime_error(fmt::format("non-finite position or velocity of particle {} at step {}",
                                      particle_index, step_index)),

@@ -98,6 +98,9 @@ class Engine {
   // not stopped (same backend, same configuration).
   virtual EngineState state() const = 0;
   virtual void restore(const EngineState& state) = 0;
+  // What an erosion check reads; engines whose state lives elsewhere (a GPU) copy only that. This
+  // default takes it from state().
+  virtual Observation observe() const;
 };
 
 }  // namespace dustagg

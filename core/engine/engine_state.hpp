@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "physics/contact_interaction.hpp"
@@ -33,5 +34,18 @@ struct EngineState {
   // that never reorder (the reference) leave it empty and ignore it.
   std::vector<std::int64_t> storage_order;
 };
+
+// What an erosion check reads of an engine (Engine::observe), far less than its state: the particles,
+// the monomer-monomer contacts as pairs, and which walls each particle touches; no spring, pointer,
+// force or wall-contact history.
+struct Observation {
+  std::int64_t step = 0;
+  Particles particles;                        // original order
+  std::vector<std::pair<int, int>> contacts;  // original indices, in the order state() lists them
+  std::vector<int> wall_bits;                 // per particle: bit w set while it touches wall w
+};
+
+// The observation of a state (walls: the number of walls its wall contacts are for).
+Observation observation_of(const EngineState& state, std::size_t walls);
 
 }  // namespace dustagg

@@ -84,22 +84,27 @@ class MemberRun {
   }
   bool checks_at(std::int64_t step) const { return step == last_step_ || (step - start_step_) % check_steps_ == 0; }
 
-  // Judges the run on its own particles' state `s` at engine step `step`: freezes fragments that have
-  // left for good (then frozen() is true and state() holds the rest) and ends the run when the rule holds
-  // or its time is up. Returns a progress line.
-  std::string judge(const EngineState& s, std::int64_t step, double time_s) {
-    const Check c = check(s, time_s);
+  // Judges the run on what a check observes of its own particles at engine step `step`: finds fragments
+  // that have left for good (then frozen() is true: update() freezes them) and ends the run when the rule
+  // holds or its time is up. Returns a progress line.
+  std::string judge(const Observation& o, std::int64_t step, double time_s) {
+    const Check c = check(o);
     if (c.contacts_changed) last_change_s_ = time_s;
     const bool quiet = time_s - last_change_s_ >= rule_.quiet_time_s;
     stopped_by_rule_ = c.all_resolved && quiet && c.free_fragments == 0;
     done_ = stopped_by_rule_ || step >= last_step_;
     return fmt::format("{} monomers integrated, {} frozen, {} contacts, projectiles resolved {}/{}", global_.size(),
-                       frozen_count_, state_.contacts.size(), c.resolved, resolved_.size());
+                       frozen_count_, o.contacts.size(), c.resolved, resolved_.size());
   }
   bool frozen() const { return frozen_now_; }
   const EngineState& state() const { return state_; }
-  // The state of its integrated particles now, between judgements (when the launch is rebuilt).
-  void update(EngineState s) { state_ = std::move(s); }
+  // The whole state of its integrated particles now (when the launch is rebuilt, and before finish()):
+  // the fragments the last judgement found gone are frozen out of it at time_s.
+  void update(EngineState s, double time_s) {
+    if (frozen_now_) freeze(s, keep_, time_s);
+    else state_ = std::move(s);
+    frozen_now_ = false;
+  }
 
   ErosionRunResult finish(std::int64_t step, double time_s, double wall_time_s) const {
     ErosionRunResult result;
@@ -141,7 +146,7 @@ class MemberRun {
       if (c.i > c.j) std::swap(c.i, c.j);
       out.contacts.push_back(c);
     }
-    ErosionGraph g = graph_of(out);  // frozen fragments keep their internal contacts
+    ErosionGraph g = graph_of(observation_of(out, walls_));  // frozen fragments keep their internal contacts
     g.n_target = in_.n_target;
     g.contacts.insert(g.contacts.end(), frozen_contacts_.begin(), frozen_contacts_.end());
     g.unresolved.assign(g.n_monomers, 0);
@@ -157,63 +162,60 @@ class MemberRun {
     std::size_t resolved = 0, free_fragments = 0;
   };
 
-  // The contact graph of a state's particles, with the holding walls as one node.
-  ErosionGraph graph_of(const EngineState& s) const {
+  // The contact graph of the observed particles, with the holding walls as one node.
+  ErosionGraph graph_of(const Observation& o) const {
     ErosionGraph g;
-    g.n_monomers = s.particles.size();
+    g.n_monomers = o.particles.size();
     g.cake = in_.cake;
-    for (const ContactRecord& c : s.contacts) g.contacts.emplace_back(c.i, c.j);
-    for (std::size_t p = 0; p < s.particles.size(); ++p)
-      for (int w = 0; w < in_.holding_walls; ++w)
-        if (s.wall_contacts[p * walls_ + w].active) {
-          g.wall_held.push_back(static_cast<int>(p));
-          break;
-        }
+    g.contacts = o.contacts;
+    const int holding = (1 << in_.holding_walls) - 1;
+    for (std::size_t p = 0; p < o.particles.size(); ++p)
+      if (o.wall_bits[p] & holding) g.wall_held.push_back(static_cast<int>(p));
     return g;
   }
 
-  Check check(const EngineState& s, double time_s) {
-    frozen_now_ = false;
+  Check check(const Observation& o) {
+    const Particles& particles = o.particles;
     const double r = in_.config.material.radius_m;
     Check out;
     // Contact set, in input indices (wall contacts as negative partners).
     std::vector<std::pair<long, long>> signature;
-    for (const ContactRecord& c : s.contacts) signature.emplace_back(global_[c.i], global_[c.j]);
-    for (std::size_t p = 0; p < s.particles.size(); ++p)
+    for (const auto& [i, j] : o.contacts) signature.emplace_back(global_[i], global_[j]);
+    for (std::size_t p = 0; p < particles.size(); ++p)
       for (std::size_t w = 0; w < walls_; ++w)
-        if (s.wall_contacts[p * walls_ + w].active) signature.emplace_back(global_[p], -1 - static_cast<long>(w));
+        if ((o.wall_bits[p] >> w) & 1) signature.emplace_back(global_[p], -1 - static_cast<long>(w));
     std::sort(signature.begin(), signature.end());
     out.contacts_changed = signature != signature_;
     signature_ = std::move(signature);
 
-    const ErosionGraph graph = graph_of(s);
+    const ErosionGraph graph = graph_of(o);
     const Components comp = connected_components(graph);
     int body = in_.cake ? comp.wall_label : 0;  // labels follow first appearance; aggregates: the largest
     if (!in_.cake)
       for (std::size_t k = 0; k < comp.size.size(); ++k)
         if (comp.size[k] > comp.size[body]) body = static_cast<int>(k);
     std::vector<Cluster> clusters(comp.size.size());
-    for (std::size_t p = 0; p < s.particles.size(); ++p) {
+    for (std::size_t p = 0; p < particles.size(); ++p) {
       Cluster& c = clusters[comp.label[p]];
-      c.centre += s.particles.position_m[p];
-      c.velocity += s.particles.velocity_m_s[p];
-      c.lowest_y_m = std::min(c.lowest_y_m, s.particles.position_m[p].y());
-      c.highest_y_m = std::max(c.highest_y_m, s.particles.position_m[p].y());
-      for (std::size_t w = 0; w < walls_; ++w) c.touches_wall = c.touches_wall || s.wall_contacts[p * walls_ + w].active;
+      c.centre += particles.position_m[p];
+      c.velocity += particles.velocity_m_s[p];
+      c.lowest_y_m = std::min(c.lowest_y_m, particles.position_m[p].y());
+      c.highest_y_m = std::max(c.highest_y_m, particles.position_m[p].y());
+      c.touches_wall = c.touches_wall || o.wall_bits[p] != 0;
     }
     for (std::size_t k = 0; k < clusters.size(); ++k) clusters[k].centre /= comp.size[k], clusters[k].velocity /= comp.size[k];
-    for (std::size_t p = 0; p < s.particles.size(); ++p) {
+    for (std::size_t p = 0; p < particles.size(); ++p) {
       Cluster& c = clusters[comp.label[p]];
-      c.radius_m = std::max(c.radius_m, (s.particles.position_m[p] - c.centre).norm() + r);
+      c.radius_m = std::max(c.radius_m, (particles.position_m[p] - c.centre).norm() + r);
     }
 
     // Projectiles: hit once deflected or joined to anything else; missed once receding untouched.
     std::vector<char> deflected(resolved_.size(), 0);
-    for (std::size_t p = 0; p < s.particles.size(); ++p) {
+    for (std::size_t p = 0; p < particles.size(); ++p) {
       const int k = projectile_of_[global_[p]];
       if (k < 0 || resolved_[k]) continue;
       const Vec3& v0 = initial_velocity_[global_[p]];
-      const bool turned = (s.particles.velocity_m_s[p] - v0).norm() > 1e-3 * in_.speed_m_s;
+      const bool turned = (particles.velocity_m_s[p] - v0).norm() > 1e-3 * in_.speed_m_s;
       const bool joined = comp.size[comp.label[p]] > in_.projectile_first[k + 1] - in_.projectile_first[k] ||
                           clusters[comp.label[p]].touches_wall;
       deflected[k] = deflected[k] || turned || joined;
@@ -227,8 +229,8 @@ class MemberRun {
       const std::size_t p0 = in_.projectile_first[k];
       const auto local = std::find(global_.begin(), global_.end(), p0);
       if (local == global_.end()) continue;
-      const Vec3 x = s.particles.position_m[local - global_.begin()] - target_extent_.centre_m;
-      const Vec3 v = s.particles.velocity_m_s[local - global_.begin()];
+      const Vec3 x = particles.position_m[local - global_.begin()] - target_extent_.centre_m;
+      const Vec3 v = particles.velocity_m_s[local - global_.begin()];
       resolved_[k] = x.dot(v) > 0.0 && x.norm() > target_extent_.outer_radius_m + 4.0 * r;
     }
     out.resolved = static_cast<std::size_t>(std::count(resolved_.begin(), resolved_.end(), 1));
@@ -256,13 +258,10 @@ class MemberRun {
       }
       gone[k] = free;
     }
-    std::vector<char> keep(s.particles.size(), 1);
-    std::size_t freezing = 0;
-    for (std::size_t p = 0; p < s.particles.size(); ++p)
-      if (gone[comp.label[p]]) keep[p] = 0, ++freezing;
+    keep_.assign(particles.size(), 1);
+    for (std::size_t p = 0; p < particles.size(); ++p)
+      if (gone[comp.label[p]]) keep_[p] = 0, frozen_now_ = true;
     for (std::size_t k = 0; k < clusters.size(); ++k) out.free_fragments += static_cast<int>(k) != body && !gone[k];
-    if (freezing > 0) freeze(s, keep, time_s);
-    else state_ = s;
     return out;
   }
 
@@ -281,7 +280,6 @@ class MemberRun {
     for (const ContactRecord& c : s.contacts)
       if (!keep[c.i] && !keep[c.j]) frozen_contacts_.emplace_back(frozen_index[c.i], frozen_index[c.j]);
     state_ = select_particles(s, keep, walls_);
-    frozen_now_ = true;
     std::vector<std::size_t> global;
     for (std::size_t p = 0; p < s.particles.size(); ++p)
       if (keep[p]) global.push_back(global_[p]);
@@ -300,8 +298,9 @@ class MemberRun {
   std::size_t walls_;
   std::int64_t start_step_, check_steps_ = 1, last_step_ = 0;
   std::vector<std::size_t> global_;  // input index of each integrated particle
-  EngineState state_;                // the integrated particles after the last judgement
-  bool frozen_now_ = false, done_ = false, stopped_by_rule_ = false;
+  EngineState state_;                // the integrated particles as of the last update()
+  std::vector<char> keep_;           // per integrated particle: not in a fragment the last judgement found gone
+  bool frozen_now_ = false, done_ = false, stopped_by_rule_ = false;  // frozen_now_: some are, until update()
   double last_change_s_ = 0.0;
   std::size_t frozen_count_ = 0;
   std::vector<FrozenMonomer> frozen_monomers_;
@@ -367,28 +366,33 @@ class Launch {
       while (engine_->step_count() < next) engine_->step();
       const std::int64_t step = engine_->step_count();
       const double time = engine_->time_s();
-      const EngineState s = engine_->state();
+      // A check reads only what it judges; the whole state is read when a member freezes or ends.
+      const Observation observed = engine_->observe();
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       bool changed = false;
       std::string line;
-      std::vector<std::pair<std::size_t, std::size_t>> unjudged;  // (member, first particle in the engine)
+      std::vector<std::pair<std::size_t, std::size_t>> running;  // (member, first particle in the engine)
       std::size_t offset = 0;
       for (std::size_t k = 0; k < members_.size(); ++k) {
         MemberRun& m = members_[k];
         if (m.done()) continue;
-        const std::size_t size = m.integrated();
+        running.emplace_back(k, offset);
         if (m.checks_at(step)) {
-          line = m.judge(part_of(s, offset, size), step, time);
-          if (m.done()) results[k] = m.finish(step, time, elapsed);
+          line = m.judge(part_of(observed, offset, m.integrated()), step, time);
           changed = changed || m.frozen() || m.done();
-        } else {
-          unjudged.emplace_back(k, offset);
         }
-        offset += size;
+        offset += m.integrated();
       }
       // A new engine starts from every running member's state of now, judged or not.
-      if (changed)
-        for (const auto& [k, first] : unjudged) members_[k].update(part_of(s, first, members_[k].integrated()));
+      EngineState s;
+      if (changed) {
+        s = engine_->state();
+        for (const auto& [k, first] : running) {
+          MemberRun& m = members_[k];
+          m.update(part_of(s, first, m.integrated()), time);
+          if (m.done()) results[k] = m.finish(step, time, elapsed);
+        }
+      }
       if (progress.clock) {
         LaunchClock clock;
         clock.steps = step - first_step, clock.simulated_s = time - start_s, clock.max_duration_s = longest_s, clock.wall_s = elapsed;
@@ -410,6 +414,17 @@ class Launch {
     std::vector<char> mine(s.particles.size(), 0);
     std::fill(mine.begin() + first, mine.begin() + first + count, 1);
     return select_particles(s, mine, walls_);
+  }
+  // The same of an observation (members never touch each other: a contact's first particle tells).
+  static Observation part_of(const Observation& o, std::size_t first, std::size_t count) {
+    Observation out;
+    out.step = o.step;
+    for (std::size_t p = first; p < first + count; ++p) copy_particle(o.particles, p, out.particles);
+    out.wall_bits.assign(o.wall_bits.begin() + first, o.wall_bits.begin() + first + count);
+    const auto mine = [&](int p) { return static_cast<std::size_t>(p) >= first && static_cast<std::size_t>(p) < first + count; };
+    for (const auto& [i, j] : o.contacts)
+      if (mine(i)) out.contacts.emplace_back(i - static_cast<int>(first), j - static_cast<int>(first));
+    return out;
   }
 
   // The engine for the members still running, from their current states.
