@@ -1,7 +1,7 @@
 // Monomer-wall contacts in the reference engine (physics.md §7.2): a monomer resting on the floor stays
 // at rest, the head-on sticking velocity on a wall is the energy balance of the sphere-wall law, an
-// oblique impact keeps the energy ledger closed, a side wall ends at its top, and a wall contact's
-// history survives state() / restore().
+// oblique impact keeps the energy ledger closed, a side wall ends at its top and is touched from its
+// front only, and a wall contact's history survives state() / restore().
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -88,6 +88,25 @@ TEST(WallContacts, SideWallEndsAtItsTop) {
     if (height < 5 * r) EXPECT_LT(engine.particles().position_m[0].x(), 0.0);
     else EXPECT_GT(engine.particles().position_m[0].x(), 10 * r);
   }
+}
+
+TEST(WallContacts, AMonomerBehindASideWallPassesBelowItsTopUntouched) {
+  // The case that stopped an erosion run of issue 19 with a non-finite state: a monomer that left the
+  // box over a side wall's top drifts down behind the wall (here 5 r behind the wall facing -x at x = 0,
+  // whose top is at 5 r), slowly, past the top's height. Nothing touches it: its velocity stays as it was.
+  const Wall side{Vec3::Zero(), -Vec3::UnitX(), 5 * r};
+  const Vec3 v(0.0, -1.0, 0.0);
+  reference::ReferenceEngine engine(config_with(DampingModel::viscoelastic, {side}), one_monomer(Vec3(5 * r, 5.5 * r, 0), v));
+  const int steps = static_cast<int>(std::ceil(2 * r / (1.0 * characteristic_scales(mat).dt_default_s)));  // 2 r down
+  for (int k = 0; k < steps; ++k) engine.step();
+  EXPECT_LT(engine.particles().position_m[0].y(), 4 * r);  // it went below the top
+  EXPECT_EQ(engine.particles().velocity_m_s[0], v);
+  EXPECT_EQ(engine.energies().dissipated_contact_J, 0.0);
+  // From the front the same wall is touched (the monomer 0.5 r in front of it, moving towards it).
+  reference::ReferenceEngine front(config_with(DampingModel::viscoelastic, {side}),
+                                   one_monomer(Vec3(-1.5 * r, 3 * r, 0), Vec3(1.0, 0, 0)));
+  for (int k = 0; k < steps; ++k) front.step();
+  EXPECT_NE(front.particles().velocity_m_s[0].x(), 1.0);
 }
 
 TEST(WallContacts, HistorySurvivesStateAndRestore) {

@@ -94,8 +94,12 @@ DUSTAGG_FORMULAS_BEGIN
 // Whether wall_contact_step can do anything for a particle at x and this wall: act on a contact, or
 // make one with a particle that touches the wall within its reach. Otherwise it returns nothing and
 // changes nothing, and an engine may skip it (most monomers of a cake are far from every wall).
+// A wall is touched from its front only: the centre closer than r on the side its normal points to
+// (physics.md §7). A monomer that left the box over a side wall's top and comes down behind it never
+// meets it; taken as a contact it would be an overlap of microns and blow the run up (issue 19).
 DUSTAGG_HD bool wall_contact_may_act(double radius_m, const Wall& wall, const Vec3& x, bool active) {
-  return active || (wall_compression(radius_m, (x - wall.point_m).dot(wall.normal)) > 0.0 && x.y() <= wall.top_y_m);
+  const double height_m = (x - wall.point_m).dot(wall.normal);
+  return active || (height_m > 0.0 && wall_compression(radius_m, height_m) > 0.0 && x.y() <= wall.top_y_m);
 }
 
 // The whole step of one monomer-wall pair. first_evaluation: the engine's construction, where touching
