@@ -96,7 +96,7 @@ void expect_resident_steps(Engine& engine, const std::string& what) {
       << what << ": a check reads at least positions, velocities, spins, orientations";
   EXPECT_LT(check.transfer_bytes, whole.transfer_bytes) << what << ": a check reads less than the whole state";
   // And it reads what the state holds.
-  const Observation of_state = observation_of(state, engine.state().wall_contacts.size() / state.particles.size());
+  const Observation of_state = observation_of(state, state.wall_contacts.size() / state.particles.size());
   EXPECT_EQ(observed.contacts, of_state.contacts) << what;
   EXPECT_EQ(observed.wall_bits, of_state.wall_bits) << what;
   EXPECT_EQ(observed.particles.position_m, of_state.particles.position_m) << what;

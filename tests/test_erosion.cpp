@@ -120,11 +120,7 @@ TEST(ErosionPlacement, AggregateDirectionsAreIsotropicAndImpactParametersFollowT
 }
 
 TEST(ErosionPlacement, CakeProjectilesStartAboveTheFootprintOutOfContact) {
-  GeneratorOptions g;
-  g.kind = "rbd";
-  g.n = 600;
-  g.base_x_m = g.base_z_m = 12e-6;
-  const Sample s = generate(g, mat);
+  const Sample s = rbd_cake(mat, 600, 12e-6);
   const TargetBody cake{s.position_m, s.floor_y_m};
   double top = -1e300;
   Vec3 lo = s.position_m.front(), hi = lo;

@@ -20,12 +20,16 @@ Ensemble bombarded_cake(const Material& mat) {
   return build_ensemble(scene);
 }
 
-ErosionRunInput falling_monomer(const Material& mat, double speed_m_s) {
+Sample rbd_cake(const Material& mat, std::int64_t n, double base_m) {
   GeneratorOptions g;
   g.kind = "rbd";
-  g.n = 200;
-  g.base_x_m = g.base_z_m = 6e-6;
-  const Sample s = generate(g, mat);
+  g.n = n;
+  g.base_x_m = g.base_z_m = base_m;
+  return generate(g, mat);
+}
+
+ErosionRunInput falling_monomer(const Material& mat, double speed_m_s) {
+  const Sample s = rbd_cake(mat, 200, 6e-6);
   const TargetBody cake{s.position_m, s.floor_y_m};
   ProjectileOptions o;
   o.protocol = ErosionProtocol::cake_normal;
