@@ -8,6 +8,7 @@
 //   gather.hpp            4: per-particle sums in partner order
 //   wall_forces.hpp       4: monomer-wall contacts
 //   locality_sort.hpp     every 50 steps: Morton order of the particles, contacts by first particle
+//   particle_removal.hpp  on request: the particles and contacts that stay (erosion freezing)
 //   diagnostics.hpp       reductions read only on request
 // The passes evaluate core/physics like the reference engine and sum every particle's contributions in
 // the reference's order (by partner index), so host backends reproduce the reference to round-off.
@@ -19,6 +20,7 @@
 #include "kokkos_compat.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -33,6 +35,7 @@
 #include "integration.hpp"
 #include "locality_sort.hpp"
 #include "neighbour_search.hpp"
+#include "particle_removal.hpp"
 #include "views.hpp"
 #include "wall_forces.hpp"
 
@@ -283,7 +286,20 @@ class KokkosEngine final : public Engine {
 
   // ---- storage ---------------------------------------------------------------------------------
   void allocate() {
-    const int n = n_;
+    allocate_particles(n_);
+    cur_ = kernels::ContactArrays<Space, Fx>(capacity_), next_ = kernels::ContactArrays<Space, Fx>(capacity_);
+    geometry_ = kernels::ContactGeometry<Space>(capacity_);
+    loads_ = kernels::ContactLoads<Space>(capacity_);
+    // Walls: nothing is allocated or launched without them.
+    const int n_walls = static_cast<int>(config_.walls.size());
+    walls_.walls = View<Wall*>("walls", n_walls);
+    auto walls = kernels::host_buffer(walls_.walls);
+    for (int w = 0; w < n_walls; ++w) walls(w) = config_.walls[w];
+    Kokkos::deep_copy(walls_.walls, walls);
+  }
+
+  // Every per-particle view at n rows (the scratch views follow the first time they are used).
+  void allocate_particles(int n) {
     p_.x = View<double* [3]>("x", n), p_.v = View<double* [3]>("v", n), p_.w = View<double* [3]>("omega", n);
     p_.q = View<double* [4]>("orientation", n);
     p_.id = View<int*>("original_id", n);
@@ -292,19 +308,55 @@ class KokkosEngine final : public Engine {
     p_.f_old = View<double* [3]>("f_old", n), p_.t_old = View<double* [3]>("tau_old", n);
     p_.x_old = View<double* [3]>("x_old", n);
     slots_ = kernels::ContactSlots<Space>(n);
-    cur_ = kernels::ContactArrays<Space, Fx>(capacity_), next_ = kernels::ContactArrays<Space, Fx>(capacity_);
-    geometry_ = kernels::ContactGeometry<Space>(capacity_);
-    loads_ = kernels::ContactLoads<Space>(capacity_);
-    // Walls: nothing is allocated or launched without them.
     const int n_walls = static_cast<int>(config_.walls.size());
     walls_.count = n_walls;
-    walls_.walls = View<Wall*>("walls", n_walls);
-    auto walls = kernels::host_buffer(walls_.walls);
-    for (int w = 0; w < n_walls; ++w) walls(w) = config_.walls[w];
-    Kokkos::deep_copy(walls_.walls, walls);
     walls_.contacts = View<WallContact*>("wall_contacts", static_cast<std::size_t>(n) * n_walls);
     walls_.spare = View<WallContact*>("wall_contacts", static_cast<std::size_t>(n) * n_walls);
     walls_.in_contact = View<int*>("wall_in_contact", n_walls > 0 ? n : 0);
+  }
+
+  // The particles that stay move, in their storage order, into storage of the new size; the contacts
+  // between them keep their order and history; only the selection (one int per particle) is uploaded.
+  void remove_particles(const std::vector<char>& keep) override {
+    const std::vector<int> index = kept_numbering(keep, static_cast<std::size_t>(n_));
+    const auto stays = std::count_if(index.begin(), index.end(), [](int i) { return i >= 0; });
+    if (stays == n_) return;
+    View<int*> new_id("new_original_id", n_);
+    auto new_id_host = kernels::host_buffer(new_id);
+    for (int p = 0; p < n_; ++p) new_id_host(p) = index[p];
+    Kokkos::deep_copy(new_id, new_id_host);
+    kernels::ensure_extent(locality_.from, "particle_order", n_), kernels::ensure_extent(locality_.to, "particle_inverse", n_);
+    const View<int*> from = locality_.from, to = locality_.to;
+    const int kept = kernels::order_kept_rows<Space>(n_, p_.id, new_id, from, to);
+    const int cut = kernels::count_cut_contacts<Space>(n_contacts_, cur_.ci, cur_.cj, to);
+    if (cut > 0) throw std::invalid_argument(cut_contacts_message(static_cast<std::size_t>(cut)));
+    kernels::ensure_extent(locality_.contact_from, "contact_order", capacity_);
+    n_contacts_ = kernels::order_kept_contacts<Space>(n_contacts_, cur_.ci, to, locality_.contact_from);
+    cur_.permute(next_, locality_.contact_from, n_contacts_);
+    kernels::renumber_contacts<Space>(n_contacts_, cur_.ci, cur_.cj, to);
+    const kernels::ParticleViews<Space> old = p_;
+    const kernels::WallViews<Space> old_walls = walls_;
+    allocate_particles(kept);
+    using Rows = kernels::ParticleViews<Space>;
+    for (View<double* [3]> Rows::*rows : {&Rows::x, &Rows::v, &Rows::w, &Rows::f, &Rows::t})
+      kernels::gather_rows<Space>(p_.*rows, old.*rows, from, kept);
+    kernels::gather_rows<Space>(p_.q, old.q, from, kept);
+    kernels::gather_rows<Space>(p_.id, old.id, from, kept);
+    kernels::gather_rows<Space>(p_.group, old.group, from, kept);
+    kernels::map_through<Space>(kept, p_.id, new_id);
+    kernels::gather_wall_rows<Space>(kept, walls_, old_walls, from);
+    spare_ints_ = {}, spare_rows3_ = {}, spare_rows4_ = {}, spare_lists_ = {};  // sized anew when next used
+    if (!config_.particle_group.empty()) {
+      std::vector<int> groups;
+      for (int p = 0; p < n_; ++p)
+        if (keep[p]) groups.push_back(config_.particle_group[p]);
+      config_.particle_group = std::move(groups);
+    }
+    n_ = kept;
+    rebuild_slots();
+    search_.forget();
+    geometry_valid_ = false;
+    host_valid_ = false;
   }
 
   void upload(const Particles& p) {

@@ -49,11 +49,8 @@ struct ThenById {
 // The contacts' particle indices after the particles moved (old index -> to(old)).
 template <class Space>
 void renumber_contacts(int n_contacts, const ViewOf<Space, int*>& ci, const ViewOf<Space, int*>& cj, const ViewOf<Space, int*>& to) {
-  Kokkos::parallel_for(
-      "dustagg::renumber_contacts", Kokkos::RangePolicy<Space>(0, n_contacts), KOKKOS_LAMBDA(const int c) {
-        ci(c) = to(ci(c));
-        cj(c) = to(cj(c));
-      });
+  map_through<Space>(n_contacts, ci, to);
+  map_through<Space>(n_contacts, cj, to);
 }
 
 template <class Space>

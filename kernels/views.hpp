@@ -52,29 +52,35 @@ void ensure_extent(V& view, const std::string& label, int extent) {
   if (static_cast<int>(view.extent(0)) != extent) view = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), extent);
 }
 
-// view(k) = old view(from(k)) for k < count, written into `spare` (of the same shape) and swapped in, so
-// that `spare` then holds the old storage for the next view of that shape; rows from count on are unused
-// (two overloads: nvcc rejects first captures in if constexpr).
+// to(k) = from_rows(from(k)) for k < count (two overloads: nvcc rejects first captures in if constexpr).
 template <class Space, class Row, class... Properties>
-void permute_rows(Kokkos::View<Row*, Properties...>& view, Kokkos::View<Row*, Properties...>& spare,
-                  const ViewOf<Space, int*>& from, int count) {
-  ensure_extent(spare, view.label(), static_cast<int>(view.extent(0)));
-  const auto moved = spare;
-  const auto source = view;
+void gather_rows(const Kokkos::View<Row*, Properties...>& to, const Kokkos::View<Row*, Properties...>& from_rows,
+                 const ViewOf<Space, int*>& from, int count) {
   Kokkos::parallel_for(
-      "dustagg::permute", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(const int k) { moved(k) = source(from(k)); });
-  std::swap(view, spare);
+      "dustagg::gather_rows", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(const int k) { to(k) = from_rows(from(k)); });
 }
 template <class Space, int Columns, class... Properties>
-void permute_rows(Kokkos::View<double* [Columns], Properties...>& view, Kokkos::View<double* [Columns], Properties...>& spare,
-                  const ViewOf<Space, int*>& from, int count) {
-  ensure_extent(spare, view.label(), static_cast<int>(view.extent(0)));
-  const auto moved = spare;
-  const auto source = view;
+void gather_rows(const Kokkos::View<double* [Columns], Properties...>& to, const Kokkos::View<double* [Columns], Properties...>& from_rows,
+                 const ViewOf<Space, int*>& from, int count) {
   Kokkos::parallel_for(
-      "dustagg::permute", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(const int k) {
-        for (int c = 0; c < Columns; ++c) moved(k, c) = source(from(k), c);
+      "dustagg::gather_rows", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(const int k) {
+        for (int c = 0; c < Columns; ++c) to(k, c) = from_rows(from(k), c);
       });
+}
+
+// values(k) = to(values(k)) for k < count: indices renumbered after their rows moved.
+template <class Space>
+void map_through(int count, const ViewOf<Space, int*>& values, const ViewOf<Space, int*>& to) {
+  Kokkos::parallel_for(
+      "dustagg::map_through", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(const int k) { values(k) = to(values(k)); });
+}
+
+// view(k) = old view(from(k)) for k < count, written into `spare` (of the same shape) and swapped in, so
+// that `spare` then holds the old storage for the next view of that shape; rows from count on are unused.
+template <class Space, class View>
+void permute_rows(View& view, View& spare, const ViewOf<Space, int*>& from, int count) {
+  ensure_extent(spare, view.label(), static_cast<int>(view.extent(0)));
+  gather_rows<Space>(spare, view, from, count);
   std::swap(view, spare);
 }
 

@@ -34,19 +34,31 @@ void refresh_wall_bits(int n, const WallViews<Space>& walls) {
       });
 }
 
+// The wall contacts and bits of particle row from(k) of `source` become those of row k of `to`, for k < n.
+template <class Space>
+void gather_wall_rows(int n, const WallViews<Space>& to, const WallViews<Space>& source, const ViewOf<Space, int*>& from) {
+  if (to.count == 0) return;
+  const auto moved = to.contacts;
+  const auto old = source.contacts;
+  const int count = to.count;
+  Kokkos::parallel_for(
+      "dustagg::gather_wall_rows", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
+        for (int u = 0; u < count; ++u) moved(k * count + u) = old(from(k) * count + u);
+      });
+  gather_rows<Space>(to.in_contact, source.in_contact, from, n);
+}
+
 // A particle's wall contacts move with it when the storage is permuted (row k from row from(k)).
 template <class Space>
 void permute_wall_contacts(int n, WallViews<Space>& walls, const ViewOf<Space, int*>& from, ViewOf<Space, int*>& spare_ints) {
   if (walls.count == 0) return;
-  const auto moved = walls.spare;
-  const auto source = walls.contacts;
-  const int count = walls.count;
-  Kokkos::parallel_for(
-      "dustagg::permute_walls", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
-        for (int u = 0; u < count; ++u) moved(k * count + u) = source(from(k) * count + u);
-      });
+  WallViews<Space> moved = walls;
+  moved.contacts = walls.spare;
+  ensure_extent(spare_ints, walls.in_contact.label(), static_cast<int>(walls.in_contact.extent(0)));
+  moved.in_contact = spare_ints;
+  gather_wall_rows<Space>(n, moved, walls, from);
   std::swap(walls.contacts, walls.spare);
-  permute_rows<Space>(walls.in_contact, spare_ints, from, n);
+  std::swap(walls.in_contact, spare_ints);
 }
 
 struct WallPhysics {

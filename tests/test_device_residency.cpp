@@ -136,14 +136,14 @@ TEST(DeviceResidency, AnEnsembleOfTwoCakesStepsWithoutHostCopiesOrAllocations) {
 // An engine that counts what its inner engine's steps, checks (observe()) and whole-state reads make.
 class CountedEngine final : public Engine {
  public:
-  explicit CountedEngine(std::unique_ptr<Engine> inner) : inner_(std::move(inner)) {}
+  explicit CountedEngine(std::unique_ptr<Engine> inner) : inner_(std::move(inner)) { ++engines; }
   std::string name() const override { return inner_->name(); }
   void step() override {
     const EventCounts before = counted;
     inner_->step();
     const EventCounts made = counted - before;
-    // The first steps of each engine (the launch builds a new one when a member ends or freezes) make its
-    // first neighbour search's storage: only transfers are judged there.
+    // The first steps of the engine and those after each removal (storage of the new size) make the
+    // neighbour search's and the sort's storage: only transfers are judged there.
     in_steps.transfers += made.transfers;
     if (++own_steps_ > warm_up_steps) in_steps.allocations += made.allocations;
     ++steps;
@@ -169,36 +169,54 @@ class CountedEngine final : public Engine {
     return o;
   }
   void restore(const EngineState& s) override { inner_->restore(s); }
+  void remove_particles(const std::vector<char>& keep) override {
+    const EventCounts before = counted;
+    inner_->remove_particles(keep);
+    in_removals.transfers += (counted - before).transfers;
+    ++removals;
+    own_steps_ = 0;
+  }
 
-  static inline EventCounts in_steps, in_checks;
-  static inline std::int64_t steps = 0, checks = 0, states = 0;
+  static inline EventCounts in_steps, in_checks, in_removals;
+  static inline std::int64_t engines = 0, steps = 0, checks = 0, states = 0, removals = 0;
 
  private:
   std::unique_ptr<Engine> inner_;
   int own_steps_ = 0;
 };
 
-TEST(DeviceResidency, AnErosionLaunchCopiesOnlyAtItsChecksAndReadsItsWholeStateOnlyWhenAMemberChanges) {
-  // Three falling monomers on three cakes in one launch; checks every 2e-8 s (about 100 steps).
+TEST(DeviceResidency, AnErosionLaunchCopiesOnlyAtItsChecksAndReadsItsWholeStateOnlyWhenAMemberEnds) {
+  // Three falling monomers on three cakes in one launch; checks every 2e-8 s (about 100 steps). One engine
+  // serves the whole launch: members that end leave it by remove_particles, which uploads the selection
+  // alone (one int per particle).
   const std::vector<ErosionRunInput> inputs{falling_monomer(mat, 0.5), falling_monomer(mat, 2.0), falling_monomer(mat, 0.5)};
   StoppingRule rule;
   rule.max_duration_s = 1e-6, rule.quiet_time_s = 2e-7, rule.check_every_s = 2e-8;
+  const StoppingRule shorter = [&rule] {
+    StoppingRule r = rule;
+    r.max_duration_s = 3e-7;  // ends at its maximum duration, before the others
+    return r;
+  }();
   const EngineFactory counted_engines = [](const EngineConfig& c, Particles x) -> std::unique_ptr<Engine> {
     return std::make_unique<CountedEngine>(make_kokkos_engine(backend(), c, x));
   };
   const KokkosEventCounter counter;
-  const std::vector<ErosionRunResult> results = run_erosion_launch(inputs, counted_engines, {rule, rule, rule});
+  const std::vector<ErosionRunResult> results = run_erosion_launch(inputs, counted_engines, {rule, shorter, rule});
   ASSERT_EQ(results.size(), 3u);
   ASSERT_GT(CountedEngine::checks, 10);
+  EXPECT_EQ(CountedEngine::engines, 1) << "the launch built a new engine instead of removing particles";
+  EXPECT_GE(CountedEngine::removals, 1) << "no member left the engine before the last: the test tests no removal";
   EXPECT_EQ(CountedEngine::in_steps.transfers, 0) << "host copies in " << CountedEngine::steps << " steps of the launch";
-  EXPECT_EQ(CountedEngine::in_steps.allocations, 0) << "allocations in the launch's steps after each engine's warm-up";
+  EXPECT_EQ(CountedEngine::in_steps.allocations, 0) << "allocations in the launch's steps after each warm-up";
   EXPECT_GT(CountedEngine::in_checks.transfers, 0) << "the hooks did not see the checks' copies";
-  // The whole state is read only when a member ends or freezes a fragment (three members: at most a few).
+  EXPECT_EQ(CountedEngine::in_removals.transfers, CountedEngine::removals) << "a removal uploads its selection and nothing else";
+  // The whole state is read only when members end, for their results (three members: at most three times).
   EXPECT_GE(CountedEngine::states, 1);
-  EXPECT_LT(CountedEngine::states, CountedEngine::checks / 4);
-  std::printf("[ counted  ] erosion launch of 3: %lld steps, %lld checks, no host copy in a step, %.1f host copies a check, "
-              "the whole state read %lld times\n",
+  EXPECT_LE(CountedEngine::states, 3);
+  std::printf("[ counted  ] erosion launch of 3: %lld steps, %lld checks, one engine, %lld removals; no host copy in a step, "
+              "%.1f host copies a check, the whole state read %lld times\n",
               static_cast<long long>(CountedEngine::steps), static_cast<long long>(CountedEngine::checks),
+              static_cast<long long>(CountedEngine::removals),
               static_cast<double>(CountedEngine::in_checks.transfers) / CountedEngine::checks,
               static_cast<long long>(CountedEngine::states));
 }

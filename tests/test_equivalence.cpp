@@ -269,6 +269,69 @@ TEST_P(Equivalence, GroupedMembersInOneEngineFollowTheirOwnRunsToTheBit) {
   EXPECT_TRUE(interacted);
 }
 
+TEST_P(Equivalence, RemovedParticlesLeaveAnEngineThatGoesOnAsOneRestoredWithoutThem) {
+  // Two bombarded cakes in groups 0 and 1 (as above), 120 steps (Morton-sorted twice); then the first
+  // cake and every monomer of the second touching nothing (a fragment of one) leave the engine, so that
+  // every particle that stays is renumbered. The engine goes on to the bit as an engine restored from the
+  // selected state (energies to round-off: the two store their particles in other orders), and follows
+  // the reference doing the same removal.
+  const Material mat = silicate();
+  const Ensemble cake = bombarded_cake(mat);
+  const std::size_t n = cake.particles.size();
+  Particles both = cake.particles;
+  for (std::size_t p = 0; p < n; ++p) both.add(cake.particles.position_m[p], 0.5 * cake.particles.velocity_m_s[p]);
+  EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, cake.walls, {}};
+  config.particle_group.assign(both.size(), 1);
+  std::fill(config.particle_group.begin(), config.particle_group.begin() + n, 0);
+  const auto engine = make_kokkos_engine(GetParam(), config, both);
+  reference::ReferenceEngine oracle(config, both);
+  for (int k = 0; k < 120; ++k) engine->step(), oracle.step();
+  const EngineState before = engine->state();
+  const std::size_t walls = cake.walls.size();
+  std::vector<char> touches(both.size(), 0), keep(both.size(), 0);
+  for (const ContactRecord& c : before.contacts) touches[c.i] = touches[c.j] = 1;
+  for (std::size_t p = 0; p < both.size(); ++p)
+    for (std::size_t w = 0; w < walls; ++w) touches[p] = touches[p] || before.wall_contacts[p * walls + w].active;
+  for (std::size_t p = n; p < both.size(); ++p) keep[p] = touches[p];
+  ASSERT_GT(std::count(keep.begin() + n, keep.end(), 0), 0) << "no free monomer in the second cake: the test removes only whole groups";
+  // A removal that would cut contacts is refused, and leaves the engine as it was.
+  std::vector<char> cutting(both.size(), 1);
+  cutting[before.contacts.front().i] = 0;
+  for (Engine* e : {static_cast<Engine*>(engine.get()), static_cast<Engine*>(&oracle)}) {
+    try {
+      e->remove_particles(cutting);
+      ADD_FAILURE() << e->name() << ": a removal cutting a contact was accepted";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find("contacts join"), std::string::npos) << error.what();
+    }
+    EXPECT_THROW(e->remove_particles(std::vector<char>(3, 1)), std::invalid_argument) << e->name();
+    EXPECT_EQ(e->particles().size(), both.size()) << e->name();
+  }
+  engine->remove_particles(keep);
+  oracle.remove_particles(keep);
+  const EngineState selected = select_particles(before, keep, walls);
+  EngineConfig kept_config = config;
+  kept_config.particle_group.assign(selected.particles.size(), 1);  // what stays is of the second cake
+  ASSERT_EQ(engine->particles().size(), selected.particles.size());
+  const auto restored = make_kokkos_engine(GetParam(), kept_config, selected.particles);
+  restored->restore(selected);
+  for (int k = 0; k < 90; ++k) engine->step(), restored->step(), oracle.step();  // past the sorts at 150 and 200
+  EXPECT_EQ(engine->particles().position_m, restored->particles().position_m);
+  EXPECT_EQ(engine->particles().angular_velocity_rad_s, restored->particles().angular_velocity_rad_s);
+  EXPECT_EQ(engine->contact_count(), restored->contact_count());
+  const auto a = engine->energies().channels(), b = restored->energies().channels(), c = oracle.energies().channels();
+  const double scale = std::fabs(oracle.energies().total());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_LE(std::fabs(a[k].second - b[k].second), energy_tolerance * scale) << a[k].first;
+    EXPECT_LE(std::fabs(a[k].second - c[k].second), energy_tolerance * scale) << a[k].first;
+  }
+  double worst = 0.0;
+  for (std::size_t p = 0; p < selected.particles.size(); ++p)
+    worst = std::max(worst, (engine->particles().position_m[p] - oracle.particles().position_m[p]).norm());
+  EXPECT_LT(worst, position_tolerance_r * mat.radius_m);
+  EXPECT_EQ(engine->contacts().size(), oracle.contacts().size());
+}
+
 TEST_P(Equivalence, AStateRestoresInTheStorageOrderItWasSavedInAndABadOrderIsRefused) {
   // 120 steps of a bombarded cake: sorted at steps 50 and 100, so the state's storage order is a
   // Morton order, not the original one. A second engine restored from it continues to the bit, energies

@@ -240,6 +240,26 @@ void ReferenceEngine::restore(const EngineState& s) {
   }
 }
 
+void ReferenceEngine::remove_particles(const std::vector<char>& keep) {
+  const std::vector<int> index = kept_numbering(keep, particles_.size());
+  std::size_t cut = 0;
+  for (const Contact& c : contacts_) cut += (index[c.i] < 0) != (index[c.j] < 0);
+  if (cut > 0) throw std::invalid_argument(cut_contacts_message(cut));
+  const EngineState kept = select_particles(state(), keep, config_.walls.size());
+  if (!config_.particle_group.empty()) {
+    std::vector<int> groups;
+    for (std::size_t p = 0; p < keep.size(); ++p)
+      if (keep[p]) groups.push_back(config_.particle_group[p]);
+    config_.particle_group = std::move(groups);
+  }
+  // The per-particle storage at the new size (the old positions and forces are rewritten by each step).
+  const std::size_t n = kept.particles.size();
+  particles_ = kept.particles;
+  wall_contacts_.resize(n * config_.walls.size());
+  for (std::vector<Vec3>* v : {&force_old_N_, &torque_old_Nm_, &position_old_m_}) v->resize(n);
+  restore(kept);
+}
+
 void ReferenceEngine::check_capacity() const {
   std::vector<int> count(particles_.size(), 0);
   for (const Contact& c : contacts_)

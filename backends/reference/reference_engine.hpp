@@ -45,7 +45,7 @@ class ReferenceEngine final : public Engine {
 
   EngineState state() const override;
   void restore(const EngineState& state) override;
-
+  void remove_particles(const std::vector<char>& keep) override;
 
  private:
   // Rolling, sliding and twisting of one contact at the current configuration (updates its history).

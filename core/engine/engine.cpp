@@ -66,6 +66,40 @@ Observation observation_of(const EngineState& s, std::size_t walls) {
   return o;
 }
 
+EngineState select_particles(const EngineState& s, const std::vector<char>& keep, std::size_t walls) {
+  const std::vector<int> new_index = kept_numbering(keep, s.particles.size());
+  EngineState out;
+  out.step = s.step;
+  out.ledger = s.ledger;
+  for (std::size_t p = 0; p < s.particles.size(); ++p) {
+    if (new_index[p] < 0) continue;
+    out.particles.add_copy_of(s.particles, p);
+    out.force_N.push_back(s.force_N[p]);
+    out.torque_Nm.push_back(s.torque_Nm[p]);
+    for (std::size_t w = 0; w < walls; ++w) out.wall_contacts.push_back(s.wall_contacts[p * walls + w]);
+  }
+  for (ContactRecord c : s.contacts) {
+    if (new_index[c.i] < 0 || new_index[c.j] < 0) continue;
+    c.i = new_index[c.i], c.j = new_index[c.j];
+    out.contacts.push_back(c);
+  }
+  return out;
+}
+
+std::vector<int> kept_numbering(const std::vector<char>& keep, std::size_t n_particles) {
+  if (keep.size() != n_particles)
+    throw std::invalid_argument(fmt::format("a selection of particles has {} entries for {} particles", keep.size(), n_particles));
+  std::vector<int> index(n_particles, -1);
+  int kept = 0;
+  for (std::size_t p = 0; p < n_particles; ++p)
+    if (keep[p]) index[p] = kept++;
+  return index;
+}
+
+std::string cut_contacts_message(std::size_t cut) {
+  return fmt::format("cannot remove these particles: {} contacts join them to particles that stay (remove whole fragments)", cut);
+}
+
 Observation Engine::observe() const {
   const EngineState s = state();
   return observation_of(s, s.particles.size() > 0 ? s.wall_contacts.size() / s.particles.size() : 0);

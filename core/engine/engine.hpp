@@ -101,6 +101,13 @@ class Engine {
   // What an erosion check reads; engines whose state lives elsewhere (a GPU) copy only that. This
   // default takes it from state().
   virtual Observation observe() const;
+  // Takes the particles with keep[p] == 0 (p in the original order, as state() and observe() list them)
+  // out of the simulation for good, where the engine keeps its data: the others are renumbered in order
+  // and go on bit for bit as an engine restored from select_particles(state(), keep) would (energies to
+  // round-off: the sums may run in another order), with the dissipation booked so far. A contact between
+  // a kept and a removed particle is refused (std::invalid_argument): remove whole fragments. Erosion
+  // launches freeze fragments and end members this way.
+  virtual void remove_particles(const std::vector<char>& keep) = 0;
 };
 
 }  // namespace dustagg

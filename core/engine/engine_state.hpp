@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -47,5 +48,15 @@ struct Observation {
 
 // The observation of a state (walls: the number of walls its wall contacts are for).
 Observation observation_of(const EngineState& state, std::size_t walls);
+
+// The part of a state that `keep` selects, renumbered in order (contacts between kept particles only).
+EngineState select_particles(const EngineState& state, const std::vector<char>& keep, std::size_t walls);
+
+// The index each particle that `keep` keeps has among the kept ones (their order kept), -1 for the
+// others; throws std::invalid_argument unless keep has one entry per particle.
+std::vector<int> kept_numbering(const std::vector<char>& keep, std::size_t n_particles);
+
+// Engine::remove_particles' refusal of a cut: `cut` contacts join a kept particle to a removed one.
+std::string cut_contacts_message(std::size_t cut);
 
 }  // namespace dustagg

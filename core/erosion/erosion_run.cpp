@@ -5,37 +5,9 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <optional>
 
 namespace dustagg {
-
-namespace {
-// Appends particle p of `from` to `to`, its spin and orientation included.
-void copy_particle(const Particles& from, std::size_t p, Particles& to) {
-  to.add(from.position_m[p], from.velocity_m_s[p], from.angular_velocity_rad_s[p]);
-  to.orientation.back() = from.orientation[p];
-}
-}  // namespace
-
-EngineState select_particles(const EngineState& s, const std::vector<char>& keep, std::size_t walls) {
-  std::vector<int> new_index(s.particles.size(), -1);
-  EngineState out;
-  out.step = s.step;
-  out.ledger = s.ledger;
-  for (std::size_t p = 0; p < s.particles.size(); ++p) {
-    if (!keep[p]) continue;
-    new_index[p] = static_cast<int>(out.particles.size());
-    copy_particle(s.particles, p, out.particles);
-    out.force_N.push_back(s.force_N[p]);
-    out.torque_Nm.push_back(s.torque_Nm[p]);
-    for (std::size_t w = 0; w < walls; ++w) out.wall_contacts.push_back(s.wall_contacts[p * walls + w]);
-  }
-  for (ContactRecord c : s.contacts) {
-    if (new_index[c.i] < 0 || new_index[c.j] < 0) continue;
-    c.i = new_index[c.i], c.j = new_index[c.j];
-    out.contacts.push_back(c);
-  }
-  return out;
-}
 
 namespace {
 
@@ -85,7 +57,7 @@ class MemberRun {
   bool checks_at(std::int64_t step) const { return step == last_step_ || (step - start_step_) % check_steps_ == 0; }
 
   // Judges the run on what a check observes of its own particles at engine step `step`: finds fragments
-  // that have left for good (then frozen() is true: update() freezes them) and ends the run when the rule
+  // that have left for good (then frozen() is true: freeze() takes them out) and ends the run when the rule
   // holds or its time is up. Returns a progress line.
   std::string judge(const Observation& o, std::int64_t step, double time_s) {
     const Check c = check(o);
@@ -97,23 +69,38 @@ class MemberRun {
                        frozen_count_, o.contacts.size(), c.resolved, resolved_.size());
   }
   bool frozen() const { return frozen_now_; }
-  const EngineState& state() const { return state_; }
-  // The whole state of its integrated particles now (when the launch is rebuilt, and before finish()):
-  // the fragments the last judgement found gone are frozen out of it at time_s.
-  void update(EngineState s, double time_s) {
-    if (frozen_now_) freeze(s, keep_, time_s);
-    else state_ = std::move(s);
+  // Which of its integrated particles stay integrated after the last judgement (all, once frozen).
+  std::vector<char> staying() const { return frozen_now_ ? keep_ : std::vector<char>(global_.size(), 1); }
+  // Takes the fragments the last judgement found gone out of its integrated particles, as `o` (that
+  // judgement's observation) shows them: they fly on ballistically and keep their contacts.
+  void freeze(const Observation& o, double time_s) {
+    if (!frozen_now_) return;
     frozen_now_ = false;
+    std::vector<int> frozen_index(o.particles.size(), -1);
+    for (std::size_t p = 0; p < o.particles.size(); ++p) {
+      if (keep_[p]) continue;
+      const std::size_t g = global_[p];
+      ++frozen_count_;
+      frozen_index[p] = static_cast<int>(g);
+      frozen_monomers_.push_back({g, o.particles.position_m[p], o.particles.velocity_m_s[p], o.particles.angular_velocity_rad_s[p],
+                                  o.particles.orientation[p], time_s});
+    }
+    for (const auto& [i, j] : o.contacts)
+      if (!keep_[i] && !keep_[j]) frozen_contacts_.emplace_back(frozen_index[i], frozen_index[j]);
+    std::vector<std::size_t> global;
+    for (std::size_t p = 0; p < o.particles.size(); ++p)
+      if (keep_[p]) global.push_back(global_[p]);
+    global_ = std::move(global);
   }
 
-  ErosionRunResult finish(std::int64_t step, double time_s, double wall_time_s) const {
+  // The result, from the whole state `s` of its integrated particles at its end (after freeze()).
+  ErosionRunResult finish(const EngineState& s, std::int64_t step, double time_s, double wall_time_s) const {
     ErosionRunResult result;
     result.stopped_by_rule = stopped_by_rule_;
     result.steps = step - start_step_;
     result.simulated_time_s = static_cast<double>(result.steps) * in_.config.dt_s;
     result.wall_time_s = wall_time_s;
     result.frozen_monomers = frozen_count_;
-    const EngineState& s = state_;
     const std::size_t n = in_.particles.size();
     EngineState& out = result.final_state;
     out.step = (in_.state ? in_.state->step : 0) + result.steps;
@@ -265,27 +252,6 @@ class MemberRun {
     return out;
   }
 
-  // Takes the particles not kept out of the integration; they fly on ballistically and keep their contacts.
-  void freeze(const EngineState& s, const std::vector<char>& keep, double time_s) {
-    std::vector<int> frozen_index(s.particles.size(), -1);
-    for (std::size_t p = 0; p < s.particles.size(); ++p) {
-      if (keep[p]) continue;
-      const std::size_t g = global_[p];
-      ++frozen_count_;
-      frozen_index[p] = static_cast<int>(g);
-      FrozenMonomer f{g, s.particles.position_m[p], s.particles.velocity_m_s[p], s.particles.angular_velocity_rad_s[p],
-                      s.particles.orientation[p], time_s};
-      frozen_monomers_.push_back(f);
-    }
-    for (const ContactRecord& c : s.contacts)
-      if (!keep[c.i] && !keep[c.j]) frozen_contacts_.emplace_back(frozen_index[c.i], frozen_index[c.j]);
-    state_ = select_particles(s, keep, walls_);
-    std::vector<std::size_t> global;
-    for (std::size_t p = 0; p < s.particles.size(); ++p)
-      if (keep[p]) global.push_back(global_[p]);
-    global_ = std::move(global);
-  }
-
   struct FrozenMonomer {
     std::size_t global;
     Vec3 position, velocity, spin;
@@ -298,9 +264,8 @@ class MemberRun {
   std::size_t walls_;
   std::int64_t start_step_, check_steps_ = 1, last_step_ = 0;
   std::vector<std::size_t> global_;  // input index of each integrated particle
-  EngineState state_;                // the integrated particles as of the last update()
   std::vector<char> keep_;           // per integrated particle: not in a fragment the last judgement found gone
-  bool frozen_now_ = false, done_ = false, stopped_by_rule_ = false;  // frozen_now_: some are, until update()
+  bool frozen_now_ = false, done_ = false, stopped_by_rule_ = false;  // frozen_now_: some are, until freeze()
   double last_change_s_ = 0.0;
   std::size_t frozen_count_ = 0;
   std::vector<FrozenMonomer> frozen_monomers_;
@@ -315,7 +280,7 @@ class MemberRun {
 // Appends `part` to `whole`, its particles renumbered after those already there.
 void append_state(EngineState& whole, const EngineState& part, std::size_t walls) {
   const int offset = static_cast<int>(whole.particles.size());
-  for (std::size_t p = 0; p < part.particles.size(); ++p) copy_particle(part.particles, p, whole.particles);
+  for (std::size_t p = 0; p < part.particles.size(); ++p) whole.particles.add_copy_of(part.particles, p);
   whole.force_N.insert(whole.force_N.end(), part.force_N.begin(), part.force_N.end());
   whole.torque_Nm.insert(whole.torque_Nm.end(), part.torque_Nm.begin(), part.torque_Nm.end());
   whole.wall_contacts.insert(whole.wall_contacts.end(), part.wall_contacts.begin(), part.wall_contacts.begin() + part.particles.size() * walls);
@@ -343,7 +308,7 @@ class Launch {
         append_state(start, *in.state, walls_);
         start.ledger = in.state->ledger;  // (the ledger of a launch is shared by its members)
       } else {
-        for (std::size_t p = 0; p < in.particles.size(); ++p) copy_particle(in.particles, p, start.particles);
+        for (std::size_t p = 0; p < in.particles.size(); ++p) start.particles.add_copy_of(in.particles, p);
       }
     }
     for (std::size_t m = 0; m < inputs.size(); ++m) members_.emplace_back(inputs[m], rules[m], start.step);
@@ -366,32 +331,35 @@ class Launch {
       while (engine_->step_count() < next) engine_->step();
       const std::int64_t step = engine_->step_count();
       const double time = engine_->time_s();
-      // A check reads only what it judges; the whole state is read when a member freezes or ends.
+      // A check reads only what it judges.
       const Observation observed = engine_->observe();
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-      bool changed = false;
+      // Fragments found gone and members that end leave the engine (remove_particles); the whole state is
+      // read only when a member ends, for its result.
       std::string line;
-      std::vector<std::pair<std::size_t, std::size_t>> running;  // (member, first particle in the engine)
+      std::optional<EngineState> whole;
+      std::vector<char> keep;
+      bool removing = false;
       std::size_t offset = 0;
       for (std::size_t k = 0; k < members_.size(); ++k) {
         MemberRun& m = members_[k];
         if (m.done()) continue;
-        running.emplace_back(k, offset);
+        const std::size_t count = m.integrated();
+        std::vector<char> stays(count, 1);
         if (m.checks_at(step)) {
-          line = m.judge(part_of(observed, offset, m.integrated()), step, time);
-          changed = changed || m.frozen() || m.done();
+          const Observation mine = part_of(observed, offset, count);
+          line = m.judge(mine, step, time);
+          stays = m.staying();
+          m.freeze(mine, time);
+          if (m.done()) {
+            if (!whole) whole = engine_->state();
+            results[k] = m.finish(part_of(*whole, offset, stays), step, time, elapsed);
+            stays.assign(count, 0);
+          }
+          removing = removing || std::find(stays.begin(), stays.end(), 0) != stays.end();
         }
-        offset += m.integrated();
-      }
-      // A new engine starts from every running member's state of now, judged or not.
-      EngineState s;
-      if (changed) {
-        s = engine_->state();
-        for (const auto& [k, first] : running) {
-          MemberRun& m = members_[k];
-          m.update(part_of(s, first, m.integrated()), time);
-          if (m.done()) results[k] = m.finish(step, time, elapsed);
-        }
+        keep.insert(keep.end(), stays.begin(), stays.end());
+        offset += count;
       }
       if (progress.clock) {
         LaunchClock clock;
@@ -403,23 +371,23 @@ class Launch {
         progress.line(fmt::format("t = {:.3g} s, {}{}", time, line,
                              members_.size() > 1 ? fmt::format(" (last of {} members)", members_.size()) : ""));
       }
-      if (changed) rebuild(s);
+      if (removing && std::find(keep.begin(), keep.end(), 1) != keep.end()) engine_->remove_particles(keep);
     }
     return results;
   }
 
  private:
-  // Particles [first, first + count) of a launch's state, with their contacts.
-  EngineState part_of(const EngineState& s, std::size_t first, std::size_t count) const {
+  // Particles first + p of a launch's state for which stays[p], with their contacts, renumbered.
+  EngineState part_of(const EngineState& s, std::size_t first, const std::vector<char>& stays) const {
     std::vector<char> mine(s.particles.size(), 0);
-    std::fill(mine.begin() + first, mine.begin() + first + count, 1);
+    std::copy(stays.begin(), stays.end(), mine.begin() + static_cast<std::ptrdiff_t>(first));
     return select_particles(s, mine, walls_);
   }
   // The same of an observation (members never touch each other: a contact's first particle tells).
   static Observation part_of(const Observation& o, std::size_t first, std::size_t count) {
     Observation out;
     out.step = o.step;
-    for (std::size_t p = first; p < first + count; ++p) copy_particle(o.particles, p, out.particles);
+    for (std::size_t p = first; p < first + count; ++p) out.particles.add_copy_of(o.particles, p);
     out.wall_bits.assign(o.wall_bits.begin() + first, o.wall_bits.begin() + first + count);
     const auto mine = [&](int p) { return static_cast<std::size_t>(p) >= first && static_cast<std::size_t>(p) < first + count; };
     for (const auto& [i, j] : o.contacts)
@@ -427,23 +395,12 @@ class Launch {
     return out;
   }
 
-  // The engine for the members still running, from their current states.
-  void rebuild(const EngineState& s) {
-    EngineState whole;
-    whole.step = s.step;
-    whole.ledger = s.ledger;
-    for (const MemberRun& m : members_)
-      if (!m.done()) append_state(whole, m.state(), walls_);
-    if (!whole.particles.size()) return;  // every member has finished
-    build(whole, true);
-  }
-
   void build(const EngineState& whole, bool restore) {
     EngineConfig config = inputs_.front().config;
     config.particle_group.clear();
     if (members_.size() > 1)
       for (std::size_t k = 0; k < members_.size(); ++k)
-        if (!members_[k].done()) config.particle_group.insert(config.particle_group.end(), members_[k].integrated(), static_cast<int>(k));
+        config.particle_group.insert(config.particle_group.end(), members_[k].integrated(), static_cast<int>(k));
     engine_ = make_engine_(config, whole.particles);
     if (restore) engine_->restore(whole);
   }

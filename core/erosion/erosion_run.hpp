@@ -68,7 +68,4 @@ std::vector<ErosionRunResult> run_erosion_launch(const std::vector<ErosionRunInp
 // Whether two runs can share a launch as far as the engine can tell: the same dt, walls and holding walls.
 bool can_share_a_launch(const ErosionRunInput& a, const ErosionRunInput& b);
 
-// The part of a state that `keep` selects, renumbered in order (contacts between kept particles only).
-EngineState select_particles(const EngineState& state, const std::vector<char>& keep, std::size_t walls);
-
 }  // namespace dustagg

@@ -22,6 +22,11 @@ struct Particles {
     angular_velocity_rad_s.push_back(angular_velocity);
     orientation.push_back(Quat::Identity());
   }
+  // Appends particle p of `other`, its spin and orientation included.
+  void add_copy_of(const Particles& other, std::size_t p) {
+    add(other.position_m[p], other.velocity_m_s[p], other.angular_velocity_rad_s[p]);
+    orientation.back() = other.orientation[p];
+  }
 };
 
 }  // namespace dustagg
