@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "contact_arrays.hpp"
+#include "diagnostics.hpp"
 #include "energy_channels.hpp"
 #include "host_copies.hpp"
 #include "lane_batch.hpp"
@@ -226,14 +227,7 @@ void rebuild_slots(int n, int n_contacts, int max_contacts, const ContactArrays<
         const int sj = Kokkos::atomic_fetch_add(&slot_count(a.cj(c)), 1);
         if (sj < slots_per_particle) slot(a.cj(c), sj) = c;
       });
-  int most = 0;
-  Kokkos::parallel_reduce(
-      "dustagg::slot_overflow", Kokkos::RangePolicy<Space>(0, n),
-      KOKKOS_LAMBDA(const int k, int& largest) {
-        if (slot_count(k) > largest) largest = slot_count(k);
-      },
-      Kokkos::Max<int>(most));
-  if (most > max_contacts) {
+  if (largest_value<Space, int>(n, slot_count) > max_contacts) {
     auto counts = host_copy(slot_count);
     auto ids = host_copy(id);
     int first = n;

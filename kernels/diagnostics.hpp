@@ -1,4 +1,5 @@
-// Reductions read only when a caller asks (energies, the largest compression): never part of a step.
+// Reductions read only when a caller asks (energies, the largest compression); largest_value also
+// finds the most contacts on a particle when the contact slots are rebuilt.
 #pragma once
 
 #include "views.hpp"
@@ -16,16 +17,17 @@ double kinetic_energy_J(int n, const ViewOf<Space, double* [3]>& v, double mass)
   return sum;
 }
 
-template <class Space>
-double largest_value(int n, const ViewOf<Space, double*>& values) {
-  if (n == 0) return 0.0;
-  double largest = 0.0;
+// The largest of the first n values (0 when n is 0).
+template <class Space, class T>
+T largest_value(int n, const ViewOf<Space, T*>& values) {
+  if (n == 0) return T(0);
+  T largest = T(0);
   Kokkos::parallel_reduce(
       "dustagg::largest_value", Kokkos::RangePolicy<Space>(0, n),
-      KOKKOS_LAMBDA(const int c, double& most) {
+      KOKKOS_LAMBDA(const int c, T& most) {
         if (values(c) > most) most = values(c);
       },
-      Kokkos::Max<double>(largest));
+      Kokkos::Max<T>(largest));
   return largest;
 }
 

@@ -22,8 +22,7 @@ struct EffectSet {
     return fx.damping == damping && fx.rolling == rolling && fx.sliding == sliding && fx.twisting == twisting;
   }
   static std::string describe() {
-    const char* model = damping == DampingModel::viscoelastic ? "viscoelastic" : damping == DampingModel::constant ? "constant" : "none";
-    return std::string("{damping: ") + model + ", rolling+sliding+twisting: " + (Tangential ? "on" : "off") + "}";
+    return "{damping: " + name_of(damping) + ", rolling+sliding+twisting: " + (Tangential ? "on" : "off") + "}";
   }
 };
 

@@ -135,7 +135,7 @@ class KokkosEngine final : public Engine {
     s.wall_contacts.assign(static_cast<std::size_t>(n_) * n_walls, WallContact());
     auto f = kernels::host_copy(p_.f);
     auto t = kernels::host_copy(p_.t);
-    auto id = kernels::host_copy(p_.id);
+    const auto& id = host_id_;  // read with the particles
     s.force_N.assign(n_, Vec3::Zero());
     s.torque_Nm.assign(n_, Vec3::Zero());
     s.storage_order.assign(id.data(), id.data() + n_);
@@ -172,7 +172,7 @@ class KokkosEngine final : public Engine {
     Observation o;
     o.step = step_count_;
     o.particles = particles();
-    auto id = kernels::host_copy(p_.id);
+    const auto& id = host_id_;  // read with the particles
     auto ci = kernels::host_copy(cur_.ci), cj = kernels::host_copy(cur_.cj);
     for (int c = 0; c < n_contacts_; ++c) o.contacts.emplace_back(id(ci(c)), id(cj(c)));  // as state() lists them
     o.wall_bits.assign(n_, 0);
@@ -382,7 +382,8 @@ class KokkosEngine final : public Engine {
     auto v = kernels::host_copy(p_.v);
     auto w = kernels::host_copy(p_.w);
     auto q = kernels::host_copy(p_.q);
-    auto id = kernels::host_copy(p_.id);
+    host_id_ = kernels::host_copy(p_.id);
+    const auto& id = host_id_;
     host_ = Particles();
     for (int i = 0; i < n_; ++i) host_.add(Vec3::Zero(), Vec3::Zero());
     for (int k = 0; k < n_; ++k) {
@@ -512,6 +513,7 @@ class KokkosEngine final : public Engine {
   kernels::DeviceLedger<Space> ledger_;  // read only by energies() and state()
   std::int64_t step_count_ = 0;
   mutable Particles host_;
+  mutable typename View<int*>::HostMirror host_id_;  // the ids as of host_ (state() and observe() map with them)
   mutable bool host_valid_ = false;
 };
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fmt/format.h>
+#include <limits>
 
 #include "erosion/counting.hpp"
 #include "erosion/erosion_run.hpp"
@@ -196,6 +198,22 @@ TEST(ErosionRun, MembersOfALaunchGiveTheirOwnResults) {
   moved.config.walls.front().point_m.y() += mat.radius_m;
   EXPECT_FALSE(can_share_a_launch(inputs[0], moved));
   EXPECT_THROW(run_erosion_launch({inputs[0], moved}, reference_engines, {rules[0], rules[0]}), std::invalid_argument);
+}
+
+// A member whose projectile turns non-finite stops the launch with an error naming the member and the
+// particle by its input index and role, not by its place in the launch's engine.
+TEST(ErosionRun, ANonFiniteMemberIsNamedByItsInputParticle) {
+  std::vector<ErosionRunInput> inputs{falling_monomer(mat, 0.5), falling_monomer(mat, 0.5)};
+  const std::size_t projectile = inputs[1].projectile_first.front();
+  inputs[1].particles.velocity_m_s[projectile].y() = std::numeric_limits<double>::quiet_NaN();
+  try {
+    run_erosion_launch(inputs, reference_engines, {short_rule(3e-7), short_rule(3e-7)});
+    FAIL() << "a NaN velocity went unnoticed";
+  } catch (const std::runtime_error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("member 1 of the launch"), std::string::npos) << message;
+    EXPECT_NE(message.find(fmt::format("particle {} (a monomer of projectile 0)", projectile)), std::string::npos) << message;
+  }
 }
 
 // A passivation sweep (two barrages, two runs, fragments frozen out): all runs at once give each

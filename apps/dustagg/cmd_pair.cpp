@@ -33,13 +33,10 @@ struct PairOptions {
   std::string backend = "reference";
 };
 
-const std::map<std::string, DampingModel> damping_names{
-    {"viscoelastic", DampingModel::viscoelastic}, {"constant", DampingModel::constant}, {"none", DampingModel::none}};
-
 PairCollisionSetup make_setup(const PairOptions& o) {
   PairCollisionSetup setup;
   setup.engine.material = material_from_option(o.material_file);
-  setup.engine.effects.damping = damping_names.at(o.damping);
+  setup.engine.effects.damping = damping_model_named(o.damping);
   setup.engine.effects.rolling = !o.no_rolling;
   setup.engine.effects.sliding = !o.no_sliding;
   setup.engine.effects.twisting = !o.no_twisting;
@@ -172,7 +169,7 @@ void add_pair_command(CLI::App& app) {
   CLI::Option* speed = cmd->add_option("--speed", options->speed_m_s, "Relative speed of approach in m/s");
   cmd->add_option("--offset", options->offset, "Impact parameter in units of the contact distance 2r, in [0, 1)");
   cmd->add_option("--damping", options->damping, "Normal damping model")
-      ->check(CLI::IsMember({"viscoelastic", "constant", "none"}));
+      ->check(CLI::IsMember(damping_model_names()));
   cmd->add_option("--dt", options->dt_s, "Time step in s (default P_s/40; at most 0.05 P_s)");
   cmd->add_option("--material", options->material_file, "Material file (TOML with units); default: silicate");
   cmd->add_option("--output", options->output_dir, "Write trajectory.h5 (H5MD) and summary.json into this new directory");

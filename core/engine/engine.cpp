@@ -7,6 +7,34 @@
 
 namespace dustagg {
 
+namespace {
+const std::pair<const char*, DampingModel> damping_models[] = {
+    {"viscoelastic", DampingModel::viscoelastic}, {"constant", DampingModel::constant}, {"none", DampingModel::none}};
+}  // namespace
+
+const std::set<std::string>& damping_model_names() {
+  static const std::set<std::string> names = [] {
+    std::set<std::string> out;
+    for (const auto& [name, model] : damping_models) out.insert(name);
+    return out;
+  }();
+  return names;
+}
+
+std::string name_of(DampingModel model) {
+  for (const auto& [name, m] : damping_models)
+    if (m == model) return name;
+  throw std::invalid_argument("unknown damping model");
+}
+
+DampingModel damping_model_named(const std::string& name) {
+  for (const auto& [n, model] : damping_models)
+    if (name == n) return model;
+  std::string choices;
+  for (const auto& [n, model] : damping_models) choices += (choices.empty() ? "" : ", ") + std::string(n);
+  throw std::invalid_argument(fmt::format("unknown damping model '{}' (one of: {})", name, choices));
+}
+
 void validate(const EngineConfig& config, std::size_t n_particles) {
   const CharacteristicScales scales = characteristic_scales(config.material);
   if (!std::isfinite(config.dt_s) || config.dt_s <= 0.0)

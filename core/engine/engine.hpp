@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,6 +23,11 @@ struct Effects {
   bool sliding = true;
   bool twisting = true;
 };
+
+// The damping models by the names scenes, sweeps and the command line give them.
+const std::set<std::string>& damping_model_names();
+std::string name_of(DampingModel model);
+DampingModel damping_model_named(const std::string& name);  // std::invalid_argument naming the choices
 
 // Numerical knobs that trade accuracy for time (bench/accuracy, docs/accuracy.md); the defaults are
 // exact to round-off.

@@ -69,6 +69,12 @@ class MemberRun {
                        frozen_count_, o.contacts.size(), c.resolved, resolved_.size());
   }
   bool frozen() const { return frozen_now_; }
+  // Its integrated particle p, by its input index and role.
+  std::string describe(std::size_t p) const {
+    const std::size_t g = global_[p];
+    if (projectile_of_[g] < 0) return fmt::format("particle {} (a target monomer)", g);
+    return fmt::format("particle {} (a monomer of projectile {})", g, projectile_of_[g]);
+  }
   // Which of its integrated particles stay integrated after the last judgement (all, once frozen).
   std::vector<char> staying() const { return frozen_now_ ? keep_ : std::vector<char>(global_.size(), 1); }
   // Takes the fragments the last judgement found gone out of its integrated particles, as `o` (that
@@ -328,7 +334,11 @@ class Launch {
       for (const MemberRun& m : members_)
         if (!m.done()) next = std::min(next, m.next_check(engine_->step_count()));
       if (next == std::numeric_limits<std::int64_t>::max()) break;
-      while (engine_->step_count() < next) engine_->step();
+      try {
+        while (engine_->step_count() < next) engine_->step();
+      } catch (const NonFiniteState& e) {
+        throw std::runtime_error(named(e));  // the engine's index means nothing outside the launch
+      }
       const std::int64_t step = engine_->step_count();
       const double time = engine_->time_s();
       // A check reads only what it judges.
@@ -377,6 +387,20 @@ class Launch {
   }
 
  private:
+  // A non-finite state, with the member and the input particle it came from.
+  std::string named(const NonFiniteState& e) const {
+    std::size_t offset = 0;
+    for (std::size_t k = 0; k < members_.size(); ++k) {
+      const MemberRun& m = members_[k];
+      if (m.done()) continue;
+      if (e.particle < offset + m.integrated())
+        return fmt::format("non-finite position or velocity at step {}: {}{}", e.step,
+                           members_.size() > 1 ? fmt::format("member {} of the launch, ", k) : "", m.describe(e.particle - offset));
+      offset += m.integrated();
+    }
+    return e.what();
+  }
+
   // Particles first + p of a launch's state for which stays[p], with their contacts, renumbered.
   EngineState part_of(const EngineState& s, std::size_t first, const std::vector<char>& stays) const {
     std::vector<char> mine(s.particles.size(), 0);

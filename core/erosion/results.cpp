@@ -30,9 +30,7 @@ const std::string& ResultRow::text(const std::string& column) const {
 
 std::vector<ResultRow> result_rows(const Sweep& s, const SweepRun& run, const ExperimentResult& result, const std::string& backend) {
   const SweepVariant& variant = s.variants[run.variant];
-  const char* damping = variant.effects.damping == DampingModel::viscoelastic ? "viscoelastic"
-                        : variant.effects.damping == DampingModel::constant   ? "constant"
-                                                                              : "none";
+  const std::string damping = name_of(variant.effects.damping);
   std::vector<ResultRow> rows;
   for (const BarrageResult& b : result.barrages) {
     const auto n = [](auto v) { return Cell(static_cast<double>(v)); };          // a measured value
@@ -44,7 +42,7 @@ std::vector<ResultRow> result_rows(const Sweep& s, const SweepRun& run, const Ex
                  {"target", s.targets[run.target].name},
                  {"target_kind", result.before.kind},
                  {"variant", variant.name},
-                 {"damping", std::string(damping)},
+                 {"damping", damping},
                  {"constant_damping_g_s", n(variant.material.constant_damping_kg_s * 1e3)},
                  {"velocity_m_s", n(run.speed_m_s)},
                  {"projectile_size", count(run.projectile_size)},

@@ -122,10 +122,7 @@ Sweep load_sweep(const std::string& path, const std::string& base_dir, bool read
     for (std::size_t k = 0; k < variants.size(); ++k) {
       const Reader v(*variants.at(k).as_table(), fmt::format("variants[{}].", k));
       SweepVariant variant{v.choice("name", fmt::format("variant{}", k), {}), effects, material};
-      const std::string damping = v.choice("damping", "viscoelastic", {"viscoelastic", "constant", "none"});
-      variant.effects.damping = damping == "viscoelastic" ? DampingModel::viscoelastic
-                                : damping == "constant"   ? DampingModel::constant
-                                                          : DampingModel::none;
+      variant.effects.damping = damping_model_named(v.choice("damping", "viscoelastic", damping_model_names()));
       // g/s in the file (the paper's unit), kg/s inside.
       variant.material.constant_damping_kg_s = 1e-3 * v.number("constant_damping_g_s", material.constant_damping_kg_s * 1e3, 0.0, 1e3, "g/s");
       variant.material.viscoelastic_time_s = v.number("viscoelastic_time_s", material.viscoelastic_time_s, 0.0, 1e-6, "s");

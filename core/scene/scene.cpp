@@ -97,8 +97,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     s.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
     s.material = r.find("material.file") ? load_material_file(relative(r.choice("material.file", std::nullopt, {}))) : silicate();
 
-    const std::string damping = r.choice("effects.damping", "viscoelastic", {"viscoelastic", "constant", "none"});
-    s.effects.damping = damping == "viscoelastic" ? DampingModel::viscoelastic : damping == "constant" ? DampingModel::constant : DampingModel::none;
+    s.effects.damping = damping_model_named(r.choice("effects.damping", "viscoelastic", damping_model_names()));
     s.effects.rolling = r.boolean("effects.rolling", true);
     s.effects.sliding = r.boolean("effects.sliding", true);
     s.effects.twisting = r.boolean("effects.twisting", true);
