@@ -8,31 +8,28 @@
 
 namespace dustagg::kernels {
 
-// The largest squared displacement since the last candidate search (m^2) and the stored index that moved it.
-using LargestMove = Kokkos::MaxLoc<double, int>;
-
 struct Integrator {
   double dt_s, mass_kg, inertia_kg_m2;
 };
 
-// x from x_old, v and the old force; q turned by omega and the old torque. Returns the largest move since
-// the positions x_search (the skin check); NaN propagates there, forcing a new search.
+// x from x_old, v and the old force; q turned by omega and the old torque. Returns the largest squared
+// move (m^2) since the positions x_search (the skin check; a NaN there forces a new search, and the
+// corrector stops the run on it in any case).
 template <class Space>
-typename LargestMove::value_type predict(const Integrator& s, int n, const ParticleViews<Space>& p,
-                                         const ViewOf<Space, double* [3]>& x_search) {
+double predict(const Integrator& s, int n, const ParticleViews<Space>& p, const ViewOf<Space, double* [3]>& x_search) {
   const auto x = p.x, x_old = p.x_old, v = p.v, w = p.w, f_old = p.f_old, t_old = p.t_old;
   const auto q = p.q;
-  typename LargestMove::value_type largest{};
+  double largest = 0.0;
   Kokkos::parallel_reduce(
       "dustagg::predict", Kokkos::RangePolicy<Space>(0, n),
-      KOKKOS_LAMBDA(const int k, typename LargestMove::value_type& most) {
+      KOKKOS_LAMBDA(const int k, double& most) {
         const Vec3 moved = predicted_position_m(row(x_old, k), row(v, k), row(f_old, k), s.dt_s, s.mass_kg);
         set_row(x, k, moved);
         const double d2 = (moved - row(x_search, k)).squaredNorm();
-        if (!(d2 <= most.val)) most.val = d2, most.loc = k;
+        if (!(d2 <= most)) most = d2;
         set_quat(q, k, rotated_orientation(quat(q, k), row(w, k), row(t_old, k), s.dt_s, s.inertia_kg_m2));
       },
-      LargestMove(largest));
+      Kokkos::Max<double>(largest));
   return largest;
 }
 

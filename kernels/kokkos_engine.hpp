@@ -3,6 +3,7 @@
 // one file each:
 //   integration.hpp       1, 2, 5: predictor with the exact rotation; corrector and finiteness check
 //   neighbour_search.hpp  3a: hashed cell grid, skin candidates, the new touching pairs
+//   fast_movers.hpp       3a: when the skin candidates must be searched again
 //   contact_update.hpp    3b: contact geometry, broken contacts, survivors, new contacts, slots
 //   contact_forces.hpp    4: forces and torques per contact, energy channels
 //   gather.hpp            4: per-particle sums in partner order
@@ -84,7 +85,7 @@ class KokkosEngine final : public Engine {
     std::swap(p_.t_old, p_.t);
     std::swap(p_.x_old, p_.x);
     geometry_valid_ = false;
-    search_.largest_move = kernels::predict<Space>(integrator(), n_, p_, search_.x_at_search);
+    search_.largest_move2 = kernels::predict<Space>(integrator(), n_, p_, search_.x_at_search);
     find_touching_pairs();
     update_contacts();
     compute_forces(false);
@@ -283,6 +284,9 @@ class KokkosEngine final : public Engine {
   kernels::Integrator integrator() const { return {config_.dt_s, monomer_.mass_kg, monomer_.inertia_kg_m2}; }
   kernels::PairPhysics pair_physics() const { return {law_, monomer_.radius_m, monomer_.inertia_kg_m2, config_.dt_s}; }
   double skin_m() const { return config_.numerics.skin_radii * monomer_.radius_m; }
+  // A mover of the neighbour search crosses the skin in fewer than 100 steps (a 15 m/s projectile at the
+  // default dt and skin does; resting and slowly deforming targets do not).
+  double fast_mover_m_s() const { return skin_m() / (100.0 * config_.dt_s); }
 
   // ---- storage ---------------------------------------------------------------------------------
   void allocate() {
@@ -398,7 +402,9 @@ class KokkosEngine final : public Engine {
 
   // ---- 3a: touching pairs --------------------------------------------------------------------------
   void find_touching_pairs() {
-    if (!search_.candidates_valid(n_, p_.x, skin_m())) search_.search(n_, p_, 2.0 * monomer_.radius_m + skin_m(), step_count_);
+    const double contact_m = 2.0 * monomer_.radius_m;
+    if (!search_.candidates_valid(n_, p_, skin_m()))
+      search_.search(n_, p_, contact_m + skin_m(), contact_m, fast_mover_m_s(), step_count_);
     search_.filter(n_, p_.x, 2.0 * monomer_.radius_m, slots_.partner, slots_.count, step_count_);
   }
 

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <stdexcept>
 
+#include "fast_movers.hpp"
 #include "integration.hpp"
 #include "views.hpp"
 
@@ -66,9 +67,10 @@ struct NeighbourSearch {
   ViewOf<Space, int*> new_pair_count;
   ViewOf<Space, int**> new_partners;
   int n_new_pairs = 0;
-  // The positions at the last search, and the largest move since (measured by the predictor).
+  // The positions at the last search, and the largest squared move since (measured by the predictor).
   ViewOf<Space, double* [3]> x_at_search;
-  typename LargestMove::value_type largest_move{};
+  double largest_move2 = 0.0;
+  FastMovers<Space> movers;  // which particles moved fast at the search (fast_movers.hpp)
   // The cell grid: particles counting-sorted by hashed cell.
   ViewOf<Space, int*> bucket_start, bucket_fill, sorted;
   CellHash hash{};
@@ -76,28 +78,18 @@ struct NeighbourSearch {
   bool searched() const { return candidate_count.extent(0) != 0; }
   void forget() { candidate_count = ViewOf<Space, int*>(); }  // positions changed wholesale: search afresh
 
-  // The largest move is measured in predict(); the next largest is looked for only when the largest
-  // alone passes half the skin (one fast projectile over a resting cake then waits twice as long).
-  bool candidates_valid(int n, const ViewOf<Space, double* [3]>& x, double skin_m) const {
+  // The moves of each kind are looked at only when the largest alone passes half the skin (below that,
+  // no two particles can have moved a skin together).
+  bool candidates_valid(int n, const ParticleViews<Space>& p, double skin_m) const {
     if (!searched()) return false;
-    const double largest2 = largest_move.val;
-    if (largest2 < 0.25 * skin_m * skin_m) return true;
-    if (!(largest2 < skin_m * skin_m)) return false;  // also NaN
-    const auto x_search = x_at_search;
-    const int mover = largest_move.loc;
-    double next2 = 0.0;
-    Kokkos::parallel_reduce(
-        "dustagg::next_largest_move", Kokkos::RangePolicy<Space>(0, n),
-        KOKKOS_LAMBDA(const int p, double& below) {
-          const double d2 = (row(x, p) - row(x_search, p)).squaredNorm();
-          if (p != mover && d2 > below) below = d2;
-        },
-        Kokkos::Max<double>(next2));
-    return std::sqrt(largest2) + std::sqrt(std::max(0.0, next2)) < skin_m;
+    if (largest_move2 < 0.25 * skin_m * skin_m) return true;
+    if (!(largest_move2 < skin_m * skin_m)) return false;  // also NaN
+    return movers.top_moves(n, p.x, x_at_search, p.id).candidates_hold(skin_m, movers.gap_m);
   }
 
-  // Every particle's candidates within `reach` (2r + skin), from the cell grid of that width.
-  void search(int n, const ParticleViews<Space>& p, double reach_m, std::int64_t step) {
+  // Every particle's candidates within `reach` (2r + skin), from the cell grid of that width; the
+  // particles faster than fast_m_s become the movers (contact_m: 2r, for their gap).
+  void search(int n, const ParticleViews<Space>& p, double reach_m, double contact_m, double fast_m_s, std::int64_t step) {
     const double width = reach_m, reach2 = reach_m * reach_m;
     int buckets = 128;
     while (buckets < 2 * n) buckets *= 2;
@@ -111,7 +103,7 @@ struct NeighbourSearch {
     Kokkos::deep_copy(start, 0);
     Kokkos::deep_copy(fill, 0);
     Kokkos::deep_copy(x_at_search, x);
-    largest_move.val = 0.0;
+    largest_move2 = 0.0;
     Kokkos::parallel_for(
         "dustagg::cell_count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
           Kokkos::atomic_add(&start(h(group_cell(group(k), x(k, 0), width), cell_index(x(k, 1), width), cell_index(x(k, 2), width)) + 1), 1);
@@ -160,6 +152,7 @@ struct NeighbourSearch {
     if (most > candidates_per_particle)
       throw std::runtime_error(fmt::format("more than {} particles within 2r + skin of one particle at step {} (overlapping state?)",
                                            int(candidates_per_particle), step));
+    movers.classify(n, p, contact_m, fast_m_s);
   }
 
   // The touching pairs (d < 2r) among the candidates that are not contacts yet, per particle in candidate

@@ -30,6 +30,7 @@ struct EventCounts {
   std::int64_t allocations = 0;                    // of anything, mirrors included, but ...
   std::int64_t sort_allocations = 0;               // ... Kokkos::BinSort's own (its bins, at each locality sort)
   std::int64_t reductions = 0;                     // parallel_reduce launches
+  std::int64_t searches = 0;                       // of them, candidate searches
 };
 EventCounts counted;
 
@@ -46,9 +47,10 @@ void on_allocation(Kokkos_Profiling_SpaceHandle, const char* label, const void*,
   if (std::strncmp(label, "Kokkos::SortImpl::", std::strlen("Kokkos::SortImpl::")) == 0) ++counted.sort_allocations;
   else ++counted.allocations;
 }
-void on_reduction(const char*, std::uint32_t, std::uint64_t* kernel_id) {
+void on_reduction(const char* name, std::uint32_t, std::uint64_t* kernel_id) {
   *kernel_id = 0;
   ++counted.reductions;
+  if (std::strcmp(name, "dustagg::candidate_pairs") == 0) ++counted.searches;
 }
 
 // Installs the hooks for its lifetime.
@@ -71,7 +73,7 @@ class KokkosEventCounter {
 
 EventCounts operator-(const EventCounts& a, const EventCounts& b) {
   return {a.transfers - b.transfers, a.transfer_bytes - b.transfer_bytes, a.allocations - b.allocations,
-          a.sort_allocations - b.sort_allocations, a.reductions - b.reductions};
+          a.sort_allocations - b.sort_allocations, a.reductions - b.reductions, a.searches - b.searches};
 }
 
 // The first 60 steps include the first locality sort (step 50), which allocates its spare storage.
@@ -103,12 +105,13 @@ void expect_resident_steps(Engine& engine, const std::string& what) {
   EXPECT_EQ(observed.particles.velocity_m_s, of_state.particles.velocity_m_s) << what;
   EXPECT_GT(std::count(observed.wall_bits.begin(), observed.wall_bits.end(), 0), 0) << what;
   std::printf("[ counted  ] %s (%s, %zu monomers, %zu contacts): %d steps: %lld host copies, %lld allocations (and %lld "
-              "of Kokkos::BinSort in the locality sorts), %.1f reductions a step; a check: %lld host copies, %.2f MB; the "
-              "whole state: %.2f MB (total energy %.3g J)\n",
+              "of Kokkos::BinSort in the locality sorts), %.1f reductions a step, %lld candidate searches; a check: %lld host "
+              "copies, %.2f MB; the whole state: %.2f MB (total energy %.3g J)\n",
               what.c_str(), engine.name().c_str(), state.particles.size(), state.contacts.size(), counted_steps,
               static_cast<long long>(steps.transfers), static_cast<long long>(steps.allocations),
               static_cast<long long>(steps.sort_allocations),
-              static_cast<double>(steps.reductions) / counted_steps, static_cast<long long>(check.transfers),
+              static_cast<double>(steps.reductions) / counted_steps, static_cast<long long>(steps.searches),
+              static_cast<long long>(check.transfers),
               static_cast<double>(check.transfer_bytes) / 1e6, static_cast<double>(whole.transfer_bytes) / 1e6, energies.total());
 }
 

@@ -31,25 +31,36 @@ Pairs brute_force(const std::vector<Vec3>& x, const std::vector<int>& group, dou
   return pairs;
 }
 
-// The search's candidates as original-id pairs, each list checked to be sorted by id as the contact
-// update relies on. The particles are stored in reverse order, so stored and original indices differ.
-Pairs searched(const std::vector<Vec3>& x, const std::vector<int>& group, double reach) {
+// Particles at x with velocities v (none: at rest) in groups, stored in reverse order so that stored and
+// original indices differ.
+kernels::ParticleViews<Space> particle_views(const std::vector<Vec3>& x, const std::vector<int>& group, const std::vector<Vec3>& v = {}) {
   const int n = static_cast<int>(x.size());
   kernels::ParticleViews<Space> p;
   p.x = kernels::ViewOf<Space, double* [3]>("x", n);
+  p.v = kernels::ViewOf<Space, double* [3]>("v", n);
   p.id = kernels::ViewOf<Space, int*>("id", n);
   p.group = kernels::ViewOf<Space, int*>("group", n);
   auto hx = Kokkos::create_mirror_view(p.x);
+  auto hv = Kokkos::create_mirror_view(p.v);
   auto hid = Kokkos::create_mirror_view(p.id);
   auto hgroup = Kokkos::create_mirror_view(p.group);
   for (int k = 0; k < n; ++k) {
     const int original = n - 1 - k;
-    for (int d = 0; d < 3; ++d) hx(k, d) = x[original][d];
+    for (int d = 0; d < 3; ++d) hx(k, d) = x[original][d], hv(k, d) = v.empty() ? 0.0 : v[original][d];
     hid(k) = original, hgroup(k) = group[original];
   }
-  Kokkos::deep_copy(p.x, hx), Kokkos::deep_copy(p.id, hid), Kokkos::deep_copy(p.group, hgroup);
+  Kokkos::deep_copy(p.x, hx), Kokkos::deep_copy(p.v, hv), Kokkos::deep_copy(p.id, hid), Kokkos::deep_copy(p.group, hgroup);
+  return p;
+}
+
+// The search's candidates as original-id pairs, each list checked to be sorted by id as the contact
+// update relies on.
+Pairs searched(const std::vector<Vec3>& x, const std::vector<int>& group, double reach) {
+  const int n = static_cast<int>(x.size());
+  const kernels::ParticleViews<Space> p = particle_views(x, group);
+  auto hid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
   kernels::NeighbourSearch<Space> search;
-  search.search(n, p, reach, 0);
+  search.search(n, p, reach, reach, std::numeric_limits<double>::infinity(), 0);
   auto candidates = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.candidates);
   auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.candidate_count);
   Pairs pairs;
@@ -96,6 +107,40 @@ TEST(NeighbourSearch, CopesWithAFarParticleAndANaN) {
                             Vec3(nan, 0, 0), Vec3(0.2, 0.1, 0)};
   const std::vector<int> group(x.size(), 0);
   EXPECT_EQ(searched(x, group, 1.0), (Pairs{{0, 1}, {0, 5}, {1, 5}, {2, 3}}));
+}
+
+// The search's test for searching again, in units of the skin: two fast projectiles far apart may each
+// move more than half a skin, and every pair that could have met unseen still forces a search.
+TEST(NeighbourSearch, FastMoversFarApartKeepTheCandidatesLongerButNoPairCanMeetUnseen) {
+  const auto moves = [](double f1, double f2, double s1, double s2) { return kernels::TopMoves{f1 * f1, f2 * f2, s1 * s1, s2 * s2}; };
+  EXPECT_TRUE(moves(0.6, 0.6, 0.1, 0.05).candidates_hold(1.0, 5.0));   // two movers, far apart: 1.2 < 5
+  EXPECT_FALSE(moves(0.6, 0.6, 0.1, 0.05).candidates_hold(1.0, 1.0));  // ... but close: they may meet
+  EXPECT_FALSE(moves(0.6, 0.0, 0.45, 0.0).candidates_hold(1.0, 5.0));  // a mover and a slow one: 1.05
+  EXPECT_FALSE(moves(0.1, 0.0, 0.6, 0.5).candidates_hold(1.0, 5.0));   // two slow ones: 1.1
+  EXPECT_TRUE(moves(0.3, 0.0, 0.6, 0.3).candidates_hold(1.0, 0.0));    // any two: 0.9, whatever the gap
+  // Merging partial results keeps the two largest of each kind.
+  kernels::TopMoves a = moves(0.5, 0.2, 0.3, 0.1), b = moves(0.4, 0.1, 0.35, 0.0);
+  a += b;
+  EXPECT_EQ(a.fast1, 0.5 * 0.5);
+  EXPECT_EQ(a.fast2, 0.4 * 0.4);
+  EXPECT_EQ(a.slow1, 0.35 * 0.35);
+  EXPECT_EQ(a.slow2, 0.3 * 0.3);
+}
+
+// The search marks the particles faster than the threshold and measures the gap between movers of one
+// group; a mover of another group at the same place does not shorten it.
+TEST(NeighbourSearch, MarksTheFastMoversAndMeasuresTheirGapWithinEachGroup) {
+  const std::vector<Vec3> x{Vec3(0, 0, 0), Vec3(10, 0, 0), Vec3(0, 7, 0), Vec3(0.5, 0.5, 0), Vec3(10.2, 0, 0)};
+  const std::vector<Vec3> v{Vec3(0, -20, 0), Vec3(0, -20, 0), Vec3(0.1, 0, 0), Vec3(0, 0, 30), Vec3(0, -20, 0)};
+  const std::vector<int> group{0, 0, 0, 0, 1};  // particle 4 sits 0.2 from particle 1, in another group
+  const kernels::ParticleViews<Space> p = particle_views(x, group, v);
+  kernels::NeighbourSearch<Space> search;
+  search.search(static_cast<int>(x.size()), p, 1.0, 0.25, 5.0, 0);
+  EXPECT_EQ(search.movers.count, 4);  // all but particle 2
+  // Movers of group 0: particles 0, 1 and 3; the closest two are 0 and 3, sqrt(0.5) apart.
+  EXPECT_NEAR(search.movers.gap_m, std::sqrt(0.5) - 0.25, 1e-15);
+  auto flags = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.movers.is_mover);
+  EXPECT_EQ((std::vector<int>{flags(0), flags(1), flags(2), flags(3), flags(4)}), (std::vector<int>{1, 1, 0, 1, 1}));
 }
 
 }  // namespace

@@ -1,0 +1,132 @@
+// When the Verlet candidates must be searched again (physics.md §5.3), with fast movers told apart: a
+// pair that was beyond 2r + skin at the search comes within 2r unseen only if the two together moved more
+// than the skin. Bounding that by the two largest moves of all makes one fast projectile over a resting
+// cake search whenever any two fast projectiles, even micrometres apart, have each moved half a skin.
+// So each search also marks the particles faster than a threshold (the movers, at most max_movers of
+// them) and the smallest distance between two movers of one group, less 2r (the gap). Then:
+//   two slow particles        meet only if slow1 + slow2 >= skin,
+//   a mover and a slow one    only if fast1 + slow1 >= skin,
+//   two movers                only if fast1 + fast2 >= gap (they were at least gap + 2r apart),
+// where fast1, fast2 and slow1, slow2 are the two largest moves of each kind since the search. Which
+// particles count as movers changes how often the search runs, never what it finds: the candidates stay
+// complete under either test, and the engine keeps them while one of the two holds.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "views.hpp"
+
+namespace dustagg::kernels {
+
+// The two largest squared moves (m^2) of the movers and of the others; `+=` merges two partial results
+// (the monoid Kokkos::Sum reduces with).
+struct TopMoves {
+  double fast1 = 0.0, fast2 = 0.0, slow1 = 0.0, slow2 = 0.0;
+
+  KOKKOS_INLINE_FUNCTION static void insert(double& first, double& second, double d2) {
+    if (d2 > first) second = first, first = d2;
+    else if (d2 > second) second = d2;
+  }
+  KOKKOS_INLINE_FUNCTION void add(double d2, bool mover) {
+    if (mover) insert(fast1, fast2, d2);
+    else insert(slow1, slow2, d2);
+  }
+  KOKKOS_INLINE_FUNCTION TopMoves& operator+=(const TopMoves& o) {
+    insert(fast1, fast2, o.fast1), insert(fast1, fast2, o.fast2);
+    insert(slow1, slow2, o.slow1), insert(slow1, slow2, o.slow2);
+    return *this;
+  }
+  // Kokkos 3 joins reduction values through volatile references.
+  KOKKOS_INLINE_FUNCTION void operator+=(const volatile TopMoves& o) volatile {
+    double f1 = fast1, f2 = fast2, s1 = slow1, s2 = slow2;
+    insert(f1, f2, o.fast1), insert(f1, f2, o.fast2), insert(s1, s2, o.slow1), insert(s1, s2, o.slow2);
+    fast1 = f1, fast2 = f2, slow1 = s1, slow2 = s2;
+  }
+
+  // Whether no pair can have come within 2r unseen (moves in metres, from the squares).
+  bool candidates_hold(double skin_m, double gap_m) const {
+    const double f1 = std::sqrt(fast1), f2 = std::sqrt(fast2), s1 = std::sqrt(slow1), s2 = std::sqrt(slow2);
+    const double all1 = f1 > s1 ? f1 : s1;
+    const double all2 = f1 > s1 ? (f2 > s1 ? f2 : s1) : (s2 > f1 ? s2 : f1);
+    if (all1 + all2 < skin_m) return true;  // any two particles
+    return s1 + s2 < skin_m && f1 + s1 < skin_m && f1 + f2 < gap_m;
+  }
+};
+
+}  // namespace dustagg::kernels
+
+template <>
+struct Kokkos::reduction_identity<dustagg::kernels::TopMoves> {
+  KOKKOS_FORCEINLINE_FUNCTION static dustagg::kernels::TopMoves sum() { return {}; }
+};
+
+namespace dustagg::kernels {
+
+template <class Space>
+struct FastMovers {
+  static constexpr int max_movers = 256;  // more: no particle is a mover (the gap would cost too much)
+
+  ViewOf<Space, int*> is_mover;  // by original id: 1 for a mover
+  ViewOf<Space, int*> movers;    // their stored indices at the search
+  int count = 0;
+  double gap_m = std::numeric_limits<double>::infinity();
+
+  // Marks the particles faster than fast_m_s at the search (positions x) and measures their gap.
+  void classify(int n, const ParticleViews<Space>& p, double contact_m, double fast_m_s) {
+    ensure_extent(is_mover, "is_mover", n), ensure_extent(movers, "movers", max_movers);
+    const auto v = p.v;
+    const auto id = p.id;
+    const auto flag = is_mover, list = movers;
+    const double fast2 = fast_m_s * fast_m_s;
+    int found = 0;
+    Kokkos::parallel_scan(
+        "dustagg::movers", Kokkos::RangePolicy<Space>(0, n),
+        KOKKOS_LAMBDA(const int k, int& position, const bool final) {
+          const bool fast = v(k, 0) * v(k, 0) + v(k, 1) * v(k, 1) + v(k, 2) * v(k, 2) > fast2;
+          if (final) {
+            flag(id(k)) = fast ? 1 : 0;
+            if (fast && position < max_movers) list(position) = k;
+          }
+          if (fast) ++position;
+        },
+        found);
+    gap_m = std::numeric_limits<double>::infinity();
+    if (found > max_movers) {
+      Kokkos::deep_copy(is_mover, 0);
+      count = 0;
+      return;
+    }
+    count = found;
+    if (count < 2) return;
+    const auto x = p.x;
+    const auto group = p.group;
+    const int m = count;
+    double closest2 = std::numeric_limits<double>::infinity();
+    Kokkos::parallel_reduce(
+        "dustagg::mover_gap", Kokkos::RangePolicy<Space>(0, m * m),
+        KOKKOS_LAMBDA(const int t, double& least) {
+          const int a = list(t / m), b = list(t % m);
+          if (t / m >= t % m || group(a) != group(b)) return;
+          const double d2 = (row(x, a) - row(x, b)).squaredNorm();
+          if (d2 < least) least = d2;  // (a NaN position stops the run at the corrector)
+        },
+        Kokkos::Min<double>(closest2));
+    gap_m = std::max(0.0, std::sqrt(closest2) - contact_m);
+  }
+
+  // The two largest moves of each kind since the positions x_search.
+  TopMoves top_moves(int n, const ViewOf<Space, double* [3]>& x, const ViewOf<Space, double* [3]>& x_search,
+                     const ViewOf<Space, int*>& id) const {
+    const auto flag = is_mover;
+    TopMoves top;
+    Kokkos::parallel_reduce(
+        "dustagg::top_moves", Kokkos::RangePolicy<Space>(0, n),
+        KOKKOS_LAMBDA(const int k, TopMoves& t) { t.add((row(x, k) - row(x_search, k)).squaredNorm(), flag(id(k)) != 0); },
+        Kokkos::Sum<TopMoves>(top));
+    return top;
+  }
+};
+
+}  // namespace dustagg::kernels
