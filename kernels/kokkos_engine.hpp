@@ -342,8 +342,8 @@ class KokkosEngine final : public Engine {
     const kernels::WallViews<Space> old_walls = walls_;
     allocate_particles(kept);
     using Rows = kernels::ParticleViews<Space>;
-    for (View<double* [3]> Rows::*rows : {&Rows::x, &Rows::v, &Rows::w, &Rows::f, &Rows::t})
-      kernels::gather_rows<Space>(p_.*rows, old.*rows, from, kept);
+    using RowsOf3 = View<double* [3]> Rows::*;
+    for (const RowsOf3 rows : {&Rows::x, &Rows::v, &Rows::w, &Rows::f, &Rows::t}) kernels::gather_rows<Space>(p_.*rows, old.*rows, from, kept);
     kernels::gather_rows<Space>(p_.q, old.q, from, kept);
     kernels::gather_rows<Space>(p_.id, old.id, from, kept);
     kernels::gather_rows<Space>(p_.group, old.group, from, kept);
