@@ -4,6 +4,8 @@
 #pragma once
 
 #include <Kokkos_Core.hpp>
+#include <exception>
+#include <new>
 #include <string>
 
 #define DUSTAGG_KOKKOS_COMPAT 1
@@ -54,6 +56,17 @@ inline void initialize(int num_threads, int device_id) {
   if (device_id >= 0) arguments.device_id = device_id;
   Kokkos::initialize(arguments);
 #endif
+}
+
+// Whether an exception is a full memory space. Kokkos 3.4 and 4.x alike report one as a
+// std::runtime_error whose text says it "failed to allocate" (3.4 appends a traceback line); host
+// containers throw std::bad_alloc. Its reason: the first line of the text.
+inline bool is_allocation_failure(const std::exception& e) {
+  return dynamic_cast<const std::bad_alloc*>(&e) != nullptr || std::string(e.what()).find("failed to allocate") != std::string::npos;
+}
+inline std::string allocation_failure_reason(const std::exception& e) {
+  const std::string what = e.what();
+  return what.substr(0, what.find('\n'));
 }
 
 // A hint that the cache line at `address` will be read soon: contact kernels read their partners'

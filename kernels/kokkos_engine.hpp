@@ -65,12 +65,19 @@ class KokkosEngine final : public Engine {
     if (config_.max_contacts_per_particle > slots_per_particle)
       throw std::invalid_argument(fmt::format("the Kokkos engine holds at most {} contacts per particle", slots_per_particle));
     if (config_.walls.size() > 31) throw std::invalid_argument("the Kokkos engine takes at most 31 walls (a bit each per particle)");
-    allocate();
-    upload(initial);
-    find_touching_pairs();
-    adopt_initial_contacts();
-    sort_for_locality();
-    compute_forces(true);
+    try {  // the storage, and the first search's
+      allocate();
+      upload(initial);
+      find_touching_pairs();
+      adopt_initial_contacts();
+      sort_for_locality();
+      compute_forces(true);
+    } catch (const std::exception& e) {
+      if (!kokkos_compat::is_allocation_failure(e)) throw;
+      const std::size_t bytes = static_cast<std::size_t>(n_) * particle_bytes_with(static_cast<int>(config_.walls.size())) +
+                                static_cast<std::size_t>(capacity_) * contact_bytes();
+      throw EngineMemoryError(storage_failure_message(name_, initial.size(), bytes, kokkos_compat::allocation_failure_reason(e)), bytes);
+    }
   }
 
   std::string name() const override { return name_; }
@@ -253,10 +260,7 @@ class KokkosEngine final : public Engine {
   }
 
   std::size_t contact_count() const override { return static_cast<std::size_t>(n_contacts_); }
-  std::size_t bytes_per_particle() const override {
-    const int n_walls = walls_.count;
-    return particle_bytes() + (n_walls > 0 ? sizeof(int) + 2 * n_walls * sizeof(WallContact) : 0);  // bits, contacts and spare
-  }
+  std::size_t bytes_per_particle() const override { return particle_bytes_with(walls_.count); }
   std::size_t bytes_per_contact() const override { return contact_bytes(); }
 
   // Bytes the engine allocates per particle and per contact slot of its capacity (run summaries).
@@ -273,6 +277,10 @@ class KokkosEngine final : public Engine {
   static std::size_t contact_bytes() {
     return 2 * kernels::ContactArrays<Space, Fx>::bytes_per_contact() + sizeof(double) * (9 + 3 + 1 + 1) +
            sizeof(int);  // and the sort's contact order
+  }
+  // And with n_walls walls: the contact bits, the wall contacts and their spare.
+  static std::size_t particle_bytes_with(int n_walls) {
+    return particle_bytes() + (n_walls > 0 ? sizeof(int) + 2 * n_walls * sizeof(WallContact) : 0);
   }
   // What the locality sort keeps so that it allocates nothing: per particle the two orders, a spare row
   // of 3 and of 4 doubles, a spare int and a spare candidate list.

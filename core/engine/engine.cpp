@@ -133,6 +133,14 @@ Observation Engine::observe() const {
   return observation_of(s, s.particles.size() > 0 ? s.wall_contacts.size() / s.particles.size() : 0);
 }
 
+EngineMemoryError::EngineMemoryError(const std::string& message, std::size_t bytes) : std::runtime_error(message), bytes_asked(bytes) {}
+
+std::string storage_failure_message(const std::string& engine, std::size_t particles, std::size_t bytes, const std::string& reason) {
+  return fmt::format("the {} engine cannot hold {} particles: its storage needs about {:.3g} GB ({}); run fewer particles at "
+                     "once (a smaller sample, fewer members per launch) or on a device with more memory",
+                     engine, particles, static_cast<double>(bytes) / 1e9, reason);
+}
+
 NonFiniteState::NonFiniteState(std::size_t particle_index, std::int64_t step_index)
     : std::runtime_error(fmt::format("non-finite position or velocity of particle {} at step {}",
                                      particle_index, step_index)),

@@ -75,6 +75,15 @@ struct NonFiniteState : std::runtime_error {
   std::int64_t step;
 };
 
+// Raised when an engine cannot allocate its storage (a GPU's memory above all): the bytes it asked for.
+struct EngineMemoryError : std::runtime_error {
+  EngineMemoryError(const std::string& message, std::size_t bytes_asked);
+  std::size_t bytes_asked;
+};
+
+// An engine's refusal of a size it could not allocate: what it holds, the bytes, the allocator's reason.
+std::string storage_failure_message(const std::string& engine, std::size_t particles, std::size_t bytes, const std::string& reason);
+
 struct ContactSnapshot {
   int i, j;                 // i < j
   double compression_m;     // delta at the last force evaluation

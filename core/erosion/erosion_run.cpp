@@ -425,7 +425,14 @@ class Launch {
     if (members_.size() > 1)
       for (std::size_t k = 0; k < members_.size(); ++k)
         config.particle_group.insert(config.particle_group.end(), members_[k].integrated(), static_cast<int>(k));
-    engine_ = make_engine_(config, whole.particles);
+    try {
+      engine_ = make_engine_(config, whole.particles);
+    } catch (const EngineMemoryError& e) {
+      if (members_.size() == 1) throw;
+      throw EngineMemoryError(fmt::format("{} (this launch holds {} runs; a sweep with run.members_per_launch = {} holds half as many)", e.what(), members_.size(),
+                                          std::max<std::size_t>(1, members_.size() / 2)),
+                              e.bytes_asked);
+    }
     if (restore) engine_->restore(whole);
   }
 

@@ -92,6 +92,8 @@ dustagg_cli_error(erode_cake_protocol_on_aggregate "needs a cake" erode ${sweeps
 dustagg_cli_error(plot_not_a_sweep "not the output of dustagg erode" plot ${out}/nothing-here)
 add_test(NAME cli.nan_stops_the_run_and_keeps_the_checkpoint
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_nan.sh $<TARGET_FILE:dustagg> ${out}/nan ${examples}/cake_bombardment.toml)
+add_test(NAME cli.out_of_memory_names_the_bytes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_out_of_memory.sh $<TARGET_FILE:dustagg> ${out}/out_of_memory ${examples}/cake_bombardment.toml)
 add_test(NAME cli.killed_run_resumes_bit_identically
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_kill.sh $<TARGET_FILE:dustagg> ${out}/kill ${examples}/cake_bombardment.toml)
 # --overwrite never destroys what dustagg did not write; failed runs leave nothing that blocks the next.
