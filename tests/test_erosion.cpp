@@ -216,6 +216,30 @@ TEST(ErosionRun, ANonFiniteMemberIsNamedByItsInputParticle) {
   }
 }
 
+// An engine that cannot allocate its storage stops the launch with its error; a launch of several
+// members adds how many runs it holds and the members_per_launch that halves it, and keeps the bytes.
+TEST(ErosionRun, ALaunchTooLargeForItsEngineSuggestsFewerMembers) {
+  const EngineFactory full_device = [](const EngineConfig&, Particles p) -> std::unique_ptr<Engine> {
+    throw EngineMemoryError(storage_failure_message("test", p.size(), 1000 * p.size(), "no memory left"), 1000 * p.size());
+  };
+  const std::vector<ErosionRunInput> four(4, falling_monomer(mat, 0.5));
+  try {
+    run_erosion_launch(four, full_device, std::vector<StoppingRule>(4, short_rule(3e-7)));
+    FAIL() << "the engine's memory error was lost";
+  } catch (const EngineMemoryError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(fmt::format("cannot hold {} particles", 4 * four[0].particles.size())), std::string::npos) << message;
+    EXPECT_NE(message.find("this launch holds 4 runs; a sweep with run.members_per_launch = 2"), std::string::npos) << message;
+    EXPECT_EQ(e.bytes_asked, 4000 * four[0].particles.size());
+  }
+  try {
+    run_erosion(four[0], full_device, short_rule(3e-7));
+    FAIL() << "the engine's memory error was lost";
+  } catch (const EngineMemoryError& e) {
+    EXPECT_EQ(std::string(e.what()).find("this launch holds"), std::string::npos) << e.what();
+  }
+}
+
 // A passivation sweep (two barrages, two runs, fragments frozen out): all runs at once give each
 // run's own rows and final bodies.
 TEST(ErosionRun, ASweepRunTogetherMatchesItsRunsAlone) {
