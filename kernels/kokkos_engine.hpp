@@ -358,12 +358,7 @@ class KokkosEngine final : public Engine {
     kernels::map_through<Space>(kept, p_.id, new_id);
     kernels::gather_wall_rows<Space>(kept, walls_, old_walls, from);
     spare_ints_ = {}, spare_rows3_ = {}, spare_rows4_ = {}, spare_lists_ = {};  // sized anew when next used
-    if (!config_.particle_group.empty()) {
-      std::vector<int> groups;
-      for (int p = 0; p < n_; ++p)
-        if (keep[p]) groups.push_back(config_.particle_group[p]);
-      config_.particle_group = std::move(groups);
-    }
+    config_.particle_group = kept_entries(config_.particle_group, keep);
     n_ = kept;
     rebuild_slots();
     search_.forget();
@@ -413,7 +408,7 @@ class KokkosEngine final : public Engine {
     const double contact_m = 2.0 * monomer_.radius_m;
     if (!search_.candidates_valid(n_, p_, skin_m()))
       search_.search(n_, p_, contact_m + skin_m(), contact_m, fast_mover_m_s(), step_count_);
-    search_.filter(n_, p_.x, 2.0 * monomer_.radius_m, slots_.partner, slots_.count, step_count_);
+    search_.filter(n_, p_.x, contact_m, slots_.partner, slots_.count, step_count_);
   }
 
   // ---- locality ------------------------------------------------------------------------------------

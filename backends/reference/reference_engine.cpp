@@ -246,12 +246,7 @@ void ReferenceEngine::remove_particles(const std::vector<char>& keep) {
   for (const Contact& c : contacts_) cut += (index[c.i] < 0) != (index[c.j] < 0);
   if (cut > 0) throw std::invalid_argument(cut_contacts_message(cut));
   const EngineState kept = select_particles(state(), keep, config_.walls.size());
-  if (!config_.particle_group.empty()) {
-    std::vector<int> groups;
-    for (std::size_t p = 0; p < keep.size(); ++p)
-      if (keep[p]) groups.push_back(config_.particle_group[p]);
-    config_.particle_group = std::move(groups);
-  }
+  config_.particle_group = kept_entries(config_.particle_group, keep);
   // The per-particle storage at the new size (the old positions and forces are rewritten by each step).
   const std::size_t n = kept.particles.size();
   particles_ = kept.particles;

@@ -124,6 +124,13 @@ std::vector<int> kept_numbering(const std::vector<char>& keep, std::size_t n_par
   return index;
 }
 
+std::vector<int> kept_entries(const std::vector<int>& values, const std::vector<char>& keep) {
+  std::vector<int> out;
+  for (std::size_t p = 0; p < values.size(); ++p)
+    if (keep.at(p)) out.push_back(values[p]);
+  return out;
+}
+
 std::string cut_contacts_message(std::size_t cut) {
   return fmt::format("cannot remove these particles: {} contacts join them to particles that stay (remove whole fragments)", cut);
 }

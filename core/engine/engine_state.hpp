@@ -56,6 +56,10 @@ EngineState select_particles(const EngineState& state, const std::vector<char>& 
 // others; throws std::invalid_argument unless keep has one entry per particle.
 std::vector<int> kept_numbering(const std::vector<char>& keep, std::size_t n_particles);
 
+// The entries of `values` (one per particle, or none) that `keep` keeps, in order: an ensemble's groups
+// after a removal.
+std::vector<int> kept_entries(const std::vector<int>& values, const std::vector<char>& keep);
+
 // Engine::remove_particles' refusal of a cut: `cut` contacts join a kept particle to a removed one.
 std::string cut_contacts_message(std::size_t cut);
 
