@@ -12,6 +12,17 @@
 
 namespace dustagg::kernels {
 
+// One contact's energy channels at this evaluation.
+KOKKOS_INLINE_FUNCTION EnergyChannels contact_energies(double potential_J, double damping_work_J, const SpringEnergies& elastic,
+                                                      const SpringEnergies& dissipated) {
+  EnergyChannels e;
+  e.elastic_normal_J = potential_J, e.elastic_rolling_J = elastic.rolling_J, e.elastic_sliding_J = elastic.sliding_J;
+  e.elastic_twisting_J = elastic.twisting_J, e.dissipated_damping_J = damping_work_J;
+  e.dissipated_rolling_J = dissipated.rolling_J, e.dissipated_sliding_J = dissipated.sliding_J;
+  e.dissipated_twisting_J = dissipated.twisting_J;
+  return e;
+}
+
 // Each contact's force on its first particle and the torques on both, for the gather.
 template <class Space>
 struct ContactLoads {
@@ -27,6 +38,7 @@ struct ForceKernel {
   ContactArrays<Space, Fx> a;
   ViewOf<Space, double* [4]> q;
   ViewOf<Space, double* [3]> w, t_old, f, t;
+  ViewOf<Space, int*> group;  // each particle's, for the energy sums of several groups
   ContactLoads<Space> loads;
   ContactGeometry<Space> g;
   ContactLaw law;
@@ -59,7 +71,7 @@ KOKKOS_INLINE_FUNCTION void keep_evaluation(const Arrays& a, int c, const Vec3& 
 }
 
 template <class Space, class Fx>
-KOKKOS_INLINE_FUNCTION void contact_force(const ForceKernel<Space, Fx>& k, int c, EnergyChannels& s) {
+KOKKOS_INLINE_FUNCTION void contact_force(const ForceKernel<Space, Fx>& k, int c, const EnergySum<Space>& sum) {
   prefetch_partner(k, c);
   const ContactArrays<Space, Fx>& a = k.a;
   const int i = a.ci(c), j = a.cj(c);
@@ -92,10 +104,7 @@ KOKKOS_INLINE_FUNCTION void contact_force(const ForceKernel<Space, Fx>& k, int c
   } else {
     set_row(k.loads.force, c, force), set_row(k.loads.torque_i, c, torque_i), set_row(k.loads.torque_j, c, torque_j);
   }
-  s.elastic_normal_J += nrm.potential_J, s.elastic_rolling_J += elastic.rolling_J, s.elastic_sliding_J += elastic.sliding_J;
-  s.elastic_twisting_J += elastic.twisting_J, s.dissipated_damping_J += nrm.damping_work_J;
-  s.dissipated_rolling_J += dissipated.rolling_J, s.dissipated_sliding_J += dissipated.sliding_J;
-  s.dissipated_twisting_J += dissipated.twisting_J;
+  sum.add(i, contact_energies(nrm.potential_J, nrm.damping_work_J, elastic, dissipated));
   keep_evaluation<Fx>(a, c, normal, compression, nrm.damping_N);
 }
 
@@ -107,7 +116,7 @@ KOKKOS_INLINE_FUNCTION void contact_force(const ForceKernel<Space, Fx>& k, int c
 // Everything it calls is inlined (flatten): the lanes then stay in registers instead of passing through
 // the stack between the helpers (forces of a 5e4 BAM2 aggregate 10.5 -> 9.4 ms on one core).
 template <class Space, class Fx>
-__attribute__((flatten)) bool contact_forces_in_lanes(const ForceKernel<Space, Fx>& k, int c0, EnergyChannels& s) {
+__attribute__((flatten)) bool contact_forces_in_lanes(const ForceKernel<Space, Fx>& k, int c0, const EnergySum<Space>& sum) {
   const ContactArrays<Space, Fx>& a = k.a;
   const LaneBatch batch{c0};
   const auto contact = [](int c) { return c; };
@@ -152,10 +161,9 @@ __attribute__((flatten)) bool contact_forces_in_lanes(const ForceKernel<Space, F
       a.springs_old(c, 0) = tan.elastic.rolling_J[l], a.springs_old(c, 1) = tan.elastic.sliding_J[l];
       a.springs_old(c, 2) = tan.elastic.twisting_J[l];
     }
-    s.elastic_normal_J += nrm.potential_J[l], s.elastic_rolling_J += tan.elastic.rolling_J[l];
-    s.elastic_sliding_J += tan.elastic.sliding_J[l], s.elastic_twisting_J += tan.elastic.twisting_J[l];
-    s.dissipated_damping_J += nrm.damping_work_J[l], s.dissipated_rolling_J += tan.dissipated.rolling_J[l];
-    s.dissipated_sliding_J += tan.dissipated.sliding_J[l], s.dissipated_twisting_J += tan.dissipated.twisting_J[l];
+    sum.add(a.ci(c), contact_energies(nrm.potential_J[l], nrm.damping_work_J[l],
+                                      {tan.elastic.rolling_J[l], tan.elastic.sliding_J[l], tan.elastic.twisting_J[l]},
+                                      {tan.dissipated.rolling_J[l], tan.dissipated.sliding_J[l], tan.dissipated.twisting_J[l]}));
     keep_evaluation<Fx>(a, c, Vec3(normal[0][l], normal[1][l], normal[2][l]), compression[l], nrm.damping_N[l]);
   }
   return true;
@@ -168,14 +176,11 @@ template <class Space, class Fx>
 void contact_forces_by_batch(const ForceKernel<Space, Fx>& k, const DeviceLedger<Space>& ledger) {
 #if defined(DUSTAGG_HOST_LANES)
   const int batches = (k.n_contacts + lane_count - 1) / lane_count;
-  Kokkos::parallel_reduce(
-      "dustagg::contact_forces_in_lanes", Kokkos::RangePolicy<Space>(0, batches),
-      [=](const int b, EnergyChannels& s) {
-        const int c0 = b * lane_count, c_end = c0 + lane_count < k.n_contacts ? c0 + lane_count : k.n_contacts;
-        if (c_end - c0 == lane_count && contact_forces_in_lanes(k, c0, s)) return;
-        for (int c = c0; c < c_end; ++c) contact_force(k, c, s);
-      },
-      ledger.sums());
+  ledger.sum("dustagg::contact_forces_in_lanes", 0, batches, k.group, [=](const int b, const EnergySum<Space>& sum) {
+    const int c0 = b * lane_count, c_end = c0 + lane_count < k.n_contacts ? c0 + lane_count : k.n_contacts;
+    if (c_end - c0 == lane_count && contact_forces_in_lanes(k, c0, sum)) return;
+    for (int c = c0; c < c_end; ++c) contact_force(k, c, sum);
+  });
 #else
   (void)k, (void)ledger;
 #endif
@@ -188,9 +193,8 @@ void contact_forces(const ForceKernel<Space, Fx>& k, const DeviceLedger<Space>& 
   if (contacts_in_lanes<Space>() && !k.atomics && !k.first_evaluation) {
     contact_forces_by_batch(k, ledger);
   } else {
-    Kokkos::parallel_reduce(
-        "dustagg::contact_forces", Kokkos::RangePolicy<Space>(0, k.n_contacts),
-        KOKKOS_LAMBDA(const int c, EnergyChannels& s) { contact_force(k, c, s); }, ledger.sums());
+    ledger.sum("dustagg::contact_forces", 0, k.n_contacts, k.group,
+               KOKKOS_LAMBDA(const int c, const EnergySum<Space>& sum) { contact_force(k, c, sum); });
   }
   ledger.book(/*replaces_elastic=*/true);
 }

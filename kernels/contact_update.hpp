@@ -135,12 +135,12 @@ void book_broken_contacts(const PairPhysics& s, int n_contacts, const ParticleVi
   const auto q = p.q;
   const auto w = p.w, t_old = p.t_old;
   const double potential_at_break = contact_breaking_J(law);
-  Kokkos::parallel_reduce(
-      "dustagg::broken_contacts", Kokkos::RangePolicy<Space>(0, n_contacts),
-      KOKKOS_LAMBDA(const int c, EnergyChannels& lost) {
+  ledger.sum(
+      "dustagg::broken_contacts", 0, n_contacts, p.group, KOKKOS_LAMBDA(const int c, const EnergySum<Space>& sum) {
         const int i = a.ci(c), j = a.cj(c);
         const double compression = 2.0 * r - g.distance(c);  // as measured by measure_contacts
         if (!jkr_contact_breaks(law, compression)) return;
+        EnergyChannels lost;
         lost.dissipated_contact_J += potential_at_break;
         if (Fx::damping_history) lost.dissipated_damping_J += broken_damping_work_J(a.damping_old(c), compression, a.delta_old(c));
         if (Fx::pointers || Fx::twisting) {
@@ -153,8 +153,21 @@ void book_broken_contacts(const PairPhysics& s, int n_contacts, const ParticleVi
           lost.dissipated_rolling_J += springs.rolling_J, lost.dissipated_sliding_J += springs.sliding_J;
           lost.dissipated_twisting_J += springs.twisting_J;
         }
-      },
-      ledger.sums());
+        sum.add(i, lost);
+      });
+  ledger.book(/*replaces_elastic=*/false);
+}
+
+// The JKR hysteresis of the contacts made this step, [begin, end) of the list (physics.md §2.4), booked
+// into the ledger of each one's group.
+template <class Space>
+void book_made_contacts(double making_J, int begin, int end, const ViewOf<Space, int*>& ci, const ViewOf<Space, int*>& group,
+                        const DeviceLedger<Space>& ledger) {
+  ledger.sum("dustagg::made_contacts", begin, end, group, KOKKOS_LAMBDA(const int c, const EnergySum<Space>& sum) {
+    EnergyChannels made;
+    made.dissipated_contact_J = making_J;
+    sum.add(ci(c), made);
+  });
   ledger.book(/*replaces_elastic=*/false);
 }
 

@@ -1,20 +1,22 @@
-// Reductions read only when a caller asks (energies, the largest compression); largest_value also
+// Reductions read only when a caller asks (kinetic energies, the largest compression); largest_value also
 // finds the most contacts on a particle when the contact slots are rebuilt.
 #pragma once
 
+#include "energy_channels.hpp"
 #include "views.hpp"
 
 namespace dustagg::kernels {
 
-// Sum of 1/2 m |v|^2 over the n rows of v (m: the mass, or the moment of inertia for angular velocities).
+// Each group's kinetic energy, 1/2 m |v|^2 and 1/2 I |omega|^2 over its particles, in the ledger's sums.
 template <class Space>
-double kinetic_energy_J(int n, const ViewOf<Space, double* [3]>& v, double mass) {
-  double sum = 0.0;
-  Kokkos::parallel_reduce(
-      "dustagg::kinetic_energy", Kokkos::RangePolicy<Space>(0, n),
-      KOKKOS_LAMBDA(const int p, double& total) { total += 0.5 * mass * (v(p, 0) * v(p, 0) + v(p, 1) * v(p, 1) + v(p, 2) * v(p, 2)); },
-      sum);
-  return sum;
+void sum_kinetic_energies(int n, const ParticleViews<Space>& p, double mass_kg, double inertia_kg_m2, const DeviceLedger<Space>& ledger) {
+  const auto v = p.v, w = p.w;
+  ledger.sum("dustagg::kinetic_energy", 0, n, p.group, KOKKOS_LAMBDA(const int k, const EnergySum<Space>& sum) {
+    EnergyChannels e;
+    e.kinetic_translational_J = 0.5 * mass_kg * (v(k, 0) * v(k, 0) + v(k, 1) * v(k, 1) + v(k, 2) * v(k, 2));
+    e.kinetic_rotational_J = 0.5 * inertia_kg_m2 * (w(k, 0) * w(k, 0) + w(k, 1) * w(k, 1) + w(k, 2) * w(k, 2));
+    sum.add(k, e);
+  });
 }
 
 // The largest of the first n values (0 when n is 0).

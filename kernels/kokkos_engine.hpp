@@ -66,6 +66,7 @@ class KokkosEngine final : public Engine {
       throw std::invalid_argument(fmt::format("the Kokkos engine holds at most {} contacts per particle", slots_per_particle));
     if (config_.walls.size() > 31) throw std::invalid_argument("the Kokkos engine takes at most 31 walls (a bit each per particle)");
     try {  // the storage, and the first search's
+      ledger_ = kernels::DeviceLedger<Space>(group_count(config_));
       allocate();
       upload(initial);
       find_touching_pairs();
@@ -110,10 +111,11 @@ class KokkosEngine final : public Engine {
     return host_;
   }
 
-  EnergyLedger energies() const override {
-    EnergyLedger out = ledger_.read();
-    out.kinetic_translational_J = kernels::kinetic_energy_J<Space>(n_, p_.v, monomer_.mass_kg);
-    out.kinetic_rotational_J = kernels::kinetic_energy_J<Space>(n_, p_.w, monomer_.inertia_kg_m2);
+  std::vector<EnergyLedger> group_energies() const override {
+    std::vector<EnergyLedger> out = ledger_.read();
+    kernels::sum_kinetic_energies<Space>(n_, p_, monomer_.mass_kg, monomer_.inertia_kg_m2, ledger_);
+    const std::vector<EnergyLedger> kinetic = ledger_.read_sums();
+    for (std::size_t g = 0; g < out.size(); ++g) out[g] += kinetic[g];
     return out;
   }
 
@@ -137,7 +139,7 @@ class KokkosEngine final : public Engine {
     EngineState s;
     s.step = step_count_;
     s.particles = particles();
-    s.ledger = ledger_.read();
+    s.ledgers = ledger_.read();
     const int n_walls = walls_.count;
     auto wc = kernels::host_copy(walls_.contacts);
     s.wall_contacts.assign(static_cast<std::size_t>(n_) * n_walls, WallContact());
@@ -196,6 +198,7 @@ class KokkosEngine final : public Engine {
     if (static_cast<int>(s.contacts.size()) > capacity_) throw std::runtime_error("contact capacity exceeded by the restored state");
     if (s.wall_contacts.size() != static_cast<std::size_t>(n_) * walls_.count)
       throw std::invalid_argument("state has a different number of monomer-wall pairs");
+    check_ledgers(s, config_);
     upload(s.particles);  // stored in the original order: wall contacts go in as they are
     auto wc = kernels::host_buffer(walls_.contacts);
     for (std::size_t k = 0; k < s.wall_contacts.size(); ++k) wc(k) = s.wall_contacts[k];
@@ -235,7 +238,8 @@ class KokkosEngine final : public Engine {
     rebuild_slots();
     search_.forget();
     geometry_valid_ = false;
-    ledger_.write(s.ledger);
+    if (ledger_.groups() != static_cast<int>(s.ledgers.size())) ledger_ = kernels::DeviceLedger<Space>(static_cast<int>(s.ledgers.size()));
+    ledger_.write(s.ledgers);
     step_count_ = s.step;
     host_valid_ = false;
   }
@@ -473,7 +477,7 @@ class KokkosEngine final : public Engine {
     if (added == 0) return 0;
     if (base + added > capacity_) throw std::runtime_error("contact capacity exceeded");
     kernels::append_new_contacts<Space, Fx>(pair_physics(), n_, base, p_, search_, cur_, geometry_, initial);
-    if (!initial) ledger_.add_contact_J(added * contact_making_J(law_));
+    if (!initial) kernels::book_made_contacts<Space>(contact_making_J(law_), base, base + added, cur_.ci, p_.group, ledger_);
     n_contacts_ = base + added;
     return added;
   }
@@ -489,7 +493,7 @@ class KokkosEngine final : public Engine {
     const bool atomics = config_.numerics.atomic_accumulation;
     if (atomics) Kokkos::deep_copy(p_.f, 0.0), Kokkos::deep_copy(p_.t, 0.0);
     if (!geometry_valid_) measure_contacts();
-    const kernels::ForceKernel<Space, Fx> k{cur_, p_.q, p_.w, p_.t_old, p_.f, p_.t, loads_, geometry_, law_, monomer_.radius_m,
+    const kernels::ForceKernel<Space, Fx> k{cur_, p_.q, p_.w, p_.t_old, p_.f, p_.t, p_.group, loads_, geometry_, law_, monomer_.radius_m,
                                             config_.dt_s, monomer_.inertia_kg_m2, first_evaluation, atomics, n_contacts_};
     // The energy channels are summed in the kernel (one pass, no per-contact energy terms stored).
     kernels::contact_forces<Space, Fx>(k, ledger_);
@@ -519,7 +523,7 @@ class KokkosEngine final : public Engine {
   View<double* [4]> spare_rows4_;
   View<int**> spare_lists_;
   int n_contacts_ = 0;
-  kernels::DeviceLedger<Space> ledger_;  // read only by energies() and state()
+  kernels::DeviceLedger<Space> ledger_;  // one per group; read only by group_energies() and state()
   std::int64_t step_count_ = 0;
   mutable Particles host_;
   mutable typename View<int*>::HostMirror host_id_;  // the ids as of host_ (state() and observe() map with them)

@@ -78,9 +78,8 @@ void wall_forces(const WallPhysics& s, int n, const ParticleViews<Space>& p, con
   const auto in_contact = walls.in_contact;
   const auto x = p.x, x_old = p.x_old, w = p.w, t_old = p.t_old, f = p.f, t = p.t;
   const auto q = p.q;
-  Kokkos::parallel_reduce(
-      "dustagg::wall_forces", Kokkos::RangePolicy<Space>(0, n),
-      KOKKOS_LAMBDA(const int k, EnergyChannels& e) {
+  ledger.sum(
+      "dustagg::wall_forces", 0, n, p.group, KOKKOS_LAMBDA(const int k, const EnergySum<Space>& sum) {
         // The walls whose step can do something (the others would add zeros), from the particle's contact
         // bits and its position, without reading its wall contacts; most particles of a cake have none.
         const Vec3 xp = row(x, k);
@@ -91,6 +90,7 @@ void wall_forces(const WallPhysics& s, int n, const ParticleViews<Space>& p, con
         if (acting == 0) return;
         const WallMotion motion{xp, row(x_old, k), quat(q, k), row(w, k), row(t_old, k)};
         Vec3 force = row(f, k), torque = row(t, k);
+        EnergyChannels e;
         int now_in_contact = 0;
         for (int u = 0; u < count; ++u) {
           if (!((acting >> u) & 1)) continue;
@@ -107,8 +107,8 @@ void wall_forces(const WallPhysics& s, int n, const ParticleViews<Space>& p, con
         }
         in_contact(k) = now_in_contact;
         set_row(f, k, force), set_row(t, k, torque);
-      },
-      ledger.sums());
+        sum.add(k, e);
+      });
   ledger.book(/*replaces_elastic=*/false);  // the wall terms add to the pair contacts' ones
 }
 

@@ -31,16 +31,24 @@ TEST(Checkpoint, RoundTripIsExactAndTheEngineContinuesIdentically) {
   ASSERT_FALSE(state.contacts.empty());
   state.storage_order = {2, 0, 1};  // as a sorting engine saves it
   const std::string path = temp("dustagg_checkpoint.h5");
-  EnergyLedger initial;
-  initial.kinetic_translational_J = 1.0 / 3.0, initial.elastic_normal_J = -2e-15, initial.dissipated_contact_J = 7e-19;
+  // Two ledgers, as an ensemble of two members keeps (the second group here has lost its particles).
+  std::vector<EnergyLedger> initial(2);
+  initial[0].kinetic_translational_J = 1.0 / 3.0, initial[0].elastic_normal_J = -2e-15, initial[0].dissipated_contact_J = 7e-19;
+  initial[1].kinetic_rotational_J = 1.0 / 7.0, initial[1].dissipated_twisting_J = 3e-21;
+  state.ledgers.push_back(initial[1]);
   write_checkpoint(path, state, {"scene.toml", "text", {"run.steps=5"}, "reference", 3, initial, 17, 1.0 / 7.0 * 1e-9});
   CheckpointInfo info;
   const EngineState back = read_checkpoint(path, info);
   EXPECT_EQ(info.overrides, std::vector<std::string>{"run.steps=5"});
   EXPECT_EQ(info.frames_written, 3u);
   // What a resumed run's summary covers since step 0, to the bit.
-  for (std::size_t c = 0; c < initial.channels().size(); ++c)
-    EXPECT_EQ(info.initial_energy.channels()[c].second, initial.channels()[c].second) << initial.channels()[c].first;
+  ASSERT_EQ(info.initial_energies.size(), 2u);
+  ASSERT_EQ(back.ledgers.size(), 2u);
+  for (std::size_t g = 0; g < 2; ++g)
+    for (std::size_t c = 0; c < initial[g].channels().size(); ++c) {
+      EXPECT_EQ(info.initial_energies[g].channels()[c].second, initial[g].channels()[c].second) << initial[g].channels()[c].first;
+      EXPECT_EQ(back.ledgers[g].channels()[c].second, state.ledgers[g].channels()[c].second) << state.ledgers[g].channels()[c].first;
+    }
   EXPECT_EQ(info.max_contacts, 17u);
   EXPECT_EQ(info.max_compression_m, 1.0 / 7.0 * 1e-9);
   EXPECT_EQ(back.step, state.step);
@@ -49,7 +57,6 @@ TEST(Checkpoint, RoundTripIsExactAndTheEngineContinuesIdentically) {
   EXPECT_EQ(back.force_N, state.force_N);
   ASSERT_EQ(back.contacts.size(), state.contacts.size());
   EXPECT_EQ(back.contacts[0].tangential.pointer_i_body, state.contacts[0].tangential.pointer_i_body);
-  EXPECT_EQ(back.ledger.dissipated_damping_J, state.ledger.dissipated_damping_J);
   // Two engines, one restored from the file, take the same next steps to the bit.
   const Material mat = silicate();
   const EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, {}, {}};

@@ -152,7 +152,7 @@ class CountedEngine final : public Engine {
     ++steps;
   }
   const Particles& particles() const override { return inner_->particles(); }
-  EnergyLedger energies() const override { return inner_->energies(); }
+  std::vector<EnergyLedger> group_energies() const override { return inner_->group_energies(); }
   std::vector<ContactSnapshot> contacts() const override { return inner_->contacts(); }
   std::size_t contact_count() const override { return inner_->contact_count(); }
   double max_compression_m() const override { return inner_->max_compression_m(); }

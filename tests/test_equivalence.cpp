@@ -227,8 +227,9 @@ TEST_P(Equivalence, AtomicAccumulationAgreesWithTheReferenceToRoundOff) {
 
 TEST_P(Equivalence, GroupedMembersInOneEngineFollowTheirOwnRunsToTheBit) {
   // Two bombarded cakes laid over each other in the same walls, in groups 0 and 1 (the second with
-  // slower projectiles): each must follow its own run exactly, in both engines. Were the groups to
-  // touch, monomers at the same place would meet at zero distance.
+  // slower projectiles): each must follow its own run exactly, in both engines, and keep its own energy
+  // ledger (to round-off: the grouped engine sums in another storage order), which a restored engine
+  // continues to the bit. Were the groups to touch, monomers at the same place would meet at zero distance.
   const Material mat = silicate();
   const Ensemble cake = bombarded_cake(mat);
   Particles slower = cake.particles;
@@ -257,6 +258,25 @@ TEST_P(Equivalence, GroupedMembersInOneEngineFollowTheirOwnRunsToTheBit) {
     }
     EXPECT_EQ(differing, 0u) << together->name();
     EXPECT_EQ(together->contact_count(), alone_a->contact_count() + alone_b->contact_count()) << together->name();
+    const std::vector<EnergyLedger> groups = together->group_energies();
+    ASSERT_EQ(groups.size(), 2u);
+    for (const auto& [group, alone] : {std::pair{0, alone_a.get()}, std::pair{1, alone_b.get()}}) {
+      const auto mine = groups[group].channels(), own = alone->energies().channels();
+      const double scale = std::fabs(alone->energies().total());
+      for (std::size_t k = 0; k < own.size(); ++k)
+        EXPECT_LE(std::fabs(mine[k].second - own[k].second), energy_tolerance * scale)
+            << together->name() << ": group " << group << ", " << own[k].first;
+    }
+    // (The slower projectiles dissipate less: the groups' ledgers are not one ledger shared.)
+    EXPECT_LT(groups[1].dissipated(), 0.9 * groups[0].dissipated()) << together->name();
+    EXPECT_NEAR(together->energies().total(), groups[0].total() + groups[1].total(), 1e-12 * std::fabs(groups[0].total()));
+    const auto restored = make(grouped, both);
+    restored->restore(together->state());
+    for (int step = 0; step < 20; ++step) together->step(), restored->step();
+    const std::vector<EnergyLedger> continued = together->group_energies(), again = restored->group_energies();
+    for (std::size_t g = 0; g < 2; ++g)
+      for (std::size_t k = 0; k < continued[g].channels().size(); ++k)
+        EXPECT_EQ(again[g].channels()[k].second, continued[g].channels()[k].second) << together->name() << ": group " << g;
   }
   // Without the groups the two cakes overlap monomer on monomer: the engine must see them.
   bool interacted = false;

@@ -189,7 +189,12 @@ TEST(ErosionRun, MembersOfALaunchGiveTheirOwnResults) {
     EXPECT_EQ(together[k].count.epsilon, alone.count.epsilon) << "member " << k;
     EXPECT_EQ(together[k].in_body, alone.in_body) << "member " << k;
     EXPECT_EQ(together[k].final_state.particles.position_m, alone.final_state.particles.position_m) << "member " << k;
+    // Its own energy ledger: the reference sums each group's terms in the order it sums them alone.
+    ASSERT_EQ(together[k].final_state.ledgers.size(), 1u);
+    const auto mine = together[k].final_state.ledgers[0].channels(), own = alone.final_state.ledgers.at(0).channels();
+    for (std::size_t c = 0; c < own.size(); ++c) EXPECT_EQ(mine[c].second, own[c].second) << "member " << k << ", " << own[c].first;
   }
+  EXPECT_NE(together[0].final_state.ledgers[0].dissipated(), together[1].final_state.ledgers[0].dissipated());
   EXPECT_TRUE(together[0].stopped_by_rule);
   EXPECT_FALSE(together[1].stopped_by_rule);  // the short maximum duration ended it first
   EXPECT_LT(together[1].steps, together[0].steps);

@@ -139,7 +139,7 @@ void run_scene(const RunOptions& o) {
     if (engine->step_count() > 0) staged->mark_resumable();  // resuming from step 0 would only start again
   };
   if (!restored) {
-    info.initial_energy = engine->energies();
+    info.initial_energies = engine->group_energies();
     info.max_contacts = engine->contact_count();
     info.max_compression_m = engine->max_compression_m();
     write_frame();
@@ -183,32 +183,40 @@ void run_scene(const RunOptions& o) {
   fs::remove(snapshot);
   fs::remove(staged->staging() / "checkpoint.h5");
 
-  const EnergyLedger final_energy = engine->energies();
-  // Per member: particles, contacts, kinetic energy (members never touch, so contacts split cleanly).
+  // Over the whole run, through resumes: a ledger carries the dissipation since step 0, so its total stays
+  // the initial energy up to the integrator's error; each member (particle group) balances on its own.
+  const std::vector<EnergyLedger> final_energies = engine->group_energies();
+  const EnergyLedger initial_energy = sum_of(info.initial_energies), final_energy = sum_of(final_energies);
+  const auto residual_of = [](const EnergyLedger& initial, const EnergyLedger& final) {
+    return (final.total() - initial.total()) / std::max(1e-300, std::fabs(initial.total()));
+  };
+  const double residual = residual_of(initial_energy, final_energy);
+  std::vector<std::string> warnings;
+  const auto check_balance = [&](double off, const std::string& whose) {
+    if (std::fabs(off) > max_energy_residual)  // the bound of pair collisions (experiments/pair_collision.hpp)
+      warnings.push_back(fmt::format("under-resolved: the energy balance{} is off by {:.3g} % of the initial energy (more than {:g} %); "
+                                     "lower run.dt_s", whose, 100.0 * std::fabs(off), 100.0 * max_energy_residual));
+  };
+  check_balance(residual, "");
+  // Per member: particles, contacts and energies (members never touch, so contacts split cleanly).
   nlohmann::json members = nlohmann::json::array();
   {
-    const Particles& p = engine->particles();
     const auto member_of = [&](std::size_t i) {
       return static_cast<int>(std::upper_bound(ensemble.first.begin(), ensemble.first.end(), i) - ensemble.first.begin()) - 1;
     };
     std::vector<std::size_t> contacts(scene.members, 0);
     for (const ContactSnapshot& c : engine->contacts()) ++contacts[member_of(static_cast<std::size_t>(c.i))];
-    const Monomer mono = make_monomer(scene.material);
     for (int m = 0; m < scene.members; ++m) {
-      double kinetic = 0.0;
-      for (std::size_t i = ensemble.first[m]; i < ensemble.first[m + 1]; ++i)
-        kinetic += 0.5 * mono.mass_kg * p.velocity_m_s[i].squaredNorm() + 0.5 * mono.inertia_kg_m2 * p.angular_velocity_rad_s[i].squaredNorm();
+      const double member_residual = residual_of(info.initial_energies.at(m), final_energies.at(m));
+      if (scene.members > 1) check_balance(member_residual, fmt::format(" of member {}", m));
       members.push_back({{"member", m}, {"first_particle", ensemble.first[m]}, {"particles", ensemble.first[m + 1] - ensemble.first[m]},
-                         {"contacts", contacts[m]}, {"kinetic_J", kinetic},
+                         {"contacts", contacts[m]},
+                         {"energy_J", {{"at_start", energy_report(info.initial_energies[m])}, {"final", energy_report(final_energies[m])},
+                                       {"balance_residual", member_residual}}},
                          {"sample_seed", scene.generator ? scene.generator->seed + m : 0}, {"projectile_seed", scene.seed + m}});
     }
   }
   const std::int64_t steps_here = engine->step_count() - first_step;
-  const double residual = (final_energy.total() - info.initial_energy.total()) / std::max(1e-300, std::fabs(info.initial_energy.total()));
-  std::vector<std::string> warnings;
-  if (std::fabs(residual) > max_energy_residual)  // the bound of pair collisions (experiments/pair_collision.hpp)
-    warnings.push_back(fmt::format("under-resolved: the energy balance is off by {:.3g} % of the initial energy (more than {:g} %); "
-                                   "lower run.dt_s", 100.0 * std::fabs(residual), 100.0 * max_energy_residual));
   const nlohmann::json summary{
       {"scene", scene.source}, {"overrides", scene.overrides}, {"name", scene.name}, {"backend", engine->name()},
       {"device", engine->name() == "kokkos-cuda" || engine->name() == "kokkos-hip" ? "GPU" : "host CPU"},
@@ -220,9 +228,7 @@ void run_scene(const RunOptions& o) {
       {"contacts", {{"final", engine->contact_count()}, {"max", info.max_contacts}, {"max_compression_m", info.max_compression_m},
                     {"max_compression_over_delta0", info.max_compression_m / engine_sphere_law(config).delta0_m}}},
       {"walls", config.walls.size()}, {"bytes_per_particle", engine->bytes_per_particle()}, {"bytes_per_contact", engine->bytes_per_contact()},
-      // Over the whole run, through resumes: the ledger carries the dissipation since step 0, so its total
-      // stays the initial energy up to the integrator's error.
-      {"energy_J", {{"at_start", energy_report(info.initial_energy)}, {"final", energy_report(final_energy)},
+      {"energy_J", {{"at_start", energy_report(initial_energy)}, {"final", energy_report(final_energy)},
                     {"balance_residual", residual}}},
       {"warnings", warnings},
       {"frames", writer->frames()}, {"members", members}};

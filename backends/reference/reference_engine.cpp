@@ -24,6 +24,7 @@ ReferenceEngine::ReferenceEngine(const EngineConfig& config, Particles initial)
       particles_(std::move(initial)),
       wall_law_(engine_wall_law(config)) {
   validate(config_, particles_.size());
+  ledgers_.assign(group_count(config_), EnergyLedger());
   wall_contacts_.assign(particles_.size() * config_.walls.size(), WallContact());
   position_old_m_ = particles_.position_m;
   const std::size_t n = particles_.size();
@@ -102,7 +103,7 @@ void ReferenceEngine::update_contacts() {
     Contact created = make_contact(i, j, contact_distance - (position_old_m_[i] - position_old_m_[j]).norm());
     created.is_new = true;
     merged.push_back(created);
-    ledger_.dissipated_contact_J += contact_making_J(law_);  // the JKR hysteresis (physics.md §2.4)
+    ledger_of(i).dissipated_contact_J += contact_making_J(law_);  // the JKR hysteresis (physics.md §2.4)
   }
   merged.insert(merged.end(), old, kept.end());
   contacts_ = std::move(merged);
@@ -111,13 +112,14 @@ void ReferenceEngine::update_contacts() {
 
 void ReferenceEngine::book_broken_contact(const Contact& c) {
   // The JKR potential at the pull-off point leaves with the contact (physics.md §2.4).
-  ledger_.dissipated_contact_J += contact_breaking_J(law_);
+  EnergyLedger& ledger = ledger_of(c.i);
+  ledger.dissipated_contact_J += contact_breaking_J(law_);
   const Vec3 separation = particles_.position_m[c.i] - particles_.position_m[c.j];
   const double compression = 2.0 * monomer_.radius_m - separation.norm();
-  ledger_.dissipated_damping_J += broken_damping_work_J(c.damping_force_old_N, compression, c.compression_old_m);
+  ledger.dissipated_damping_J += broken_damping_work_J(c.damping_force_old_N, compression, c.compression_old_m);
   // The tangential springs vanish too (contact_interaction.hpp: broken_spring_loss).
   Contact at_end = c;
-  add(ledger_, broken_spring_loss(c.springs_old, tangential(at_end, separation.normalized(), separation.norm(), false)));
+  add(ledger, broken_spring_loss(c.springs_old, tangential(at_end, separation.normalized(), separation.norm(), false)));
 }
 
 TangentialInteraction ReferenceEngine::tangential(Contact& c, const Vec3& normal, double distance_m,
@@ -139,7 +141,7 @@ void ReferenceEngine::compute_forces(bool first_evaluation) {
   std::fill(force_N_.begin(), force_N_.end(), Vec3::Zero());
   std::fill(torque_Nm_.begin(), torque_Nm_.end(), Vec3::Zero());
   compression_m_.resize(contacts_.size());
-  ledger_.elastic_normal_J = ledger_.elastic_rolling_J = ledger_.elastic_sliding_J = ledger_.elastic_twisting_J = 0.0;
+  for (EnergyLedger& ledger : ledgers_) ledger.elastic_normal_J = ledger.elastic_rolling_J = ledger.elastic_sliding_J = ledger.elastic_twisting_J = 0.0;
 
   for (std::size_t k = 0; k < contacts_.size(); ++k) {
     Contact& c = contacts_[k];
@@ -152,14 +154,15 @@ void ReferenceEngine::compute_forces(bool first_evaluation) {
     // Normal force: JKR plus damping with the backward-difference compression rate (physics.md §4).
     const NormalInteraction nrm = normal_interaction(law_, config_.effects.damping, config_.dt_s, compression,
                                                      c.compression_old_m, c.is_new, c.damping_force_old_N);
-    ledger_.dissipated_damping_J += nrm.damping_work_J;
-    ledger_.elastic_normal_J += nrm.potential_J;
+    EnergyLedger& ledger = ledger_of(c.i);
+    ledger.dissipated_damping_J += nrm.damping_work_J;
+    ledger.elastic_normal_J += nrm.potential_J;
 
     const TangentialInteraction t = tangential(c, normal, distance, first_evaluation);
-    add(ledger_, t.dissipated);
-    ledger_.elastic_rolling_J += t.elastic.rolling_J;
-    ledger_.elastic_sliding_J += t.elastic.sliding_J;
-    ledger_.elastic_twisting_J += t.elastic.twisting_J;
+    add(ledger, t.dissipated);
+    ledger.elastic_rolling_J += t.elastic.rolling_J;
+    ledger.elastic_sliding_J += t.elastic.sliding_J;
+    ledger.elastic_twisting_J += t.elastic.twisting_J;
 
     const Vec3 force_i = nrm.force_N * normal + t.force_i;
     force_N_[c.i] += force_i;
@@ -188,16 +191,16 @@ void ReferenceEngine::compute_wall_forces(bool first_evaluation) {
                                                  config_.walls[w], motion, first_evaluation, wall_contacts_[p * walls + w]);
       force_N_[p] += r.force_N;
       torque_Nm_[p] += r.torque_Nm;
-      book_wall_step(ledger_, r);
+      book_wall_step(ledger_of(static_cast<int>(p)), r);
     }
 }
 
-EnergyLedger ReferenceEngine::energies() const {
-  EnergyLedger out = ledger_;
-  out.kinetic_translational_J = out.kinetic_rotational_J = 0.0;
+std::vector<EnergyLedger> ReferenceEngine::group_energies() const {
+  std::vector<EnergyLedger> out = ledgers_;
   for (std::size_t p = 0; p < particles_.size(); ++p) {
-    out.kinetic_translational_J += 0.5 * monomer_.mass_kg * particles_.velocity_m_s[p].squaredNorm();
-    out.kinetic_rotational_J += 0.5 * monomer_.inertia_kg_m2 * particles_.angular_velocity_rad_s[p].squaredNorm();
+    EnergyLedger& group = out[group_of(config_, p)];
+    group.kinetic_translational_J += 0.5 * monomer_.mass_kg * particles_.velocity_m_s[p].squaredNorm();
+    group.kinetic_rotational_J += 0.5 * monomer_.inertia_kg_m2 * particles_.angular_velocity_rad_s[p].squaredNorm();
   }
   return out;
 }
@@ -215,7 +218,7 @@ EngineState ReferenceEngine::state() const {
   s.particles = particles_;
   s.force_N = force_N_;
   s.torque_Nm = torque_Nm_;
-  s.ledger = ledger_;
+  s.ledgers = ledgers_;
   s.wall_contacts = wall_contacts_;
   for (const Contact& c : contacts_)
     s.contacts.push_back({c.i, c.j, c.tangential, c.normal_old, c.compression_old_m, c.damping_force_old_N, c.springs_old});
@@ -226,12 +229,13 @@ void ReferenceEngine::restore(const EngineState& s) {
   if (s.particles.size() != particles_.size()) throw std::invalid_argument("state has a different number of particles");
   if (s.wall_contacts.size() != wall_contacts_.size())
     throw std::invalid_argument("state has a different number of monomer-wall pairs");
+  check_ledgers(s, config_);
   wall_contacts_ = s.wall_contacts;
   step_count_ = s.step;
   particles_ = s.particles;
   force_N_ = s.force_N;
   torque_Nm_ = s.torque_Nm;
-  ledger_ = s.ledger;
+  ledgers_ = s.ledgers;
   contacts_.clear();
   compression_m_.clear();
   for (const ContactRecord& r : s.contacts) {

@@ -31,7 +31,7 @@ class ReferenceEngine final : public Engine {
   std::string name() const override { return "reference"; }
   void step() override;
   const Particles& particles() const override { return particles_; }
-  EnergyLedger energies() const override;
+  std::vector<EnergyLedger> group_energies() const override;
   std::vector<ContactSnapshot> contacts() const override;
   std::size_t contact_count() const override { return contacts_.size(); }
   double max_compression_m() const override;
@@ -52,6 +52,7 @@ class ReferenceEngine final : public Engine {
   TangentialInteraction tangential(Contact& c, const Vec3& normal, double distance_m, bool first_evaluation) const;
   void update_contacts();
   void book_broken_contact(const Contact& c);
+  EnergyLedger& ledger_of(int particle) { return ledgers_[group_of(config_, particle)]; }
   void compute_forces(bool first_evaluation);
   void compute_wall_forces(bool first_evaluation);
   Contact make_contact(int i, int j, double compression_old_m) const;
@@ -69,7 +70,8 @@ class ReferenceEngine final : public Engine {
   std::vector<Vec3> force_N_, torque_Nm_;          // at the current positions
   std::vector<Vec3> force_old_N_, torque_old_Nm_;  // at the previous positions
   std::vector<Vec3> position_old_m_;               // at the start of the step
-  EnergyLedger ledger_;  // elastic channels of the last evaluation, dissipation accumulated
+  // Per particle group: elastic channels of the last evaluation, dissipation accumulated.
+  std::vector<EnergyLedger> ledgers_;
   std::int64_t step_count_ = 0;
 };
 

@@ -1,5 +1,6 @@
 #include "engine/engine.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -59,6 +60,16 @@ void validate(const EngineConfig& config, std::size_t n_particles) {
     if (g < 0) throw std::invalid_argument(fmt::format("particle groups must be >= 0, got {}", g));
 }
 
+int group_count(const EngineConfig& config) {
+  return config.particle_group.empty() ? 1 : 1 + *std::max_element(config.particle_group.begin(), config.particle_group.end());
+}
+
+void check_ledgers(const EngineState& state, const EngineConfig& config) {
+  const int groups = group_count(config);
+  if (state.ledgers.size() < static_cast<std::size_t>(groups))
+    throw std::invalid_argument(fmt::format("state has {} energy ledgers for {} particle groups", state.ledgers.size(), groups));
+}
+
 ContactLaw engine_sphere_law(const EngineConfig& config) {
   ContactLaw law = sphere_sphere_law(config.material);
   law.newton_iterations = config.numerics.jkr_newton_iterations;
@@ -98,7 +109,7 @@ EngineState select_particles(const EngineState& s, const std::vector<char>& keep
   const std::vector<int> new_index = kept_numbering(keep, s.particles.size());
   EngineState out;
   out.step = s.step;
-  out.ledger = s.ledger;
+  out.ledgers = s.ledgers;  // the groups stay (some may be left without particles)
   for (std::size_t p = 0; p < s.particles.size(); ++p) {
     if (new_index[p] < 0) continue;
     out.particles.add_copy_of(s.particles, p);

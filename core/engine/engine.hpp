@@ -56,6 +56,14 @@ inline int group_of(const EngineConfig& config, std::size_t p) {
   return config.particle_group.empty() ? 0 : config.particle_group[p];
 }
 
+// How many groups the config's particles form (1 without groups): each has its own energy ledger.
+int group_count(const EngineConfig& config);
+
+// Engine::restore's refusal (std::invalid_argument) of a state with fewer ledgers than the config has
+// groups. A restored engine takes every ledger of the state: removals may have left groups without
+// particles, whose ledgers stay.
+void check_ledgers(const EngineState& state, const EngineConfig& config);
+
 
 // The two contact laws of an engine, with its numerical settings applied.
 ContactLaw engine_sphere_law(const EngineConfig& config);
@@ -96,7 +104,10 @@ class Engine {
   // Advances one velocity-Verlet step (physics.md §5.1).
   virtual void step() = 0;
   virtual const Particles& particles() const = 0;
-  virtual EnergyLedger energies() const = 0;
+  // The energy channels of each particle group (group_count of the config; members of an ensemble
+  // never interact, so each group's balance holds on its own), and of the whole engine.
+  virtual std::vector<EnergyLedger> group_energies() const = 0;
+  EnergyLedger energies() const { return sum_of(group_energies()); }
   virtual std::vector<ContactSnapshot> contacts() const = 0;
   // The number of contacts, without building the snapshot (cheap, for every-step statistics).
   virtual std::size_t contact_count() const = 0;

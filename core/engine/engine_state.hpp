@@ -29,7 +29,9 @@ struct EngineState {
   std::vector<Vec3> force_N, torque_Nm;  // at the current positions (the next step's "old" ones)
   std::vector<ContactRecord> contacts;   // in the engine's storage order
   std::vector<WallContact> wall_contacts;  // particle-major: [particle * walls + wall], original order
-  EnergyLedger ledger;                   // dissipated channels accumulated so far
+  // Per particle group (EngineConfig::particle_group; one without groups): the elastic channels of the
+  // last evaluation and the dissipated ones accumulated so far (kinetic ones zero: the particles hold them).
+  std::vector<EnergyLedger> ledgers;
   // The original indices in the engine's storage order (its locality sort), so that a restored engine
   // stores, and so sums its energies, exactly as the one saved did; empty: the original order. Engines
   // that never reorder (the reference) leave it empty and ignore it.

@@ -110,7 +110,7 @@ class MemberRun {
     const std::size_t n = in_.particles.size();
     EngineState& out = result.final_state;
     out.step = (in_.state ? in_.state->step : 0) + result.steps;
-    out.ledger = s.ledger;
+    out.ledgers = s.ledgers;  // the member's own
     out.particles.position_m.assign(n, Vec3::Zero());
     out.particles.velocity_m_s.assign(n, Vec3::Zero());
     out.particles.angular_velocity_rad_s.assign(n, Vec3::Zero());
@@ -312,7 +312,7 @@ class Launch {
       if (continued) {
         start.step = std::max(start.step, in.state->step);
         append_state(start, *in.state, walls_);
-        start.ledger = in.state->ledger;  // (the ledger of a launch is shared by its members)
+        start.ledgers.push_back(in.state->ledgers.at(0));  // member k's ledger is group k's
       } else {
         for (std::size_t p = 0; p < in.particles.size(); ++p) start.particles.add_copy_of(in.particles, p);
       }
@@ -363,7 +363,7 @@ class Launch {
           m.freeze(mine, time);
           if (m.done()) {
             if (!whole) whole = engine_->state();
-            results[k] = m.finish(part_of(*whole, offset, stays), step, time, elapsed);
+            results[k] = m.finish(part_of(*whole, k, offset, stays), step, time, elapsed);
             stays.assign(count, 0);
           }
           removing = removing || std::find(stays.begin(), stays.end(), 0) != stays.end();
@@ -401,11 +401,14 @@ class Launch {
     return e.what();
   }
 
-  // Particles first + p of a launch's state for which stays[p], with their contacts, renumbered.
-  EngineState part_of(const EngineState& s, std::size_t first, const std::vector<char>& stays) const {
+  // Member k's particles first + p of a launch's state for which stays[p], with their contacts,
+  // renumbered, and its energy ledger (group k's).
+  EngineState part_of(const EngineState& s, std::size_t k, std::size_t first, const std::vector<char>& stays) const {
     std::vector<char> mine(s.particles.size(), 0);
     std::copy(stays.begin(), stays.end(), mine.begin() + static_cast<std::ptrdiff_t>(first));
-    return select_particles(s, mine, walls_);
+    EngineState part = select_particles(s, mine, walls_);
+    part.ledgers = {s.ledgers.at(members_.size() > 1 ? k : 0)};
+    return part;
   }
   // The same of an observation (members never touch each other: a contact's first particle tells).
   static Observation part_of(const Observation& o, std::size_t first, std::size_t count) {

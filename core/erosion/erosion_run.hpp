@@ -39,7 +39,9 @@ struct ErosionRunResult {
   std::int64_t steps = 0;
   double simulated_time_s = 0.0, wall_time_s = 0.0;
   std::size_t frozen_monomers = 0;
-  EngineState final_state;                // every monomer in input order; frozen ones moved on ballistically
+  // Every monomer in input order, frozen ones moved on ballistically; one ledger, the member's own (of a
+  // launch too), whose kinetic and elastic channels count only the monomers still integrated at the end.
+  EngineState final_state;
   std::vector<char> in_body;              // per monomer: part of the target body at the end
 };
 

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <hdf5.h>
 #include <stdexcept>
+#include <tuple>
 
 #include "io/atomic_output.hpp"
 #include "io/hdf5_util.hpp"
@@ -64,13 +65,17 @@ std::string read_text(hid_t object, const char* name, const std::string& path) {
   return buffer.data();
 }
 
-// 3: the run's initial energy and its maxima, for summaries of resumed runs; 4: the engine's storage order.
-constexpr const char* checkpoint_format = "dustagg-checkpoint-4";
+// 3: the run's initial energy and its maxima, for summaries of resumed runs; 4: the engine's storage order;
+// 5: an energy ledger per particle group.
+constexpr const char* checkpoint_format = "dustagg-checkpoint-5";
+constexpr std::size_t ledger_columns = std::tuple_size_v<decltype(EnergyLedger().channels())>;
 
-void write_ledger(hid_t file, const char* name, const EnergyLedger& ledger) {
+// One row per ledger, the channels in EnergyLedger::channels() order.
+void write_ledgers(hid_t file, const char* name, const std::vector<EnergyLedger>& ledgers) {
   std::vector<double> values;
-  for (const auto& [channel, value] : ledger.channels()) values.push_back(value);
-  write_table(file, name, values, values.size());
+  for (const EnergyLedger& ledger : ledgers)
+    for (const auto& [channel, value] : ledger.channels()) values.push_back(value);
+  write_table(file, name, values, ledger_columns);
 }
 
 void put(std::vector<double>& out, const Vec3& v) { out.insert(out.end(), {v.x(), v.y(), v.z()}); }
@@ -132,8 +137,8 @@ void write_checkpoint(const std::string& path, const EngineState& s, const Check
     }
     write_table(file, "wall_contacts", walls, wall_columns);
     write_table(file, "storage_order", std::vector<double>(s.storage_order.begin(), s.storage_order.end()), 1);
-    write_ledger(file, "ledger", s.ledger);
-    write_ledger(file, "initial_ledger", info.initial_energy);
+    write_ledgers(file, "ledgers", s.ledgers);
+    write_ledgers(file, "initial_ledgers", info.initial_energies);
     write_text(file, "max_contacts", std::to_string(info.max_contacts));
     write_text(file, "max_compression_m", fmt::format("{:.17g}", info.max_compression_m));
     if (H5Fclose(file) < 0) throw std::runtime_error(fmt::format("cannot write checkpoint '{}'", path));
@@ -205,15 +210,20 @@ EngineState read_checkpoint(const std::string& path, CheckpointInfo& info) {
       wc.springs_old = {row[10], row[11], row[12]};
       s.wall_contacts.push_back(wc);
     }
-    const auto read_ledger = [&](const char* name) {
-      const std::vector<double> values = read_table(file, name, 11, 1, path);
-      EnergyLedger ledger;
-      double* channel[] = {&ledger.kinetic_translational_J, &ledger.kinetic_rotational_J, &ledger.elastic_normal_J,
-                           &ledger.elastic_rolling_J, &ledger.elastic_sliding_J, &ledger.elastic_twisting_J,
-                           &ledger.dissipated_damping_J, &ledger.dissipated_rolling_J, &ledger.dissipated_sliding_J,
-                           &ledger.dissipated_twisting_J, &ledger.dissipated_contact_J};
-      for (int k = 0; k < 11; ++k) *channel[k] = values[k];
-      return ledger;
+    const auto read_ledgers = [&](const char* name) {
+      const hsize_t rows = rows_of(name);
+      if (rows == 0) throw fail(fmt::format("{} holds no energy ledger", name));
+      const std::vector<double> values = read_table(file, name, ledger_columns, rows, path);
+      std::vector<EnergyLedger> ledgers(rows);
+      for (hsize_t g = 0; g < rows; ++g) {
+        EnergyLedger& ledger = ledgers[g];
+        double* channel[] = {&ledger.kinetic_translational_J, &ledger.kinetic_rotational_J, &ledger.elastic_normal_J,
+                             &ledger.elastic_rolling_J, &ledger.elastic_sliding_J, &ledger.elastic_twisting_J,
+                             &ledger.dissipated_damping_J, &ledger.dissipated_rolling_J, &ledger.dissipated_sliding_J,
+                             &ledger.dissipated_twisting_J, &ledger.dissipated_contact_J};
+        for (std::size_t k = 0; k < ledger_columns; ++k) *channel[k] = values[g * ledger_columns + k];
+      }
+      return ledgers;
     };
     const hsize_t ordered = rows_of("storage_order");
     if (ordered != 0 && ordered != n) throw fail("storage_order does not match the particles");
@@ -221,8 +231,9 @@ EngineState read_checkpoint(const std::string& path, CheckpointInfo& info) {
       if (!(index >= 0.0 && index < static_cast<double>(n))) throw fail("storage_order names a particle that is not there");
       s.storage_order.push_back(static_cast<std::int64_t>(index));
     }
-    s.ledger = read_ledger("ledger");
-    info.initial_energy = read_ledger("initial_ledger");
+    s.ledgers = read_ledgers("ledgers");
+    info.initial_energies = read_ledgers("initial_ledgers");
+    if (info.initial_energies.size() != s.ledgers.size()) throw fail("initial_ledgers and ledgers have different numbers of groups");
     info.max_contacts = std::stoull(read_text(file, "max_contacts", path));
     info.max_compression_m = std::stod(read_text(file, "max_compression_m", path));
     H5Fclose(file);

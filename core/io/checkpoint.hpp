@@ -18,7 +18,7 @@ struct CheckpointInfo {
   std::string backend;
   std::uint64_t frames_written = 0;   // trajectory frames up to and including this state
   // Carried through resumes, so that the run's summary covers the whole run, not its last invocation.
-  EnergyLedger initial_energy;        // at step 0
+  std::vector<EnergyLedger> initial_energies;  // per particle group (ensemble member), at step 0
   std::size_t max_contacts = 0;       // the most contacts at any step so far
   double max_compression_m = 0.0;     // the largest compression of any contact at any step so far
 };

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <utility>
+#include <vector>
 
 namespace dustagg {
 
@@ -42,6 +43,23 @@ struct EnergyLedger {
            dissipated_contact_J;
   }
   double total() const { return kinetic() + elastic() + dissipated(); }
+
+  EnergyLedger& operator+=(const EnergyLedger& o) {
+    kinetic_translational_J += o.kinetic_translational_J, kinetic_rotational_J += o.kinetic_rotational_J;
+    elastic_normal_J += o.elastic_normal_J, elastic_rolling_J += o.elastic_rolling_J;
+    elastic_sliding_J += o.elastic_sliding_J, elastic_twisting_J += o.elastic_twisting_J;
+    dissipated_damping_J += o.dissipated_damping_J, dissipated_rolling_J += o.dissipated_rolling_J;
+    dissipated_sliding_J += o.dissipated_sliding_J, dissipated_twisting_J += o.dissipated_twisting_J;
+    dissipated_contact_J += o.dissipated_contact_J;
+    return *this;
+  }
 };
+
+// The channels of several ledgers added in order (an engine's particle groups: its whole ledger).
+inline EnergyLedger sum_of(const std::vector<EnergyLedger>& ledgers) {
+  EnergyLedger total;
+  for (const EnergyLedger& ledger : ledgers) total += ledger;
+  return total;
+}
 
 }  // namespace dustagg

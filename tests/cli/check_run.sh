@@ -29,6 +29,21 @@ sed -e 's|^generator = .*|file = "'"$work"'/ref/trajectory.h5"|' -e '/^n = \|^ba
 "$dustagg" run "$work/from_trajectory.toml" --set run.steps=5 --output "$work/from_trajectory" > /dev/null 2> "$work/err" ||
   fail "a trajectory as the sample does not run: $(cat "$work/err")"
 grep -q "holds velocities (up to 20 m/s); a run starts its sample at rest" "$work/err" || fail "no warning that the sample's velocities are unused: $(cat "$work/err")"
+# An ensemble reports each member's energy balance: the members' ledgers add up to the run's.
+"$dustagg" run "$examples/cake_bombardment.toml" --set run.steps=40 --set ensemble.members=2 --output "$work/members" > /dev/null 2>&1 ||
+  fail "an ensemble of two does not run"
+python3 - "$work/members/summary.json" <<'PY' || fail "the members' energies do not add up to the run's"
+import json, sys
+s = json.load(open(sys.argv[1]))
+members = s["members"]
+assert len(members) == 2, len(members)
+for when in ("at_start", "final"):
+    whole = s["energy_J"][when]["total"]
+    parts = sum(m["energy_J"][when]["total"] for m in members)
+    assert abs(parts - whole) <= 1e-12 * abs(whole), (when, parts, whole)  # two sums of the same terms, rounding apart
+    assert all(0.0 < m["energy_J"][when]["total"] < whole for m in members), when
+assert all(abs(m["energy_J"]["balance_residual"]) < 1e-2 for m in members)
+PY
 for backend in $("$dustagg" info --json | grep -o '"kokkos-[a-z]*"' | tr -d '"' | grep -v cuda | grep -v hip); do
   "$dustagg" run "$examples/cake_bombardment.toml" --set run.steps=40 --set projectiles.speed_m_s=20.0 --backend "$backend" --output "$work/$backend" > /dev/null 2>&1
   "$dustagg" export "$work/$backend/trajectory.h5" --format csv --output "$work/$backend.csv"
