@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <memory>
 #include <regex>
 
@@ -104,6 +105,23 @@ SweepWork sweep_work(const ErodeOptions& o) {
   return create_sweep_work({o.sweep, o.output, o.backend, o.overwrite, o.members_per_launch});
 }
 
+// --resume DIR --members-per-launch K: the sweep's launches planned anew with K members, while no other
+// process works in DIR (its lock, taken alone here) and no Slurm job of it waits (whose array tasks
+// would run launches of the old plan by their numbers).
+void replan_if_asked(const std::string& dir, int members_per_launch) {
+  SweepWork work = open_sweep_work(dir, Access::alone);
+  if (work.plan.members_per_launch == members_per_launch) return;
+  const std::vector<std::string> active = active_slurm_jobs(work.path());
+  if (!active.empty())
+    throw std::runtime_error(fmt::format("--members-per-launch {}: Slurm job(s) {} of this sweep still wait or run its launches as planned "
+                                         "({} members each); cancel them (scancel) first", members_per_launch,
+                                         fmt::join(active, ", "), work.plan.members_per_launch));
+  const int before = work.plan.members_per_launch;
+  replan_launches(work, members_per_launch);
+  std::fprintf(stderr, "dustagg erode: launches planned anew, up to %d runs each (were %d); finished runs are kept\n",
+               members_per_launch, before);
+}
+
 // The launches not yet done, one after another in this process.
 void run_here(SweepWork& work, int stop_after_runs) {
   std::size_t runs_now = 0;
@@ -155,10 +173,12 @@ void erode(const ErodeOptions& o) {
     const std::vector<std::string> available = available_backends();
     return print_dry_run(sweep, !o.backend.empty() ? o.backend : !sweep.backend.empty() ? sweep.backend : available.back());
   }
+  if (!o.resume.empty() && o.members_per_launch > 0) replan_if_asked(o.resume, o.members_per_launch);
   SweepWork work = sweep_work(o);
   if (o.members_per_launch > 0 && o.members_per_launch != work.plan.members_per_launch)
-    throw std::invalid_argument(fmt::format("--members-per-launch {}: this sweep's launches were planned with {} members each when its "
-                                            "directory was made", o.members_per_launch, work.plan.members_per_launch));
+    throw std::invalid_argument(fmt::format("--members-per-launch {}: this sweep's launches were planned with {} members each; plan them "
+                                            "anew with dustagg erode --resume {} --members-per-launch {}", o.members_per_launch,
+                                            work.plan.members_per_launch, work.dir.target().string(), o.members_per_launch));
   if (o.slurm) {
     work.dir.mark_resumable();  // the array tasks join it
     return submit_to_slurm(work, o.slurm_options);
@@ -180,7 +200,8 @@ void add_erode_command(CLI::App& app) {
   cmd->add_option("--resume", o->resume, "Continue the interrupted sweep whose output directory this was");
   cmd->add_flag("--dry-run", o->dry_run, "Check the sweep file, list its runs and estimate their cost without running them");
   cmd->add_option("--members-per-launch", o->members_per_launch,
-                 "Runs advanced together by one engine (default: the sweep's run.members_per_launch); results do not change")
+                 "Runs advanced together by one engine (default: the sweep's run.members_per_launch); results do not "
+                 "change. With --resume: plan the unfinished sweep's launches anew (a launch too large for the device)")
       ->check(positive_whole_number);
   cmd->add_option("--stop-after-runs", o->stop_after_runs, "Stop after this many runs as if interrupted (for testing resume)")
       ->check(positive_whole_number);

@@ -109,6 +109,15 @@ SweepWork open_sweep_work(const fs::path& target, Access access) {
   return SweepWork{std::move(dir), std::move(output.sweep), output.backend, std::move(runs), std::move(plan)};
 }
 
+void replan_launches(SweepWork& work, int members_per_launch) {
+  LaunchPlan plan = plan_launches(work.runs, members_per_launch);
+  const fs::path records = work.path() / "launches";
+  fs::remove_all(records);
+  fs::create_directories(records);
+  write_launch_plan(work.path() / "launches.json", plan);
+  work.plan = std::move(plan);
+}
+
 LaunchOutcome run_launch(const SweepWork& work, int launch, const std::function<void(const std::string&)>& report) {
   const std::vector<SweepRun> members = launch_runs(work.plan, launch, work.runs);
   const std::vector<SweepRun> left = unfinished(work, members);

@@ -40,6 +40,12 @@ SweepWork create_sweep_work(const NewSweep& request);
 enum class Access { alone, shared, worker };
 SweepWork open_sweep_work(const std::filesystem::path& target, Access access);
 
+// Plans an interrupted sweep's launches anew, members_per_launch runs each (results do not depend on
+// it: a launch too large for its device's memory is run again smaller). The records of the old plan's
+// launches (claims, reports, failures, logs) are removed first, so that none is read as one of the new
+// plan's; finished runs are kept. `work` must hold its directory alone.
+void replan_launches(SweepWork& work, int members_per_launch);
+
 // The output directory a sweep file gets: --output, else <sweep name>-erosion.
 std::string default_output(const std::string& output, const Sweep& sweep);
 
