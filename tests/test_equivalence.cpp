@@ -273,10 +273,16 @@ TEST_P(Equivalence, GroupedMembersInOneEngineFollowTheirOwnRunsToTheBit) {
     const auto restored = make(grouped, both);
     restored->restore(together->state());
     for (int step = 0; step < 20; ++step) together->step(), restored->step();
+    // To the bit on host backends; a GPU adds the groups' sums with atomics, in an order that changes
+    // from run to run: to round-off there.
+    const bool atomic_sums = together->name() == "kokkos-cuda" || together->name() == "kokkos-hip";
     const std::vector<EnergyLedger> continued = together->group_energies(), again = restored->group_energies();
     for (std::size_t g = 0; g < 2; ++g)
-      for (std::size_t k = 0; k < continued[g].channels().size(); ++k)
-        EXPECT_EQ(again[g].channels()[k].second, continued[g].channels()[k].second) << together->name() << ": group " << g;
+      for (std::size_t k = 0; k < continued[g].channels().size(); ++k) {
+        const double a = again[g].channels()[k].second, b = continued[g].channels()[k].second;
+        if (atomic_sums) EXPECT_LE(std::fabs(a - b), energy_tolerance * std::fabs(continued[g].total())) << together->name() << ": group " << g;
+        else EXPECT_EQ(a, b) << together->name() << ": group " << g << ", " << continued[g].channels()[k].first;
+      }
   }
   // Without the groups the two cakes overlap monomer on monomer: the engine must see them.
   bool interacted = false;
