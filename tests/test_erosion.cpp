@@ -234,7 +234,7 @@ TEST(ErosionRun, ALaunchTooLargeForItsEngineSuggestsFewerMembers) {
   } catch (const EngineMemoryError& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find(fmt::format("cannot hold {} particles", 4 * four[0].particles.size())), std::string::npos) << message;
-    EXPECT_NE(message.find("this launch holds 4 runs; continue the sweep with --members-per-launch 2"), std::string::npos) << message;
+    EXPECT_NE(message.find("this launch holds 4 runs; --members-per-launch 2 makes launches half as large"), std::string::npos) << message;
     EXPECT_EQ(e.bytes_asked, 4000 * four[0].particles.size());
   }
   try {

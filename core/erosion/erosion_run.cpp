@@ -432,7 +432,7 @@ class Launch {
       engine_ = make_engine_(config, whole.particles);
     } catch (const EngineMemoryError& e) {
       if (members_.size() == 1) throw;
-      throw EngineMemoryError(fmt::format("{} (this launch holds {} runs; continue the sweep with --members-per-launch {} for launches half as large)", e.what(), members_.size(),
+      throw EngineMemoryError(fmt::format("{} (this launch holds {} runs; --members-per-launch {} makes launches half as large, also with --resume once some runs have finished)", e.what(), members_.size(),
                                           std::max<std::size_t>(1, members_.size() / 2)),
                               e.bytes_asked);
     }
