@@ -407,7 +407,7 @@ class Launch {
     std::vector<char> mine(s.particles.size(), 0);
     std::copy(stays.begin(), stays.end(), mine.begin() + static_cast<std::ptrdiff_t>(first));
     EngineState part = select_particles(s, mine, walls_);
-    part.ledgers = {s.ledgers.at(members_.size() > 1 ? k : 0)};
+    part.ledgers = {s.ledgers.at(k)};  // (a launch of one member has the one group, 0)
     return part;
   }
   // The same of an observation (members never touch each other: a contact's first particle tells).
