@@ -99,11 +99,7 @@ void wall_forces(const WallPhysics& s, int n, const ParticleViews<Space>& p, con
                                                        s.radius_m, s.inertia_kg_m2, s.dt_s, wall(u), motion, first_evaluation, c);
           now_in_contact |= c.active << u;
           force += res.force_N, torque += res.torque_Nm;
-          e.elastic_normal_J += res.potential_J, e.elastic_rolling_J += res.elastic.rolling_J;
-          e.elastic_sliding_J += res.elastic.sliding_J, e.elastic_twisting_J += res.elastic.twisting_J;
-          e.dissipated_damping_J += res.damping_work_J, e.dissipated_rolling_J += res.dissipated.rolling_J;
-          e.dissipated_sliding_J += res.dissipated.sliding_J, e.dissipated_twisting_J += res.dissipated.twisting_J;
-          e.dissipated_contact_J += res.contact_J;
+          add_wall_step_energies(e, res);
         }
         in_contact(k) = now_in_contact;
         set_row(f, k, force), set_row(t, k, torque);

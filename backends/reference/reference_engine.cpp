@@ -191,7 +191,7 @@ void ReferenceEngine::compute_wall_forces(bool first_evaluation) {
                                                  config_.walls[w], motion, first_evaluation, wall_contacts_[p * walls + w]);
       force_N_[p] += r.force_N;
       torque_Nm_[p] += r.torque_Nm;
-      book_wall_step(ledger_of(static_cast<int>(p)), r);
+      add_wall_step_energies(ledger_of(static_cast<int>(p)), r);
     }
 }
 

@@ -82,18 +82,6 @@ ContactLaw engine_wall_law(const EngineConfig& config) {
   return law;
 }
 
-void book_wall_step(EnergyLedger& ledger, const WallStepResult& r) {
-  ledger.elastic_normal_J += r.potential_J;
-  ledger.elastic_rolling_J += r.elastic.rolling_J;
-  ledger.elastic_sliding_J += r.elastic.sliding_J;
-  ledger.elastic_twisting_J += r.elastic.twisting_J;
-  ledger.dissipated_damping_J += r.damping_work_J;
-  ledger.dissipated_rolling_J += r.dissipated.rolling_J;
-  ledger.dissipated_sliding_J += r.dissipated.sliding_J;
-  ledger.dissipated_twisting_J += r.dissipated.twisting_J;
-  ledger.dissipated_contact_J += r.contact_J;
-}
-
 Observation observation_of(const EngineState& s, std::size_t walls) {
   Observation o;
   o.step = s.step;

@@ -69,9 +69,6 @@ void check_ledgers(const EngineState& state, const EngineConfig& config);
 ContactLaw engine_sphere_law(const EngineConfig& config);
 ContactLaw engine_wall_law(const EngineConfig& config);
 
-// What wall contacts add to the energy channels (both engines book them the same way).
-void book_wall_step(EnergyLedger& ledger, const WallStepResult& result);
-
 // Throws std::invalid_argument naming the first impossible setting (dt above 0.05 P_s, a wall normal
 // that is not a unit vector, groups that do not match the particles, ...).
 void validate(const EngineConfig& config, std::size_t n_particles);

@@ -156,6 +156,21 @@ DUSTAGG_HD WallStepResult wall_contact_step(const ContactLaw& law, DampingModel 
   c.springs_old = out.elastic;
   return out;
 }
+
+// Adds a wall step's energy terms to channels of energy: the reference's EnergyLedger or a kernel's
+// EnergyChannels (the same field names), so that both engines book wall contacts alike.
+template <class Channels>
+DUSTAGG_HD void add_wall_step_energies(Channels& e, const WallStepResult& r) {
+  e.elastic_normal_J += r.potential_J;
+  e.elastic_rolling_J += r.elastic.rolling_J;
+  e.elastic_sliding_J += r.elastic.sliding_J;
+  e.elastic_twisting_J += r.elastic.twisting_J;
+  e.dissipated_damping_J += r.damping_work_J;
+  e.dissipated_rolling_J += r.dissipated.rolling_J;
+  e.dissipated_sliding_J += r.dissipated.sliding_J;
+  e.dissipated_twisting_J += r.dissipated.twisting_J;
+  e.dissipated_contact_J += r.contact_J;
+}
 DUSTAGG_FORMULAS_END
 
 }  // namespace dustagg
