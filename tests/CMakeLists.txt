@@ -9,6 +9,7 @@ add_executable(dustagg_tests
   test_constants.cpp
   test_jkr.cpp
   test_tangential.cpp
+  test_verlet.cpp
   test_wall.cpp
   test_wall_contacts.cpp
   test_erosion.cpp
