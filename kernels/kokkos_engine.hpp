@@ -237,6 +237,7 @@ class KokkosEngine final : public Engine {
     if (!s.storage_order.empty()) restore_storage_order(s.storage_order);
     rebuild_slots();
     search_.forget();
+    walls_.near_valid = false;
     geometry_valid_ = false;
     if (ledger_.groups() != static_cast<int>(s.ledgers.size())) ledger_ = kernels::DeviceLedger<Space>(static_cast<int>(s.ledgers.size()));
     ledger_.write(s.ledgers);
@@ -282,9 +283,9 @@ class KokkosEngine final : public Engine {
     return 2 * kernels::ContactArrays<Space, Fx>::bytes_per_contact() + sizeof(double) * (9 + 3 + 1 + 1) +
            sizeof(int);  // and the sort's contact order
   }
-  // And with n_walls walls: the contact bits, the wall contacts and their spare.
+  // And with n_walls walls: the contact bits, the list of particles near the walls, the wall contacts and their spare.
   static std::size_t particle_bytes_with(int n_walls) {
-    return particle_bytes() + (n_walls > 0 ? sizeof(int) + 2 * n_walls * sizeof(WallContact) : 0);
+    return particle_bytes() + (n_walls > 0 ? 2 * sizeof(int) + 2 * n_walls * sizeof(WallContact) : 0);
   }
   // What the locality sort keeps so that it allocates nothing: per particle the two orders, a spare row
   // of 3 and of 4 doubles, a spare int and a spare candidate list.
@@ -329,6 +330,7 @@ class KokkosEngine final : public Engine {
     walls_.contacts = View<WallContact*>("wall_contacts", static_cast<std::size_t>(n) * n_walls);
     walls_.spare = View<WallContact*>("wall_contacts", static_cast<std::size_t>(n) * n_walls);
     walls_.in_contact = View<int*>("wall_in_contact", n_walls > 0 ? n : 0);
+    walls_.near_valid = false;
   }
 
   // The particles that stay move, in their storage order, into storage of the new size; the contacts
@@ -410,8 +412,10 @@ class KokkosEngine final : public Engine {
   // ---- 3a: touching pairs --------------------------------------------------------------------------
   void find_touching_pairs() {
     const double contact_m = 2.0 * monomer_.radius_m;
-    if (!search_.candidates_valid(n_, p_, skin_m()))
+    if (!search_.candidates_valid(n_, p_, skin_m())) {
       search_.search(n_, p_, contact_m + skin_m(), contact_m, fast_mover_m_s(), step_count_);
+      walls_.near_valid = false;
+    }
     search_.filter(n_, p_.x, contact_m, slots_.partner, slots_.count, step_count_);
   }
 
@@ -425,6 +429,7 @@ class KokkosEngine final : public Engine {
     rebuild_slots();
     search_.permute(n_, locality_.from, locality_.to, spare_lists_, spare_ints_);
     if (search_.searched()) kernels::permute_rows<Space>(search_.x_at_search, spare_rows3_, locality_.from, n_);
+    walls_.near_valid = false;  // listed by stored index
   }
 
   // Every particle row moves from locality_.from(k) to k, its wall contacts with it, and the contacts
@@ -498,7 +503,8 @@ class KokkosEngine final : public Engine {
     // The energy channels are summed in the kernel (one pass, no per-contact energy terms stored).
     kernels::contact_forces<Space, Fx>(k, ledger_);
     if (!atomics) kernels::gather<Space>(n_, slots_, loads_, p_);
-    kernels::wall_forces<Space, Fx>({wall_law_, monomer_.radius_m, monomer_.inertia_kg_m2, config_.dt_s}, n_, p_, walls_,
+    if (!walls_.near_valid) kernels::list_particles_near_walls<Space>(n_, walls_, search_.x_at_search, monomer_.radius_m, skin_m());
+    kernels::wall_forces<Space, Fx>({wall_law_, monomer_.radius_m, monomer_.inertia_kg_m2, config_.dt_s}, p_, walls_,
                                     first_evaluation, ledger_);
   }
 

@@ -17,6 +17,10 @@ struct WallViews {
   ViewOf<Space, WallContact*> spare;     // the locality sort's target, swapped with contacts
   ViewOf<Space, int*> in_contact;        // per stored particle: bit k set while it is in contact with wall k
   int count = 0;
+  // The particles the walls can act on until the next search (list_particles_near_walls).
+  ViewOf<Space, int*> near;
+  int near_count = 0;
+  bool near_valid = false;
 };
 
 // The contact bits from the wall contacts themselves (after they were loaded).
@@ -61,25 +65,60 @@ void permute_wall_contacts(int n, WallViews<Space>& walls, const ViewOf<Space, i
   std::swap(walls.in_contact, spare_ints);
 }
 
+// The particles the walls can act on until the next candidate search, in storage order, into walls.near:
+// those in contact with a wall, and those whose centre was, at the search's positions x_at_search, less
+// than r + skin in front of a wall or anywhere behind it. While the search's candidates are kept no
+// particle has moved a skin since (fast_movers.hpp), and a wall's height changes by at most the move
+// (its normal is a unit vector to 1e-12, validate(); reach_m adds 1e-9 of a skin for that), so no other
+// particle can come within r of a wall's front, where a contact is made (wall_contact_may_act). A cake's
+// interior, most of its monomers, is then not visited at each step.
+template <class Space>
+void list_particles_near_walls(int n, WallViews<Space>& walls, const ViewOf<Space, double* [3]>& x_at_search, double radius_m,
+                               double skin_m) {
+  if (walls.count == 0) return;
+  ensure_extent(walls.near, "particles_near_walls", n);
+  const int count = walls.count;
+  const auto wall = walls.walls;
+  const auto in_contact = walls.in_contact;
+  const auto near = walls.near;
+  const double reach_m = radius_m + skin_m * (1.0 + 1e-9);
+  int listed = 0;
+  Kokkos::parallel_scan(
+      "dustagg::particles_near_walls", Kokkos::RangePolicy<Space>(0, n),
+      KOKKOS_LAMBDA(const int k, int& position, const bool final) {
+        bool close = in_contact(k) != 0;
+        for (int u = 0; u < count && !close; ++u) close = (row(x_at_search, k) - wall(u).point_m).dot(wall(u).normal) < reach_m;
+        if (!close) return;
+        if (final) near(position) = k;
+        ++position;
+      },
+      listed);
+  walls.near_count = listed;
+  walls.near_valid = true;
+}
+
 struct WallPhysics {
   ContactLaw law;  // the sphere-wall law
   double radius_m, inertia_kg_m2, dt_s;
 };
 
-// Adds every wall's force and torque to the particles' and books the walls' energy terms; the effects
-// are the effect set Fx's constants.
+// Adds every wall's force and torque to the particles' and books the walls' energy terms, for the
+// particles near the walls (walls.near, listed since the last search); the effects are the effect set
+// Fx's constants.
 template <class Space, class Fx>
-void wall_forces(const WallPhysics& s, int n, const ParticleViews<Space>& p, const WallViews<Space>& walls,
+void wall_forces(const WallPhysics& s, const ParticleViews<Space>& p, const WallViews<Space>& walls,
                  bool first_evaluation, const DeviceLedger<Space>& ledger) {
   if (walls.count == 0) return;
   const int count = walls.count;
   const auto wall = walls.walls;
   const auto wc = walls.contacts;
   const auto in_contact = walls.in_contact;
+  const auto near = walls.near;
   const auto x = p.x, x_old = p.x_old, w = p.w, t_old = p.t_old, f = p.f, t = p.t;
   const auto q = p.q;
   ledger.sum(
-      "dustagg::wall_forces", 0, n, p.group, KOKKOS_LAMBDA(const int k, const EnergySum<Space>& sum) {
+      "dustagg::wall_forces", 0, walls.near_count, p.group, KOKKOS_LAMBDA(const int listed, const EnergySum<Space>& sum) {
+        const int k = near(listed);
         // The walls whose step can do something (the others would add zeros), from the particle's contact
         // bits and its position, without reading its wall contacts; most particles of a cake have none.
         const Vec3 xp = row(x, k);

@@ -73,27 +73,37 @@ TEST_P(Equivalence, TwoGrainCollisionsFollowTheReferenceStepByStep) {
 }
 
 TEST_P(Equivalence, WallImpactsFollowTheReferenceStepByStep) {
-  // A spinning monomer hitting a floor at 45 degrees, 2 m/s: wall rolling, sliding and twisting.
+  // A spinning monomer hitting a floor at 45 degrees, 2 m/s: wall rolling, sliding and twisting. And
+  // one falling straight down from 1.02 skins above the floor: the Kokkos engine's walls act only on the
+  // particles listed near them at the last search (kernels/wall_forces.hpp), and this one is listed only
+  // by the search made when it has fallen a skin, some ten steps before it touches (sooner than the
+  // next locality sort, which lists anew too).
   const Material mat = silicate();
   const Effects effect_sets[] = {{DampingModel::viscoelastic, true, true, true}, {DampingModel::none, false, false, false}};
-  for (const Effects& effects : effect_sets) {
-    const EngineConfig config{mat, effects, characteristic_scales(mat).dt_default_s, 12,
-                              {Wall{Vec3::Zero(), Vec3::UnitY(), 1e300}}, {}};
-    Particles start;
-    start.add(Vec3(0, mat.radius_m, 0), Vec3(std::sqrt(2.0), -std::sqrt(2.0), 0), Vec3(0, 2.0, 1.0) / mat.radius_m);
-    reference::ReferenceEngine oracle(config, start);
-    const auto engine = make_kokkos_engine(GetParam(), config, start);
-    double worst = 0.0;
-    for (int step = 0; step < 400; ++step) {
-      oracle.step();
-      engine->step();
-      const Particles &a = oracle.particles(), &b = engine->particles();
-      worst = std::max(worst, relative_difference(a.position_m[0], b.position_m[0], mat.radius_m));
-      worst = std::max(worst, relative_difference(a.velocity_m_s[0], b.velocity_m_s[0], 2.0));
-      worst = std::max(worst, relative_difference(a.angular_velocity_rad_s[0], b.angular_velocity_rad_s[0], 2.0 / mat.radius_m));
+  for (const double gap_skins : {0.0, 1.02})
+    for (const Effects& effects : effect_sets) {
+      const EngineConfig config{mat, effects, characteristic_scales(mat).dt_default_s, 12,
+                                {Wall{Vec3::Zero(), Vec3::UnitY(), 1e300}}, {}};
+      const double skin_m = config.numerics.skin_radii * mat.radius_m;
+      Particles start;
+      const Vec3 velocity_m_s = gap_skins > 0.0 ? Vec3(0.0, -2.0, 0.0) : Vec3(std::sqrt(2.0), -std::sqrt(2.0), 0.0);
+      start.add(Vec3(0, mat.radius_m + gap_skins * skin_m, 0), velocity_m_s, Vec3(0, 2.0, 1.0) / mat.radius_m);
+      reference::ReferenceEngine oracle(config, start);
+      const auto engine = make_kokkos_engine(GetParam(), config, start);
+      double worst = 0.0;
+      int steps_in_contact = 0;
+      for (int step = 0; step < (gap_skins > 0.0 ? 800 : 400); ++step) {
+        oracle.step();
+        engine->step();
+        const Particles &a = oracle.particles(), &b = engine->particles();
+        worst = std::max(worst, relative_difference(a.position_m[0], b.position_m[0], mat.radius_m));
+        worst = std::max(worst, relative_difference(a.velocity_m_s[0], b.velocity_m_s[0], 2.0));
+        worst = std::max(worst, relative_difference(a.angular_velocity_rad_s[0], b.angular_velocity_rad_s[0], 2.0 / mat.radius_m));
+        steps_in_contact += oracle.observe().wall_bits[0] != 0;
+      }
+      EXPECT_LT(worst, trajectory_tolerance) << GetParam() << ", tangential " << effects.rolling << ", gap " << gap_skins;
+      EXPECT_GT(steps_in_contact, 10) << "the monomer did not meet the floor (gap " << gap_skins << " skins; a bounce lasts some 25 steps)";
     }
-    EXPECT_LT(worst, trajectory_tolerance) << GetParam() << ", tangential " << effects.rolling;
-  }
 }
 
 // Every set of the list is accepted (the dispatch instantiates each of them).
