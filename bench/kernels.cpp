@@ -119,8 +119,7 @@ void kokkos_rebuild(benchmark::State& state, const std::string& kind) {
   KokkosEngine<Space, FullViscoelastic> engine(full_model(), sample(kind, state.range(0)), "bench");
   engine.step();
   for (auto _ : state) {
-    engine.find_touching_pairs();
-    engine.update_contacts();
+    engine.update_contacts(engine.find_touching_pairs());
     Kokkos::fence();
   }
   set_counters(state, engine.particles().size(), engine.contacts().size());

@@ -22,8 +22,12 @@ template <class Space>
 struct ContactGeometry {
   ViewOf<Space, double* [3]> normal;
   ViewOf<Space, double*> distance, radius;
+  // How many contacts the last measurement found stretched beyond breaking: left on the device, read
+  // with the step's new touching pairs in one wait (NeighbourSearch::filter).
+  ViewOf<Space, int> broken;
   explicit ContactGeometry(int capacity = 0)
-      : normal("contact_normal", capacity), distance("contact_distance", capacity), radius("contact_radius", capacity) {}
+      : normal("contact_normal", capacity), distance("contact_distance", capacity), radius("contact_radius", capacity),
+        broken("broken_contacts") {}
 };
 
 // Per particle its contacts, sorted by partner original id; beside each slot its partner's stored index,
@@ -79,9 +83,8 @@ __attribute__((flatten)) int measure_in_lanes(const Rows& x, const Arrays& a, in
 // The host form of measure_contacts: batches of lane_count contacts in SIMD lanes, the last, incomplete
 // one contact by contact.
 template <class Space, class Fx>
-int measure_contacts_in_lanes(const PairPhysics& s, int n_contacts, const ViewOf<Space, double* [3]>& x,
-                              const ContactArrays<Space, Fx>& a, const ContactGeometry<Space>& g) {
-  int broken = 0;
+void measure_contacts_in_lanes(const PairPhysics& s, int n_contacts, const ViewOf<Space, double* [3]>& x,
+                               const ContactArrays<Space, Fx>& a, const ContactGeometry<Space>& g) {
 #if defined(DUSTAGG_HOST_LANES)
   const ContactLaw law = s.law;
   const double r = s.radius_m;
@@ -97,31 +100,28 @@ int measure_contacts_in_lanes(const PairPhysics& s, int n_contacts, const ViewOf
         for (int c = c0; c < n_contacts; ++c)
           if (jkr_contact_breaks(law, measure(x, a.ci(c), a.cj(c), c, g, law, r))) ++count;
       },
-      broken);
+      Kokkos::Sum<int, typename Space::memory_space>(g.broken));
 #else
   (void)s, (void)n_contacts, (void)x, (void)a, (void)g;
 #endif
-  return broken;
 }
 
 // Every contact's geometry at the current positions, in a loop of its own: its short body lets a core
 // overlap the chains of divisions and square roots (distance, normal, Newton iterations) of consecutive
 // contacts, which the long force kernel cannot, and the force kernel then reads no partner positions.
-// Returns how many contacts are stretched beyond breaking.
+// Counts the contacts stretched beyond breaking into g.broken, on the device.
 template <class Space, class Fx>
-int measure_contacts(const PairPhysics& s, int n_contacts, const ViewOf<Space, double* [3]>& x, const ContactArrays<Space, Fx>& a,
-                     const ContactGeometry<Space>& g) {
+void measure_contacts(const PairPhysics& s, int n_contacts, const ViewOf<Space, double* [3]>& x, const ContactArrays<Space, Fx>& a,
+                      const ContactGeometry<Space>& g) {
   if (contacts_in_lanes<Space>()) return measure_contacts_in_lanes(s, n_contacts, x, a, g);
   const ContactLaw law = s.law;
   const double r = s.radius_m;
-  int broken = 0;
   Kokkos::parallel_reduce(
       "dustagg::contact_geometry", Kokkos::RangePolicy<Space>(0, n_contacts),
       KOKKOS_LAMBDA(const int c, int& count) {
         if (jkr_contact_breaks(law, measure(x, a.ci(c), a.cj(c), c, g, law, r))) ++count;
       },
-      broken);
-  return broken;
+      Kokkos::Sum<int, typename Space::memory_space>(g.broken));
 }
 
 // The losses of the contacts that break at this geometry (physics.md §2.4, contact_interaction.hpp),

@@ -93,16 +93,17 @@ class KokkosEngine final : public Engine {
     std::swap(p_.t_old, p_.t);
     std::swap(p_.x_old, p_.x);
     geometry_valid_ = false;
-    search_.largest_move2 = kernels::predict<Space>(integrator(), n_, p_, search_.x_at_search);
-    find_touching_pairs();
-    update_contacts();
+    const double measured_move2 = kernels::predict<Space>(integrator(), n_, p_, search_.x_at_search, !next_move_known_);
+    search_.largest_move2 = next_move_known_ ? next_move2_ : measured_move2;
+    update_contacts(find_touching_pairs());
     compute_forces(false);
-    const int first_non_finite = kernels::correct<Space>(integrator(), n_, p_);
+    const kernels::Corrected corrected = kernels::correct<Space>(integrator(), n_, p_, search_.x_at_search);
+    next_move2_ = corrected.next_move2, next_move_known_ = true;
     ++step_count_;
     host_valid_ = false;
-    if (first_non_finite < n_) {
+    if (corrected.first_non_finite < n_) {
       auto id = kernels::host_copy(p_.id);
-      throw NonFiniteState(static_cast<std::size_t>(id(first_non_finite)), step_count_);
+      throw NonFiniteState(static_cast<std::size_t>(id(corrected.first_non_finite)), step_count_);
     }
   }
 
@@ -238,6 +239,7 @@ class KokkosEngine final : public Engine {
     rebuild_slots();
     search_.forget();
     walls_.near_valid = false;
+    next_move_known_ = false;
     geometry_valid_ = false;
     if (ledger_.groups() != static_cast<int>(s.ledgers.size())) ledger_ = kernels::DeviceLedger<Space>(static_cast<int>(s.ledgers.size()));
     ledger_.write(s.ledgers);
@@ -368,6 +370,7 @@ class KokkosEngine final : public Engine {
     n_ = kept;
     rebuild_slots();
     search_.forget();
+    next_move_known_ = false;
     geometry_valid_ = false;
     host_valid_ = false;
   }
@@ -410,13 +413,17 @@ class KokkosEngine final : public Engine {
   }
 
   // ---- 3a: touching pairs --------------------------------------------------------------------------
-  void find_touching_pairs() {
+  // The new touching pairs, and this step's geometry of every contact; returns how many contacts break.
+  // The geometry pass leaves its count on the device, and the look for new pairs brings both home in one
+  // wait.
+  int find_touching_pairs() {
     const double contact_m = 2.0 * monomer_.radius_m;
     if (!search_.candidates_valid(n_, p_, skin_m())) {
       search_.search(n_, p_, contact_m + skin_m(), contact_m, fast_mover_m_s(), step_count_);
       walls_.near_valid = false;
     }
-    search_.filter(n_, p_.x, contact_m, slots_.partner, slots_.count, step_count_);
+    measure_contacts();
+    return search_.filter(n_, p_.x, contact_m, slots_.partner, slots_.count, geometry_.broken, step_count_);
   }
 
   // ---- locality ------------------------------------------------------------------------------------
@@ -452,9 +459,8 @@ class KokkosEngine final : public Engine {
     rebuild_slots();
   }
 
-  void update_contacts() {
-    // This step's geometry of every contact, which also tells how many break.
-    const int broken = measure_contacts();
+  // broken: how many contacts this step's geometry (find_touching_pairs) stretched beyond breaking.
+  void update_contacts(int broken) {
     if (broken == 0) {
       if (append_new_contacts(/*initial=*/false) > 0) rebuild_slots();  // unchanged contacts keep their slots
       return;
@@ -469,10 +475,9 @@ class KokkosEngine final : public Engine {
     rebuild_slots();
   }
 
-  int measure_contacts() {
-    const int broken = kernels::measure_contacts<Space, Fx>(pair_physics(), n_contacts_, p_.x, cur_, geometry_);
+  void measure_contacts() {
+    kernels::measure_contacts<Space, Fx>(pair_physics(), n_contacts_, p_.x, cur_, geometry_);
     geometry_valid_ = true;
-    return broken;
   }
 
   // New contacts for the search's new touching pairs, appended in (i, j) order; returns how many. Each
@@ -529,6 +534,10 @@ class KokkosEngine final : public Engine {
   View<double* [4]> spare_rows4_;
   View<int**> spare_lists_;
   int n_contacts_ = 0;
+  // The largest squared move since the search that the next predictor will make, as the last corrector
+  // measured it; not known after a restore or a removal (the predictor then measures it).
+  double next_move2_ = 0.0;
+  bool next_move_known_ = false;
   kernels::DeviceLedger<Space> ledger_;  // one per group; read only by group_energies() and state()
   std::int64_t step_count_ = 0;
   mutable Particles host_;

@@ -158,18 +158,21 @@ struct NeighbourSearch {
   // The touching pairs (d < 2r) among the candidates that are not contacts yet, per particle in candidate
   // order, into new_pair_count and new_partners; a step in which nothing touches anew (most steps) ends
   // here. A contact's partner needs no distance check. slot_partner and slot_count: the contact slots.
-  void filter(int n, const ViewOf<Space, double* [3]>& x, double touch_m, const ViewOf<Space, int**>& slot_partner,
-              const ViewOf<Space, int*>& slot_count, std::int64_t step) {
+  // device_count: a count an earlier pass of the step left on the device (the broken contacts), read in
+  // the same wait as the new pairs (one wait a step for both on a GPU) and returned.
+  int filter(int n, const ViewOf<Space, double* [3]>& x, double touch_m, const ViewOf<Space, int**>& slot_partner,
+             const ViewOf<Space, int*>& slot_count, const ViewOf<Space, int>& device_count, std::int64_t step) {
     if (!free_valid) list_free(n, slot_partner, slot_count);
     const double touch2 = touch_m * touch_m;
     const auto free_in = free_candidates;
     const auto free_n = free_count;
     const auto count = new_pair_count;
     const auto partners = new_partners;
-    int overfull = 0;
+    int overfull = 0, carried = 0;
     Kokkos::parallel_reduce(
         "dustagg::new_touching_pairs", Kokkos::RangePolicy<Space>(0, n),
-        KOKKOS_LAMBDA(const int i, int& found_total, int& overfull_particles) {
+        KOKKOS_LAMBDA(const int i, int& found_total, int& overfull_particles, int& carried_count) {
+          if (i == 0) carried_count += device_count();
           int found = 0;
           for (int c = 0; c < free_n(i); ++c) {
             const int j = free_in(i, c);
@@ -182,11 +185,12 @@ struct NeighbourSearch {
           found_total += found;
           if (found > slots_per_particle) ++overfull_particles;
         },
-        n_new_pairs, overfull);
+        n_new_pairs, overfull, carried);
     // More new touching partners than a particle has slots cannot all become contacts: a capacity error.
     if (overfull > 0)
       throw std::runtime_error(
           fmt::format("contact capacity exceeded: a particle touches more than {} others at step {}", int(slots_per_particle), step));
+    return carried;
   }
 
   // Each particle's candidates that are not its contacts (a contact is known when i's slots hold j as a
