@@ -17,9 +17,10 @@ DUSTAGG_HD Vec3 predicted_position_m(const Vec3& position_m, const Vec3& velocit
 // The exact rotation by the mean angular velocity of the step, omega + tau_old dt / (2I): second-order
 // like the position update, and the quaternion stays a rotation (physics.md §10.5). It turns q by the
 // unit quaternion (cos h, sin h spin/|spin|), h = |spin| dt / 2. A monomer's h is small (one of 0.6 um
-// rolling at 15 m/s turns by 1.3e-3 rad in a 1e-10 s step), so for h < 0.1 cos h and sin h / |spin| come
-// from their Taylor series to h^8, exact to round-off there (the first term left out, h^10/10!, is below
-// 3e-17): no sine, cosine or square root per particle. Larger turns take the closed form.
+// rolling at 15 m/s turns by 5e-3 rad in a step of the default 2e-10 s), so for h < 0.1 cos h and
+// sin h / |spin| come from their Taylor series to h^8, exact to round-off there (the first term left
+// out, h^10/10!, is below 3e-17): no sine, cosine or square root per particle. Larger turns take the
+// closed form.
 DUSTAGG_HD Quat rotated_orientation(const Quat& orientation, const Vec3& angular_velocity_rad_s, const Vec3& torque_old_Nm,
                                     double dt_s, double inertia_kg_m2) {
   const Vec3 spin = angular_velocity_rad_s + torque_old_Nm * (dt_s / (2.0 * inertia_kg_m2));
