@@ -1,13 +1,14 @@
 // The Kokkos engine: the step of physics.md §5.1 as parallel kernels on structure-of-arrays views,
 // templated on the execution space and on the effect set. It owns the storage and orders the passes,
 // one file each:
-//   integration.hpp       1, 2, 5: predictor with the exact rotation; corrector and finiteness check
+//   integration.hpp       1, 2, 5: predictor with the exact rotation; corrector, finiteness check and the
+//                         next predictor's move (so that a step waits twice for the device, not four times)
 //   neighbour_search.hpp  3a: hashed cell grid, skin candidates, the new touching pairs
 //   fast_movers.hpp       3a: when the skin candidates must be searched again
 //   contact_update.hpp    3b: contact geometry, broken contacts, survivors, new contacts, slots
 //   contact_forces.hpp    4: forces and torques per contact, energy channels
 //   gather.hpp            4: per-particle sums in partner order
-//   wall_forces.hpp       4: monomer-wall contacts
+//   wall_forces.hpp       4: monomer-wall contacts of the particles listed near the walls
 //   locality_sort.hpp     every 50 steps: Morton order of the particles, contacts by first particle
 //   particle_removal.hpp  on request: the particles and contacts that stay (erosion freezing)
 //   diagnostics.hpp       reductions read only on request
