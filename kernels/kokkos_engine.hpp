@@ -239,7 +239,6 @@ class KokkosEngine final : public Engine {
     if (!s.storage_order.empty()) restore_storage_order(s.storage_order);
     rebuild_slots();
     search_.forget();
-    walls_.near_valid = false;
     next_move_known_ = false;
     geometry_valid_ = false;
     if (ledger_.groups() != static_cast<int>(s.ledgers.size())) ledger_ = kernels::DeviceLedger<Space>(static_cast<int>(s.ledgers.size()));
@@ -333,7 +332,6 @@ class KokkosEngine final : public Engine {
     walls_.contacts = View<WallContact*>("wall_contacts", static_cast<std::size_t>(n) * n_walls);
     walls_.spare = View<WallContact*>("wall_contacts", static_cast<std::size_t>(n) * n_walls);
     walls_.in_contact = View<int*>("wall_in_contact", n_walls > 0 ? n : 0);
-    walls_.near_valid = false;
   }
 
   // The particles that stay move, in their storage order, into storage of the new size; the contacts
@@ -419,10 +417,8 @@ class KokkosEngine final : public Engine {
   // wait.
   int find_touching_pairs() {
     const double contact_m = 2.0 * monomer_.radius_m;
-    if (!search_.candidates_valid(n_, p_, skin_m())) {
+    if (!search_.candidates_valid(n_, p_, skin_m()))
       search_.search(n_, p_, contact_m + skin_m(), contact_m, fast_mover_m_s(), step_count_);
-      walls_.near_valid = false;
-    }
     measure_contacts();
     return search_.filter(n_, p_.x, contact_m, slots_.partner, slots_.count, geometry_.broken, step_count_);
   }
@@ -437,7 +433,6 @@ class KokkosEngine final : public Engine {
     rebuild_slots();
     search_.permute(n_, locality_.from, locality_.to, spare_lists_, spare_ints_);
     if (search_.searched()) kernels::permute_rows<Space>(search_.x_at_search, spare_rows3_, locality_.from, n_);
-    walls_.near_valid = false;  // listed by stored index
   }
 
   // Every particle row moves from locality_.from(k) to k, its wall contacts with it, and the contacts
@@ -509,7 +504,8 @@ class KokkosEngine final : public Engine {
     // The energy channels are summed in the kernel (one pass, no per-contact energy terms stored).
     kernels::contact_forces<Space, Fx>(k, ledger_);
     if (!atomics) kernels::gather<Space>(n_, slots_, loads_, p_);
-    if (!walls_.near_valid) kernels::list_particles_near_walls<Space>(n_, walls_, search_.x_at_search, monomer_.radius_m, skin_m());
+    if (walls_.near_for != search_.version)
+      kernels::list_particles_near_walls<Space>(n_, walls_, search_.x_at_search, search_.version, monomer_.radius_m, skin_m());
     kernels::wall_forces<Space, Fx>({wall_law_, monomer_.radius_m, monomer_.inertia_kg_m2, config_.dt_s}, p_, walls_,
                                     first_evaluation, ledger_);
   }

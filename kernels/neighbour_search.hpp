@@ -4,6 +4,7 @@
 // contacts yet down to the pairs that touch (d < 2r). Pairs are i < j by original id, lists in that order.
 #pragma once
 
+#include <cstdint>
 #include <fmt/format.h>
 #include <stdexcept>
 
@@ -71,12 +72,15 @@ struct NeighbourSearch {
   ViewOf<Space, double* [3]> x_at_search;
   double largest_move2 = 0.0;
   FastMovers<Space> movers;  // which particles moved fast at the search (fast_movers.hpp)
+  // Changes whenever x_at_search or the storage order does (a search, a permutation, forget()): what
+  // was made from them (the walls' list of the particles near them) is stale while it differs.
+  std::uint64_t version = 1;
   // The cell grid: particles counting-sorted by hashed cell.
   ViewOf<Space, int*> bucket_start, bucket_fill, sorted;
   CellHash hash{};
 
   bool searched() const { return candidate_count.extent(0) != 0; }
-  void forget() { candidate_count = ViewOf<Space, int*>(); }  // positions changed wholesale: search afresh
+  void forget() { candidate_count = ViewOf<Space, int*>(), ++version; }  // positions changed wholesale: search afresh
 
   // The moves of each kind are looked at only when the largest alone passes half the skin (below that,
   // no two particles can have moved a skin together).
@@ -104,6 +108,7 @@ struct NeighbourSearch {
     Kokkos::deep_copy(fill, 0);
     Kokkos::deep_copy(x_at_search, x);
     largest_move2 = 0.0;
+    ++version;
     Kokkos::parallel_for(
         "dustagg::cell_count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
           Kokkos::atomic_add(&start(h(group_cell(group(k), x(k, 0), width), cell_index(x(k, 1), width), cell_index(x(k, 2), width)) + 1), 1);
@@ -219,6 +224,7 @@ struct NeighbourSearch {
   // no new search. spare_lists and spare_counts: scratch of the same shapes, swapped in.
   void permute(int n, const ViewOf<Space, int*>& from, const ViewOf<Space, int*>& to, ViewOf<Space, int**>& spare_lists,
                ViewOf<Space, int*>& spare_counts) {
+    ++version;
     if (!searched()) return;
     if (spare_lists.extent(0) != candidates.extent(0))
       spare_lists = ViewOf<Space, int**>(Kokkos::view_alloc(Kokkos::WithoutInitializing, candidates.label()), n,

@@ -3,6 +3,8 @@
 // wall by wall, as the reference engine does.
 #pragma once
 
+#include <cstdint>
+
 #include "energy_channels.hpp"
 #include "views.hpp"
 
@@ -17,10 +19,11 @@ struct WallViews {
   ViewOf<Space, WallContact*> spare;     // the locality sort's target, swapped with contacts
   ViewOf<Space, int*> in_contact;        // per stored particle: bit k set while it is in contact with wall k
   int count = 0;
-  // The particles the walls can act on until the next search (list_particles_near_walls).
+  // The particles the walls can act on until the next search (list_particles_near_walls), made for the
+  // search's version near_for.
   ViewOf<Space, int*> near;
   int near_count = 0;
-  bool near_valid = false;
+  std::uint64_t near_for = 0;
 };
 
 // The contact bits from the wall contacts themselves (after they were loaded).
@@ -73,8 +76,9 @@ void permute_wall_contacts(int n, WallViews<Space>& walls, const ViewOf<Space, i
 // particle can come within r of a wall's front, where a contact is made (wall_contact_may_act). A cake's
 // interior, most of its monomers, is then not visited at each step.
 template <class Space>
-void list_particles_near_walls(int n, WallViews<Space>& walls, const ViewOf<Space, double* [3]>& x_at_search, double radius_m,
-                               double skin_m) {
+void list_particles_near_walls(int n, WallViews<Space>& walls, const ViewOf<Space, double* [3]>& x_at_search,
+                               std::uint64_t search_version, double radius_m, double skin_m) {
+  walls.near_for = search_version;
   if (walls.count == 0) return;
   ensure_extent(walls.near, "particles_near_walls", n);
   const int count = walls.count;
@@ -94,7 +98,6 @@ void list_particles_near_walls(int n, WallViews<Space>& walls, const ViewOf<Spac
       },
       listed);
   walls.near_count = listed;
-  walls.near_valid = true;
 }
 
 struct WallPhysics {
