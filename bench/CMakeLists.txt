@@ -33,3 +33,8 @@ add_test(NAME bench.gpu_check_quick_on_host
          COMMAND sh -c "rm -rf '${gpu_check_quick}' && '${PROJECT_SOURCE_DIR}/bench/gpu_check.sh' --prebuilt '${CMAKE_BINARY_DIR}' \
                         --backend kokkos-serial --quick --output '${gpu_check_quick}'")
 set_tests_properties(bench.gpu_check_quick_on_host PROPERTIES LABELS "bench;slow")
+# Kernel times by name, loaded into any program through Kokkos Tools (bench/kernel_times.cpp).
+add_library(dustagg_kernel_times MODULE kernel_times.cpp)
+add_test(NAME bench.kernel_times_count_the_steps
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_kernel_times.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/examples
+                 ${CMAKE_CURRENT_BINARY_DIR}/kernel_times_check)
