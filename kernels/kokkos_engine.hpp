@@ -417,8 +417,7 @@ class KokkosEngine final : public Engine {
   // wait.
   int find_touching_pairs() {
     const double contact_m = 2.0 * monomer_.radius_m;
-    if (!search_.candidates_valid(n_, p_, skin_m()))
-      search_.search(n_, p_, contact_m + skin_m(), contact_m, fast_mover_m_s(), step_count_);
+    search_.renew(n_, p_, contact_m, skin_m(), fast_mover_m_s(), step_count_);
     measure_contacts();
     return search_.filter(n_, p_.x, contact_m, slots_.partner, slots_.count, geometry_.broken, step_count_);
   }

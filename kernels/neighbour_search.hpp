@@ -54,6 +54,30 @@ inline CellHash make_cell_hash(int buckets) {
   return {25, 5, mask};
 }
 
+// The cell grid as the kernels read it: particles counting-sorted by hashed cell (bucket b holds
+// order(start(b)) .. order(start(b + 1) - 1)) at the positions `at`, in cells of `width`.
+template <class Space>
+struct CellGrid {
+  ViewOf<Space, int*> start, order;
+  ViewOf<Space, double* [3]> at;
+  ViewOf<Space, int*> group;
+  CellHash hash;
+  double width;
+
+  // Calls visit(j) for every particle j in the 27 cells around particle i's (of i's group): all those
+  // within `width` of it, and some further away.
+  template <class Visit>
+  KOKKOS_INLINE_FUNCTION void for_each_near(int i, const Visit& visit) const {
+    const std::int64_t cx = group_cell(group(i), at(i, 0), width), cy = cell_index(at(i, 1), width), cz = cell_index(at(i, 2), width);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const int b = hash(cx + dx, cy + dy, cz + dz);
+          for (int k = start(b); k < start(b + 1); ++k) visit(order(k));
+        }
+  }
+};
+
 // The search's buffers and what it found. A pair can have come from beyond 2r + skin to within 2r unseen
 // only if the two together moved more than the skin since the search.
 template <class Space>
@@ -72,6 +96,7 @@ struct NeighbourSearch {
   ViewOf<Space, double* [3]> x_at_search;
   double largest_move2 = 0.0;
   FastMovers<Space> movers;  // which particles moved fast at the search (fast_movers.hpp)
+  std::int64_t searches_around_movers = 0;  // how many searches were around the movers alone
   // Changes whenever x_at_search or the storage order does (a search, a permutation, forget()): what
   // was made from them (the walls' list of the particles near them) is stale while it differs.
   std::uint64_t version = 1;
@@ -82,36 +107,142 @@ struct NeighbourSearch {
   bool searched() const { return candidate_count.extent(0) != 0; }
   void forget() { candidate_count = ViewOf<Space, int*>(), ++version; }  // positions changed wholesale: search afresh
 
-  // The moves of each kind are looked at only when the largest alone passes half the skin (below that,
-  // no two particles can have moved a skin together).
-  bool candidates_valid(int n, const ParticleViews<Space>& p, double skin_m) const {
-    if (!searched()) return false;
-    if (largest_move2 < 0.25 * skin_m * skin_m) return true;
-    if (!(largest_move2 < skin_m * skin_m)) return false;  // also NaN
-    return movers.top_moves(n, p.x, x_at_search, p.id).candidates_hold(skin_m, movers.gap_m);
+  // Searches again where the candidates need it (contact_m: 2r; reach: 2r + skin): nowhere while no pair
+  // can have met unseen (fast_movers.hpp), else around the movers and the particles that moved a quarter
+  // of the skin while they are few, else everywhere. A quarter, not the half that would do: the movers
+  // may then move three quarters of the skin, not half, before the next search (it halves the searches
+  // of an erosion run, bench/README.md). The moves of each kind are looked at only when the largest
+  // alone passes half the skin (below that, no two particles can have moved a skin together).
+  void renew(int n, const ParticleViews<Space>& p, double contact_m, double skin_m, double fast_m_s, std::int64_t step) {
+    const double reach_m = contact_m + skin_m, half2 = 0.25 * skin_m * skin_m, far2 = 0.0625 * skin_m * skin_m;
+    if (searched() && largest_move2 < half2) return;
+    if (searched() && largest_move2 == largest_move2) {  // not NaN
+      const TopMoves top = movers.top_moves(n, p.x, x_at_search, p.id, far2);
+      if (top.candidates_hold(skin_m, movers.gap_m)) return;
+      if (movers.count > 0 && movers.count + top.far_slow <= FastMovers<Space>::max_movers) {
+        search_around_movers(n, p, reach_m, contact_m, far2, step);
+        return;
+      }
+    }
+    search(n, p, reach_m, contact_m, fast_m_s, step);
   }
 
   // Every particle's candidates within `reach` (2r + skin), from the cell grid of that width; the
   // particles faster than fast_m_s become the movers (contact_m: 2r, for their gap).
   void search(int n, const ParticleViews<Space>& p, double reach_m, double contact_m, double fast_m_s, std::int64_t step) {
-    const double width = reach_m, reach2 = reach_m * reach_m;
     int buckets = 128;
     while (buckets < 2 * n) buckets *= 2;
     if (static_cast<int>(bucket_start.extent(0)) != buckets + 1 || !searched()) allocate(n, buckets);
-    const CellHash h = hash;
+    Kokkos::deep_copy(x_at_search, p.x);
+    const CellGrid<Space> grid = bin(n, p.group, reach_m);
+    const double reach2 = reach_m * reach_m;
     const auto x = p.x;
     const auto id = p.id, group = p.group;
-    const auto start = bucket_start, fill = bucket_fill, order = sorted;
     const auto found_in = candidates;
     const auto found_count = candidate_count;
+    int most = 0;
+    Kokkos::parallel_reduce(
+        "dustagg::candidate_pairs", Kokkos::RangePolicy<Space>(0, n),
+        KOKKOS_LAMBDA(const int i, int& largest) {
+          int found = 0;
+          grid.for_each_near(i, [&](const int j) {
+            if (id(j) <= id(i)) return;        // each pair once, the lower original id first
+            if (group(j) != group(i)) return;  // a hash collision with another ensemble member
+            const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
+            if (!(ddx * ddx + ddy * ddy + ddz * ddz < reach2)) return;  // NaN is never a candidate
+            if (found < candidates_per_particle) {
+              int u = found;  // insertion into the sorted list
+              for (; u > 0 && id(found_in(i, u - 1)) > id(j); --u) found_in(i, u) = found_in(i, u - 1);
+              found_in(i, u) = j;
+            }
+            ++found;
+          });
+          found_count(i) = found;
+          if (found > largest) largest = found;
+        },
+        Kokkos::Max<int>(most));
+    check_capacity(most, step);
+    movers.classify(n, p, reach_m, contact_m, fast_m_s);
+    largest_move2 = 0.0;
+    free_valid = false;
+    ++version;
+  }
+
+  // The candidates searched again around the movers and the particles that moved far2 (squared) or
+  // more since their search positions, which join the movers. Each particle's candidates are the partners
+  // within reach at the two particles' own search positions x_at_search: a pair that was not a candidate
+  // then can have come within 2r only if the two moved the skin together since, which the test of the
+  // moves (each particle's from its own x_at_search) rules out. So the movers' search positions become
+  // their present ones, every pair with a mover is dropped and found anew against the grid of the search
+  // positions, and the pairs of two others stay as the last search found them.
+  void search_around_movers(int n, const ParticleViews<Space>& p, double reach_m, double contact_m, double far2, std::int64_t step) {
+    const auto x = p.x, at = x_at_search;
+    const auto id = p.id, group = p.group;
+    if (movers.add_far_movers(n, x, at, id, far2) > FastMovers<Space>::max_movers)
+      throw std::logic_error("search around the movers: more movers than FastMovers::max_movers");
+    const auto flag = movers.is_mover;
+    const auto listed = movers.movers;
+    Kokkos::parallel_for(
+        "dustagg::movers_to_search", Kokkos::RangePolicy<Space>(0, movers.count), KOKKOS_LAMBDA(const int m) {
+          set_row(at, listed(m), row(x, listed(m)));
+        });
+    movers.measure_gap(at, group, reach_m, contact_m);
+    const CellGrid<Space> grid = bin(n, group, reach_m);
+    const auto found_in = candidates;
+    const auto found_count = candidate_count;
+    Kokkos::parallel_for(
+        "dustagg::drop_mover_pairs", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
+          int kept = 0;
+          if (!flag(id(i)))
+            for (int c = 0; c < found_count(i); ++c)
+              if (!flag(id(found_in(i, c)))) found_in(i, kept++) = found_in(i, c);
+          found_count(i) = kept;
+        });
+    const double reach2 = reach_m * reach_m;
+    Kokkos::parallel_for(
+        "dustagg::mover_pairs", Kokkos::RangePolicy<Space>(0, movers.count), KOKKOS_LAMBDA(const int m) {
+          const int k = listed(m);
+          grid.for_each_near(k, [&](const int j) {
+            if (j == k || group(j) != group(k)) return;
+            if (flag(id(j)) && id(j) < id(k)) return;  // a pair of movers is found by its lower id
+            if (!((row(at, k) - row(at, j)).squaredNorm() < reach2)) return;
+            const int lower = id(k) < id(j) ? k : j, higher = lower == k ? j : k;
+            const int u = Kokkos::atomic_fetch_add(&found_count(lower), 1);
+            if (u < candidates_per_particle) found_in(lower, u) = higher;
+          });
+        });
+    int most = 0;
+    Kokkos::parallel_reduce(
+        "dustagg::sort_candidates", Kokkos::RangePolicy<Space>(0, n),
+        KOKKOS_LAMBDA(const int i, int& largest) {
+          const int listed_here = found_count(i) < candidates_per_particle ? found_count(i) : candidates_per_particle;
+          for (int c = 1; c < listed_here; ++c) {  // the appended pairs, in the order of ids
+            const int j = found_in(i, c);
+            int u = c;
+            for (; u > 0 && id(found_in(i, u - 1)) > id(j); --u) found_in(i, u) = found_in(i, u - 1);
+            found_in(i, u) = j;
+          }
+          if (found_count(i) > largest) largest = found_count(i);
+        },
+        Kokkos::Max<int>(most));
+    check_capacity(most, step);
+    free_valid = false;
+    ++version;
+    ++searches_around_movers;
+  }
+
+  // The cell grid of the search positions x_at_search, in cells of `width`.
+  CellGrid<Space> bin(int n, const ViewOf<Space, int*>& group, double width) {
+    const int buckets = static_cast<int>(bucket_start.extent(0)) - 1;
+    const CellGrid<Space> grid{bucket_start, sorted, x_at_search, group, hash, width};
+    const auto at = x_at_search;
+    const auto start = bucket_start, fill = bucket_fill, order = sorted;
+    const CellHash h = hash;
     Kokkos::deep_copy(start, 0);
     Kokkos::deep_copy(fill, 0);
-    Kokkos::deep_copy(x_at_search, x);
-    largest_move2 = 0.0;
-    ++version;
     Kokkos::parallel_for(
         "dustagg::cell_count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
-          Kokkos::atomic_add(&start(h(group_cell(group(k), x(k, 0), width), cell_index(x(k, 1), width), cell_index(x(k, 2), width)) + 1), 1);
+          Kokkos::atomic_add(&start(h(group_cell(group(k), at(k, 0), width), cell_index(at(k, 1), width), cell_index(at(k, 2), width)) + 1), 1);
         });
     Kokkos::parallel_scan(
         "dustagg::cell_offsets", Kokkos::RangePolicy<Space>(0, buckets + 1),
@@ -122,42 +253,16 @@ struct NeighbourSearch {
         });
     Kokkos::parallel_for(
         "dustagg::cell_fill", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
-          const int b = h(group_cell(group(k), x(k, 0), width), cell_index(x(k, 1), width), cell_index(x(k, 2), width));
+          const int b = h(group_cell(group(k), at(k, 0), width), cell_index(at(k, 1), width), cell_index(at(k, 2), width));
           order(start(b) + Kokkos::atomic_fetch_add(&fill(b), 1)) = k;
         });
-    int most = 0;
-    Kokkos::parallel_reduce(
-        "dustagg::candidate_pairs", Kokkos::RangePolicy<Space>(0, n),
-        KOKKOS_LAMBDA(const int i, int& largest) {
-          const std::int64_t cx = group_cell(group(i), x(i, 0), width), cy = cell_index(x(i, 1), width), cz = cell_index(x(i, 2), width);
-          int found = 0;
-          for (int dx = -1; dx <= 1; ++dx)
-            for (int dy = -1; dy <= 1; ++dy)
-              for (int dz = -1; dz <= 1; ++dz) {
-                const int b = h(cx + dx, cy + dy, cz + dz);
-                for (int k = start(b); k < start(b + 1); ++k) {
-                  const int j = order(k);
-                  if (id(j) <= id(i)) continue;        // each pair once, the lower original id first
-                  if (group(j) != group(i)) continue;  // a hash collision with another ensemble member
-                  const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
-                  if (!(ddx * ddx + ddy * ddy + ddz * ddz < reach2)) continue;  // NaN is never a candidate
-                  if (found < candidates_per_particle) {
-                    int u = found;  // insertion into the sorted list
-                    for (; u > 0 && id(found_in(i, u - 1)) > id(j); --u) found_in(i, u) = found_in(i, u - 1);
-                    found_in(i, u) = j;
-                  }
-                  ++found;
-                }
-              }
-          found_count(i) = found;
-          if (found > largest) largest = found;
-        },
-        Kokkos::Max<int>(most));
-    free_valid = false;
+    return grid;
+  }
+
+  static void check_capacity(int most, std::int64_t step) {
     if (most > candidates_per_particle)
       throw std::runtime_error(fmt::format("more than {} particles within 2r + skin of one particle at step {} (overlapping state?)",
                                            int(candidates_per_particle), step));
-    movers.classify(n, p, contact_m, fast_m_s);
   }
 
   // The touching pairs (d < 2r) among the candidates that are not contacts yet, per particle in candidate

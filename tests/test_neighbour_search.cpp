@@ -53,14 +53,11 @@ kernels::ParticleViews<Space> particle_views(const std::vector<Vec3>& x, const s
   return p;
 }
 
-// The search's candidates as original-id pairs, each list checked to be sorted by id as the contact
+// The candidates of a search as original-id pairs, each list checked to be sorted by id as the contact
 // update relies on.
-Pairs searched(const std::vector<Vec3>& x, const std::vector<int>& group, double reach) {
-  const int n = static_cast<int>(x.size());
-  const kernels::ParticleViews<Space> p = particle_views(x, group);
+Pairs candidate_pairs(const kernels::NeighbourSearch<Space>& search, const kernels::ParticleViews<Space>& p) {
+  const int n = static_cast<int>(p.id.extent(0));
   auto hid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
-  kernels::NeighbourSearch<Space> search;
-  search.search(n, p, reach, reach, std::numeric_limits<double>::infinity(), 0);
   auto candidates = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.candidates);
   auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.candidate_count);
   Pairs pairs;
@@ -73,6 +70,13 @@ Pairs searched(const std::vector<Vec3>& x, const std::vector<int>& group, double
     }
   }
   return pairs;
+}
+
+Pairs searched(const std::vector<Vec3>& x, const std::vector<int>& group, double reach) {
+  const kernels::ParticleViews<Space> p = particle_views(x, group);
+  kernels::NeighbourSearch<Space> search;
+  search.search(static_cast<int>(x.size()), p, reach, reach, std::numeric_limits<double>::infinity(), 0);
+  return candidate_pairs(search, p);
 }
 
 TEST(NeighbourSearch, MatchesBruteForceOnRandomClouds) {
@@ -128,7 +132,7 @@ TEST(NeighbourSearch, FastMoversFarApartKeepTheCandidatesLongerButNoPairCanMeetU
 }
 
 // The search marks the particles faster than the threshold and measures the gap between movers of one
-// group; a mover of another group at the same place does not shorten it.
+// group that are not candidates; a mover of another group at the same place does not shorten it.
 TEST(NeighbourSearch, MarksTheFastMoversAndMeasuresTheirGapWithinEachGroup) {
   const std::vector<Vec3> x{Vec3(0, 0, 0), Vec3(10, 0, 0), Vec3(0, 7, 0), Vec3(0.5, 0.5, 0), Vec3(10.2, 0, 0)};
   const std::vector<Vec3> v{Vec3(0, -20, 0), Vec3(0, -20, 0), Vec3(0.1, 0, 0), Vec3(0, 0, 30), Vec3(0, -20, 0)};
@@ -137,10 +141,62 @@ TEST(NeighbourSearch, MarksTheFastMoversAndMeasuresTheirGapWithinEachGroup) {
   kernels::NeighbourSearch<Space> search;
   search.search(static_cast<int>(x.size()), p, 1.0, 0.25, 5.0, 0);
   EXPECT_EQ(search.movers.count, 4);  // all but particle 2
-  // Movers of group 0: particles 0, 1 and 3; the closest two are 0 and 3, sqrt(0.5) apart.
-  EXPECT_NEAR(search.movers.gap_m, std::sqrt(0.5) - 0.25, 1e-15);
+  // Movers of group 0: particles 0, 1 and 3. The closest two, 0 and 3, are candidates (sqrt(0.5) apart,
+  // within the reach of 1), so the gap is that of the closest two further apart, 1 and 3.
+  EXPECT_NEAR(search.movers.gap_m, (x[1] - x[3]).norm() - 0.25, 1e-14);
   auto flags = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.movers.is_mover);
   EXPECT_EQ((std::vector<int>{flags(0), flags(1), flags(2), flags(3), flags(4)}), (std::vector<int>{1, 1, 0, 1, 1}));
+}
+
+// A search around the movers: the slow particles that moved 0.3 or more join them, and every pair is a
+// candidate when its two particles were within reach at their own search positions, the movers' now
+// their present ones, the others' those of the first search. Twenty movers in one corner (so that movers
+// pair with movers too), with ids among the others' (so that pairs with a mover sit in the rows of
+// both), in two groups, all moved by 0.4, and the slow ones by up to 0.35 (0.2 on each axis), so that
+// some join and pairs within reach at the present positions differ.
+TEST(NeighbourSearch, ASearchAroundTheMoversFindsTheirPairsAtTheSearchPositions) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-4.0, 4.0), corner(-4.0, -2.5), jitter(-0.2, 0.2);
+  const int n = 500, movers = 20;
+  const auto is_mover = [](int k) { return k % 25 == 12; };
+  std::vector<Vec3> x(n), v(n, Vec3::Zero());
+  std::vector<int> group(n);
+  for (int k = 0; k < n; ++k) {
+    x[k] = is_mover(k) ? Vec3(corner(rng), corner(rng), corner(rng)) : Vec3(u(rng), u(rng), u(rng));
+    group[k] = k % 7 == 0 ? 1 : 0;
+    if (is_mover(k)) v[k] = Vec3(30.0, 0.0, 0.0);
+  }
+  const kernels::ParticleViews<Space> p = particle_views(x, group, v);
+  kernels::NeighbourSearch<Space> search;
+  search.search(n, p, 1.0, 0.25, 5.0, 0);
+  ASSERT_EQ(search.movers.count, movers);
+  std::vector<Vec3> now(n), at_search(n);
+  int joining = 0;
+  for (int k = 0; k < n; ++k) {
+    now[k] = x[k] + (is_mover(k) ? Vec3(0.4, 0.1, -0.1) : Vec3(jitter(rng), jitter(rng), jitter(rng)));
+    const bool joins = !is_mover(k) && (now[k] - x[k]).squaredNorm() >= 0.3 * 0.3;
+    at_search[k] = is_mover(k) || joins ? now[k] : x[k];
+    joining += joins;
+  }
+  ASSERT_GT(joining, 5);
+  auto hx = Kokkos::create_mirror_view(p.x);
+  for (int k = 0; k < n; ++k)
+    for (int d = 0; d < 3; ++d) hx(n - 1 - k, d) = now[k][d];  // stored in reverse order
+  Kokkos::deep_copy(p.x, hx);
+  search.search_around_movers(n, p, 1.0, 0.25, 0.3 * 0.3, 0);
+  const Pairs expected = brute_force(at_search, group, 1.0);
+  EXPECT_EQ(candidate_pairs(search, p), expected);
+  EXPECT_NE(brute_force(now, group, 1.0), expected);  // the present positions would give other pairs
+  int mover_pairs = 0, slow_first = 0;  // pairs of two movers; pairs of a mover and a slow one of lower id
+  for (const auto& [a, b] : expected) mover_pairs += is_mover(a) && is_mover(b), slow_first += !is_mover(a) && is_mover(b);
+  EXPECT_GT(mover_pairs, 5);
+  EXPECT_GT(slow_first, 5);
+  EXPECT_EQ(search.searches_around_movers, 1);
+  EXPECT_EQ(search.movers.count, movers + joining);
+  // The movers' search positions are their present ones, the others' are kept.
+  auto hat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.x_at_search);
+  for (int k = 0; k < n; ++k)
+    for (int d = 0; d < 3; ++d) ASSERT_EQ(hat(n - 1 - k, d), at_search[k][d]) << "particle " << k;
 }
 
 }  // namespace
