@@ -5,12 +5,9 @@
 // file gives the orders, and the engine moves its rows by them (views.hpp's permute_rows).
 #pragma once
 
-#include <Kokkos_Sort.hpp>
-
-#include <algorithm>
 #include <cstdint>
-#include <utility>
 
+#include "counting_sort.hpp"
 #include "views.hpp"
 
 #include "physics/cell_index.hpp"
@@ -27,25 +24,6 @@ KOKKOS_INLINE_FUNCTION std::uint64_t spread_bits(std::uint64_t v) {  // 21 bits 
   return v;
 }
 
-// Kokkos::BinSort's binning by key, with ties broken by an original id: the order it gives depends on the
-// keys and ids alone, not on the order the elements came in (a resumed run, whose engine starts in the
-// original order, then stores everything as the uninterrupted one does, and so sums its energies in the
-// same order).
-template <class KeyView, class TieView>
-struct ThenById {
-  Kokkos::BinOp1D<KeyView> bins;
-  TieView tie;
-  template <class Keys>
-  KOKKOS_INLINE_FUNCTION int bin(Keys& keys, const int& i) const {
-    return bins.bin(keys, i);
-  }
-  KOKKOS_INLINE_FUNCTION int max_bins() const { return bins.max_bins(); }
-  template <class Keys, class I1, class I2>
-  KOKKOS_INLINE_FUNCTION bool operator()(Keys& keys, I1& i1, I2& i2) const {
-    return keys(i1) < keys(i2) || (keys(i1) == keys(i2) && tie(i1) < tie(i2));
-  }
-};
-
 // The contacts' particle indices after the particles moved (old index -> to(old)).
 template <class Space>
 void renumber_contacts(int n_contacts, const ViewOf<Space, int*>& ci, const ViewOf<Space, int*>& cj, const ViewOf<Space, int*>& to) {
@@ -61,8 +39,12 @@ struct LocalitySort {
   ViewOf<Space, int*> contact_from;  // contact row c comes from row contact_from(c)
   ViewOf<Space, std::uint64_t*> keys;
   ViewOf<Space, int*> partner_id;
+  CountingSort<Space> particle_sort, contact_sort;
 
-  // The order along the Morton curve of the cells of width `width_m`, ties by original id.
+  // The order along the Morton curve of the cells of width `width_m`, ties by original id: it depends on
+  // the keys and ids alone, not on the order the particles came in (a resumed run, whose engine starts
+  // in the original order, then stores everything as the uninterrupted one does, and so sums its
+  // energies in the same order).
   void order_particles(int n, const ViewOf<Space, double* [3]>& x, const ViewOf<Space, int*>& id, double width_m) {
     const double width = width_m;
     std::int64_t lo[3];
@@ -91,14 +73,19 @@ struct LocalitySort {
           if (key > largest) largest = key;
         },
         Kokkos::Max<std::uint64_t>(largest_key));
-    using KeyView = ViewOf<Space, std::uint64_t*>;
-    using Comparison = ThenById<KeyView, ViewOf<Space, int*>>;
-    Kokkos::BinSort<KeyView, Comparison> sort(keys, Comparison{Kokkos::BinOp1D<KeyView>(n, 0, std::max<std::uint64_t>(largest_key, 1)), id},
-                                              /*sort_within_bins=*/true);
-    sort.create_permute_vector();
+    // n bins over the keys' range (a monotone map, so bins follow the keys), then by key and id.
+    const double bins_per_key = n / (static_cast<double>(largest_key) + 1.0);
+    const int last_bin = n - 1;
+    particle_sort.sort(n, n, n, KOKKOS_LAMBDA(const int k) {
+      const int b = static_cast<int>(static_cast<double>(key_of(k)) * bins_per_key);
+      return b < last_bin ? b : last_bin;
+    });
+    particle_sort.order_within_bins(n, KOKKOS_LAMBDA(const int a, const int b) {
+      return key_of(a) < key_of(b) || (key_of(a) == key_of(b) && id(a) < id(b));
+    });
     ensure_extent(from, "particle_order", n), ensure_extent(to, "particle_inverse", n);
     const auto order_from = from, order_to = to;
-    const auto sorted = sort.get_permute_vector();  // new position -> old position
+    const auto sorted = particle_sort.order;  // new position -> old position
     Kokkos::parallel_for(
         "dustagg::particle_order", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
           order_from(k) = static_cast<int>(sorted(k));
@@ -112,17 +99,14 @@ struct LocalitySort {
                       const ViewOf<Space, int*>& id) {
     ensure_extent(contact_from, "contact_order", capacity);
     if (n_contacts == 0) return;
-    const auto first = Kokkos::subview(ci, std::make_pair(0, n_contacts));
-    using FirstView = decltype(first);
     ensure_extent(partner_id, "contact_partner_id", capacity);
     const auto partner = partner_id;
     Kokkos::parallel_for(
         "dustagg::partner_ids", Kokkos::RangePolicy<Space>(0, n_contacts), KOKKOS_LAMBDA(const int c) { partner(c) = id(cj(c)); });
-    using Comparison = ThenById<FirstView, ViewOf<Space, int*>>;
-    Kokkos::BinSort<FirstView, Comparison> sort(first, Comparison{Kokkos::BinOp1D<FirstView>(n, 0, std::max(n, 1)), partner_id},
-                                                /*sort_within_bins=*/true);
-    sort.create_permute_vector();
-    const auto sorted = sort.get_permute_vector();
+    // One bin per first particle, then by the partner's id.
+    contact_sort.sort(n_contacts, capacity, n, KOKKOS_LAMBDA(const int c) { return ci(c); });
+    contact_sort.order_within_bins(n, KOKKOS_LAMBDA(const int a, const int b) { return partner(a) < partner(b); });
+    const auto sorted = contact_sort.order;
     const auto order = contact_from;
     Kokkos::parallel_for(
         "dustagg::contact_order", Kokkos::RangePolicy<Space>(0, n_contacts),

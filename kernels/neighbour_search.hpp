@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <stdexcept>
 
+#include "counting_sort.hpp"
 #include "fast_movers.hpp"
 #include "integration.hpp"
 #include "views.hpp"
@@ -54,8 +55,8 @@ inline CellHash make_cell_hash(int buckets) {
   return {25, 5, mask};
 }
 
-// The cell grid as the kernels read it: particles counting-sorted by hashed cell (bucket b holds
-// order(start(b)) .. order(start(b + 1) - 1)) at the positions `at`, in cells of `width`.
+// The cell grid as the kernels read it: particles counting-sorted by hashed cell (CountingSort: bucket b
+// holds order(start(b)) .. order(start(b + 1) - 1)) at the positions `at`, in cells of `width`.
 template <class Space>
 struct CellGrid {
   ViewOf<Space, int*> start, order;
@@ -101,7 +102,8 @@ struct NeighbourSearch {
   // was made from them (the walls' list of the particles near them) is stale while it differs.
   std::uint64_t version = 1;
   // The cell grid: particles counting-sorted by hashed cell.
-  ViewOf<Space, int*> bucket_start, bucket_fill, sorted;
+  CountingSort<Space> cells;
+  int buckets = 0;
   CellHash hash{};
 
   bool searched() const { return candidate_count.extent(0) != 0; }
@@ -130,9 +132,9 @@ struct NeighbourSearch {
   // Every particle's candidates within `reach` (2r + skin), from the cell grid of that width; the
   // particles faster than fast_m_s become the movers (contact_m: 2r, for their gap).
   void search(int n, const ParticleViews<Space>& p, double reach_m, double contact_m, double fast_m_s, std::int64_t step) {
-    int buckets = 128;
-    while (buckets < 2 * n) buckets *= 2;
-    if (static_cast<int>(bucket_start.extent(0)) != buckets + 1 || !searched()) allocate(n, buckets);
+    int needed_buckets = 128;
+    while (needed_buckets < 2 * n) needed_buckets *= 2;
+    if (needed_buckets != buckets || !searched()) allocate(n, needed_buckets);
     Kokkos::deep_copy(x_at_search, p.x);
     const CellGrid<Space> grid = bin(n, p.group, reach_m);
     const double reach2 = reach_m * reach_m;
@@ -233,30 +235,12 @@ struct NeighbourSearch {
 
   // The cell grid of the search positions x_at_search, in cells of `width`.
   CellGrid<Space> bin(int n, const ViewOf<Space, int*>& group, double width) {
-    const int buckets = static_cast<int>(bucket_start.extent(0)) - 1;
-    const CellGrid<Space> grid{bucket_start, sorted, x_at_search, group, hash, width};
     const auto at = x_at_search;
-    const auto start = bucket_start, fill = bucket_fill, order = sorted;
     const CellHash h = hash;
-    Kokkos::deep_copy(start, 0);
-    Kokkos::deep_copy(fill, 0);
-    Kokkos::parallel_for(
-        "dustagg::cell_count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
-          Kokkos::atomic_add(&start(h(group_cell(group(k), at(k, 0), width), cell_index(at(k, 1), width), cell_index(at(k, 2), width)) + 1), 1);
-        });
-    Kokkos::parallel_scan(
-        "dustagg::cell_offsets", Kokkos::RangePolicy<Space>(0, buckets + 1),
-        KOKKOS_LAMBDA(const int b, int& sum, const bool final) {
-          const int here = start(b);
-          sum += here;
-          if (final) start(b) = sum;
-        });
-    Kokkos::parallel_for(
-        "dustagg::cell_fill", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
-          const int b = h(group_cell(group(k), at(k, 0), width), cell_index(at(k, 1), width), cell_index(at(k, 2), width));
-          order(start(b) + Kokkos::atomic_fetch_add(&fill(b), 1)) = k;
-        });
-    return grid;
+    cells.sort(n, n, buckets, KOKKOS_LAMBDA(const int k) {
+      return h(group_cell(group(k), at(k, 0), width), cell_index(at(k, 1), width), cell_index(at(k, 2), width));
+    });
+    return CellGrid<Space>{cells.start, cells.order, at, group, h, width};
   }
 
   static void check_capacity(int most, std::int64_t step) {
@@ -350,10 +334,8 @@ struct NeighbourSearch {
     free_valid = false;
   }
 
-  void allocate(int n, int buckets) {
-    bucket_start = ViewOf<Space, int*>("bucket_start", buckets + 1);
-    bucket_fill = ViewOf<Space, int*>("bucket_fill", buckets);
-    sorted = ViewOf<Space, int*>("sorted", n);
+  void allocate(int n, int bucket_count) {
+    buckets = bucket_count;
     new_pair_count = ViewOf<Space, int*>("new_pair_count", n + 1);
     new_partners = ViewOf<Space, int**>("new_partners", n, slots_per_particle);
     candidates = ViewOf<Space, int**>("candidates", n, candidates_per_particle);
@@ -361,7 +343,7 @@ struct NeighbourSearch {
     free_candidates = ViewOf<Space, int**>("free_candidates", n, candidates_per_particle);
     free_count = ViewOf<Space, int*>("free_candidate_count", n);
     x_at_search = ViewOf<Space, double* [3]>("x_at_search", n);
-    hash = make_cell_hash(buckets);
+    hash = make_cell_hash(bucket_count);
   }
 };
 

@@ -27,10 +27,10 @@ const Material mat = silicate();
 // What the hooks saw since the counter was installed.
 struct EventCounts {
   std::int64_t transfers = 0, transfer_bytes = 0;  // deep copies from or to a host mirror
-  std::int64_t allocations = 0;                    // of anything, mirrors included, but ...
-  std::int64_t sort_allocations = 0;               // ... Kokkos::BinSort's own (its bins, at each locality sort)
+  std::int64_t allocations = 0;                    // of anything, mirrors and the locality sorts' included
   std::int64_t reductions = 0;                     // parallel_reduce launches
-  std::int64_t searches = 0;                       // of them, candidate searches
+  std::int64_t searches = 0;                       // of them, candidate searches everywhere
+  std::int64_t searches_around_movers = 0;         // and around the movers
   std::int64_t predictor_reductions = 0;           // and predictors that reduced their skin check
 };
 EventCounts counted;
@@ -44,14 +44,12 @@ void on_deep_copy(Kokkos_Profiling_SpaceHandle, const char* dst_label, const voi
                   const char* src_label, const void*, std::uint64_t bytes) {
   if (is_mirror(dst_label) || is_mirror(src_label)) ++counted.transfers, counted.transfer_bytes += static_cast<std::int64_t>(bytes);
 }
-void on_allocation(Kokkos_Profiling_SpaceHandle, const char* label, const void*, std::uint64_t) {
-  if (std::strncmp(label, "Kokkos::SortImpl::", std::strlen("Kokkos::SortImpl::")) == 0) ++counted.sort_allocations;
-  else ++counted.allocations;
-}
+void on_allocation(Kokkos_Profiling_SpaceHandle, const char*, const void*, std::uint64_t) { ++counted.allocations; }
 void on_reduction(const char* name, std::uint32_t, std::uint64_t* kernel_id) {
   *kernel_id = 0;
   ++counted.reductions;
   if (std::strcmp(name, "dustagg::candidate_pairs") == 0) ++counted.searches;
+  if (std::strcmp(name, "dustagg::sort_candidates") == 0) ++counted.searches_around_movers;
   if (std::strcmp(name, "dustagg::predict") == 0) ++counted.predictor_reductions;
 }
 
@@ -75,8 +73,8 @@ class KokkosEventCounter {
 
 EventCounts operator-(const EventCounts& a, const EventCounts& b) {
   return {a.transfers - b.transfers,   a.transfer_bytes - b.transfer_bytes,
-          a.allocations - b.allocations, a.sort_allocations - b.sort_allocations,
-          a.reductions - b.reductions,   a.searches - b.searches,
+          a.allocations - b.allocations, a.reductions - b.reductions,
+          a.searches - b.searches,       a.searches_around_movers - b.searches_around_movers,
           a.predictor_reductions - b.predictor_reductions};
 }
 
@@ -111,13 +109,13 @@ void expect_resident_steps(Engine& engine, const std::string& what) {
   EXPECT_EQ(observed.particles.position_m, of_state.particles.position_m) << what;
   EXPECT_EQ(observed.particles.velocity_m_s, of_state.particles.velocity_m_s) << what;
   EXPECT_GT(std::count(observed.wall_bits.begin(), observed.wall_bits.end(), 0), 0) << what;
-  std::printf("[ counted  ] %s (%s, %zu monomers, %zu contacts): %d steps: %lld host copies, %lld allocations (and %lld "
-              "of Kokkos::BinSort in the locality sorts), %.1f reductions a step, %lld candidate searches; a check: %lld host "
+  std::printf("[ counted  ] %s (%s, %zu monomers, %zu contacts): %d steps: %lld host copies, %lld allocations, %.1f "
+              "reductions a step, %lld candidate searches everywhere and %lld around the movers; a check: %lld host "
               "copies, %.2f MB; the whole state: %.2f MB (total energy %.3g J)\n",
               what.c_str(), engine.name().c_str(), state.particles.size(), state.contacts.size(), counted_steps,
               static_cast<long long>(steps.transfers), static_cast<long long>(steps.allocations),
-              static_cast<long long>(steps.sort_allocations),
               static_cast<double>(steps.reductions) / counted_steps, static_cast<long long>(steps.searches),
+              static_cast<long long>(steps.searches_around_movers),
               static_cast<long long>(check.transfers),
               static_cast<double>(check.transfer_bytes) / 1e6, static_cast<double>(whole.transfer_bytes) / 1e6, energies.total());
 }

@@ -1,0 +1,56 @@
+// A counting sort on the device: elements counted into bins, then listed bin by bin (the cell grid's of
+// the candidate search and the locality sort's). Its buffers are kept from one sort to the next, so a
+// sort allocates nothing once they have their size (Kokkos::BinSort allocated six views each time: on a
+// GPU, six cudaMallocs every locality sort).
+#pragma once
+
+#include "views.hpp"
+
+namespace dustagg::kernels {
+
+template <class Space>
+struct CountingSort {
+  // Bin b holds the elements order(start(b)) .. order(start(b + 1) - 1).
+  ViewOf<Space, int*> start, fill, order;
+
+  // Lists the elements 0 .. count - 1 by bin_of(i), a bin in [0, bins); within a bin in the order the
+  // atomics give (no fixed one). capacity (at least count): order's extent, kept while it does not change.
+  template <class BinOf>
+  void sort(int count, int capacity, int bins, const BinOf& bin_of) {
+    ensure_extent(start, "bin_start", bins + 1), ensure_extent(fill, "bin_fill", bins), ensure_extent(order, "bin_order", capacity);
+    const auto first = start, filled = fill, listed = order;
+    Kokkos::deep_copy(first, 0);
+    Kokkos::deep_copy(filled, 0);
+    Kokkos::parallel_for(
+        "dustagg::bin_count", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(const int i) { Kokkos::atomic_add(&first(bin_of(i) + 1), 1); });
+    Kokkos::parallel_scan(
+        "dustagg::bin_offsets", Kokkos::RangePolicy<Space>(0, bins + 1), KOKKOS_LAMBDA(const int b, int& sum, const bool final) {
+          const int here = first(b);
+          sum += here;
+          if (final) first(b) = sum;
+        });
+    Kokkos::parallel_for(
+        "dustagg::bin_fill", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(const int i) {
+          const int b = bin_of(i);
+          listed(first(b) + Kokkos::atomic_fetch_add(&filled(b), 1)) = i;
+        });
+  }
+
+  // Then orders each of the `bins` bins by before(i, j), a strict total order on the elements, so that
+  // the whole order depends on it alone (bins must follow it: i before j in a lower bin).
+  template <class Before>
+  void order_within_bins(int bins, const Before& before) {
+    const auto first = start, listed = order;
+    Kokkos::parallel_for(
+        "dustagg::order_within_bins", Kokkos::RangePolicy<Space>(0, bins), KOKKOS_LAMBDA(const int b) {
+          for (int u = first(b) + 1; u < first(b + 1); ++u) {  // insertion sort: bins hold a few
+            const int i = listed(u);
+            int w = u;
+            for (; w > first(b) && before(i, listed(w - 1)); --w) listed(w) = listed(w - 1);
+            listed(w) = i;
+          }
+        });
+  }
+};
+
+}  // namespace dustagg::kernels
