@@ -35,6 +35,14 @@ std::vector<int> first(const View& view, int count) {
   return std::vector<int>(host.data(), host.data() + count);
 }
 
+// Sorts elements 0 .. n - 1 by key (0 .. 199, in `bins` bins) and then id (a free function: CUDA allows no
+// device lambda inside a test's private body).
+void sort_by_key_then_id(kernels::CountingSort<Space>& sort, int n, int capacity, int bins, const kernels::ViewOf<Space, int*>& key,
+                         const kernels::ViewOf<Space, int*>& id) {
+  sort.sort(n, capacity, bins, KOKKOS_LAMBDA(const int i) { return key(i) * bins / 200; });
+  sort.order_within_bins(bins, KOKKOS_LAMBDA(const int a, const int b) { return key(a) < key(b) || (key(a) == key(b) && id(a) < id(b)); });
+}
+
 // 3000 elements, keys drawn from 200 values (so that bins hold several and keys tie), ids a permutation.
 TEST(CountingSort, OrdersByKeyThenIdWhateverTheInputOrderAndKeepsItsBuffers) {
   const int n = 3000;
@@ -52,10 +60,7 @@ TEST(CountingSort, OrdersByKeyThenIdWhateverTheInputOrderAndKeepsItsBuffers) {
   const auto id = device_copy(ids, "id");
   kernels::CountingSort<Space> sort;
   const int bins = 64;  // a monotone map of the keys onto fewer bins
-  const auto sort_once = [&] {
-    sort.sort(n, n + 10, bins, KOKKOS_LAMBDA(const int i) { return key(i) * bins / 200; });
-    sort.order_within_bins(bins, KOKKOS_LAMBDA(const int a, const int b) { return key(a) < key(b) || (key(a) == key(b) && id(a) < id(b)); });
-  };
+  const auto sort_once = [&] { sort_by_key_then_id(sort, n, n + 10, bins, key, id); };
   sort_once();
   EXPECT_EQ(first(sort.order, n), expected);
   EXPECT_EQ(sort.order.extent(0), static_cast<std::size_t>(n + 10));
