@@ -33,8 +33,11 @@ add_test(NAME bench.gpu_check_quick_on_host
          COMMAND sh -c "rm -rf '${gpu_check_quick}' && '${PROJECT_SOURCE_DIR}/bench/gpu_check.sh' --prebuilt '${CMAKE_BINARY_DIR}' \
                         --backend kokkos-serial --quick --output '${gpu_check_quick}'")
 set_tests_properties(bench.gpu_check_quick_on_host PROPERTIES LABELS "bench;slow")
-# Kernel times by name, loaded into any program through Kokkos Tools (bench/kernel_times.cpp).
+# Kernel times by name, loaded into any program through Kokkos Tools (bench/kernel_times.cpp). Named
+# dustagg_kernel_times.so (no lib prefix), so that ../shared/tools/pack-for-gpu.sh packs it with the
+# programs and bench/gpu_check.sh finds it in the kit.
 add_library(dustagg_kernel_times MODULE kernel_times.cpp)
+set_target_properties(dustagg_kernel_times PROPERTIES PREFIX "")
 add_test(NAME bench.kernel_times_count_the_steps
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_kernel_times.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/examples
                  ${CMAKE_CURRENT_BINARY_DIR}/kernel_times_check)

@@ -85,7 +85,8 @@ echo "gpu_check: backend $backend, programs from $prebuilt, results in $output"
 } > "$output/machine.txt"
 $app info > "$output/info.txt" 2>&1
 
-# The steps' time limits (180 + 180 + 60 + 50 s) add up to under 8 minutes: the check's promise.
+# The steps' time limits (180 + 180 + 60 + 50 s, and the kernel breakdown only in what is left of 470 s)
+# add up to under 8 minutes: the check's promise.
 status=0
 step() {  # name seconds command...: runs one step under a time limit, records its exit status
   local name=$1 limit=$2; shift 2
@@ -114,6 +115,23 @@ step ensembles 60 $bench --benchmark_filter="$ensembles" --benchmark_min_time=$m
   --benchmark_out="$output/ensembles.json" --benchmark_out_format=json
 step erosion_launch 50 $bench --benchmark_filter="$launch" --benchmark_min_time=$([ $quick -eq 1 ] && echo 0.01 || echo 1) \
   --benchmark_out="$output/erosion_launch.json" --benchmark_out_format=json
+
+# ---- 5. where the launch's step goes, kernel by kernel, if the time allows ----------------------------------
+# The kernel timer (bench/kernel_times.cpp, in a kit's bin/) fences after each kernel, so it runs apart
+# from the timed steps above, for a few steps, and only within the check's 8 minutes.
+timer=$(find "$prebuilt" -name dustagg_kernel_times.so -not -path '*/CMakeFiles/*' | head -n 1)
+left=$((470 - SECONDS))
+if [ -z "$timer" ]; then
+  echo "== launch_kernels skipped: no dustagg_kernel_times.so in $prebuilt"
+elif [ $left -lt 20 ]; then
+  echo "== launch_kernels skipped: ${left} s left of the check's time"
+else
+  # Kokkos 3 reads KOKKOS_PROFILE_LIBRARY, Kokkos 4 KOKKOS_TOOLS_LIBS.
+  if grep -q '^Kokkos 3\.' "$output/info.txt"; then tools_variable=KOKKOS_PROFILE_LIBRARY; else tools_variable=KOKKOS_TOOLS_LIBS; fi
+  step launch_kernels $((left < 40 ? left : 40)) env "$tools_variable=$timer" DUSTAGG_KERNEL_TIMES="$output/launch_kernels.csv" \
+    $bench --benchmark_filter="^erosion_launch/$backend/full_viscoelastic/rbd/$([ $quick -eq 1 ] && echo 10000 || echo 100000)\$" \
+    --benchmark_min_time=0.5
+fi
 
 # ---- the tables ---------------------------------------------------------------------------------------------
 python3 "$here/gpu_check_summary.py" "$output" || status=1

@@ -6,6 +6,7 @@ python3 but none of our packages. Exits 1 when a step failed or a test did not p
 """
 from __future__ import annotations
 
+import csv
 import json
 import re
 import sys
@@ -70,6 +71,21 @@ def read_benchmarks(path: Path) -> list:
     return rows
 
 
+def read_kernel_times(path: Path, most: int = 12) -> list:
+    """The kernel timer's rows (bench/kernel_times.cpp) for the launch, largest first: the kernels'
+    share of the time they took together, and microseconds per call. The views' initialisations (the
+    set-up's, not the step's) are left out."""
+    if not path.exists():
+        return []
+    with path.open(newline="") as f:
+        rows = [r for r in csv.DictReader(f) if r["kind"] == "kernel" and not r["name"].startswith("Kokkos::View::initialization")]
+    total = sum(float(r["seconds"]) for r in rows)
+    rows.sort(key=lambda r: -float(r["seconds"]))
+    return [{"kernel": r["name"], "calls": int(r["calls"]), "seconds": float(r["seconds"]),
+             "share": float(r["seconds"]) / total if total > 0 else None,
+             "us_per_call": 1e6 * float(r["seconds"]) / int(r["calls"])} for r in rows[:most]]
+
+
 def dt_default_s(info: Path) -> float:
     match = re.search(r"dt_default_s\s+(\S+)", info.read_text()) if info.exists() else None
     return float(match.group(1)) if match else float("nan")
@@ -89,6 +105,7 @@ def main(directory: str) -> int:
     launch_and_check = read_benchmarks(out / "erosion_launch.json")
     launch = [r for r in launch_and_check if r["name"].startswith("erosion_launch/")]
     checks = [r for r in launch_and_check if r["name"].startswith(("erosion_check/", "erosion_state/"))]
+    launch_kernels = read_kernel_times(out / "launch_kernels.csv")
     dt = dt_default_s(out / "info.txt")
     for row in launch:
         row["steps_per_s"] = 1.0 / row["seconds_per_step"]
@@ -98,7 +115,7 @@ def main(directory: str) -> int:
         step = step_by_size.get(row["name"].rsplit("/", 1)[-1])
         row["steps_per_check"] = row["seconds_per_step"] / step if step else None
     summary = {"machine": machine, "steps": steps, "tests": tests, "kernels": kernels, "ensembles": ensembles,
-               "erosion_launch": launch, "erosion_check": checks, "dt_s": dt}
+               "erosion_launch": launch, "erosion_check": checks, "launch_kernels": launch_kernels, "dt_s": dt}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
 
     md = [f"# GPU check: {machine.get('backend', '?')}, {machine.get('gpu', machine.get('cpu', '?'))}", "",
@@ -118,6 +135,9 @@ def main(directory: str) -> int:
            for r in launch]
     md += ["", "| erosion check's read (check), whole state (state) | ms per read | cost in steps of the launch |", "|---|---|---|"]
     md += [f"| {r['name']} | {number(1e3 * r['seconds_per_step'])} | {number(r.get('steps_per_check'))} |" for r in checks]
+    if launch_kernels:
+        md += ["", "| the launch's kernels (fenced one by one) | calls | µs per call | share of the kernels' time |", "|---|---|---|---|"]
+        md += [f"| {r['kernel']} | {r['calls']} | {number(r['us_per_call'])} | {number(100 * r['share'], 2)} % |" for r in launch_kernels]
     md += ["", f"Memory roofline of the performance model (docs/kernels.md): {H100_HBM_BYTES_S:.3g} B/s on an H100."]
     (out / "summary.md").write_text("\n".join(md) + "\n")
     print("\n".join(md))

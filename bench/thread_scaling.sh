@@ -4,7 +4,7 @@
 # (bench/kernel_times.cpp) loaded, and prints per kernel the median seconds, the speed-up and the time
 # lost against a perfect division (bench/kernel_times.py).
 # Usage: bench/thread_scaling.sh BUILD_DIR SWEEP [ROUNDS=3] [THREADS=2]
-#   BUILD_DIR: a build with Kokkos OpenMP (apps/dustagg/dustagg and bench/libdustagg_kernel_times.so).
+#   BUILD_DIR: a build with Kokkos OpenMP (apps/dustagg/dustagg and bench/dustagg_kernel_times.so).
 set -euo pipefail
 build=${1:?usage: thread_scaling.sh BUILD_DIR SWEEP [ROUNDS] [THREADS]}
 sweep=${2:?usage: thread_scaling.sh BUILD_DIR SWEEP [ROUNDS] [THREADS]}
