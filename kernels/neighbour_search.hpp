@@ -93,10 +93,11 @@ struct NeighbourSearch {
   ViewOf<Space, int*> new_pair_count;
   ViewOf<Space, int**> new_partners;
   int n_new_pairs = 0;
-  // The positions at the last search, and the largest squared move since (measured by the predictor).
+  // Each particle's position at its last search (a search around the movers renews only theirs), and
+  // the largest squared move since (measured by the predictor).
   ViewOf<Space, double* [3]> x_at_search;
   double largest_move2 = 0.0;
-  FastMovers<Space> movers;  // which particles moved fast at the search (fast_movers.hpp)
+  FastMovers<Space> movers;  // fast at the last search everywhere, or joined since (fast_movers.hpp)
   std::int64_t searches_around_movers = 0;  // how many searches were around the movers alone
   // Changes whenever x_at_search or the storage order does (a search, a permutation, forget()): what
   // was made from them (the walls' list of the particles near them) is stale while it differs.
@@ -113,7 +114,7 @@ struct NeighbourSearch {
   // can have met unseen (fast_movers.hpp), else around the movers and the particles that moved a quarter
   // of the skin while they are few, else everywhere. A quarter, not the half that would do: the movers
   // may then move three quarters of the skin, not half, before the next search (it halves the searches
-  // of an erosion run, bench/README.md). The moves of each kind are looked at only when the largest
+  // of an erosion run, docs/kernels.md). The moves of each kind are looked at only when the largest
   // alone passes half the skin (below that, no two particles can have moved a skin together).
   void renew(int n, const ParticleViews<Space>& p, double contact_m, double skin_m, double fast_m_s, std::int64_t step) {
     const double reach_m = contact_m + skin_m, half2 = 0.25 * skin_m * skin_m, far2 = 0.0625 * skin_m * skin_m;
