@@ -283,16 +283,17 @@ class KokkosEngine final : public Engine {
   // the two torques) for the gather and this evaluation's normal, distance and contact radius.
   static std::size_t contact_bytes() {
     return 2 * kernels::ContactArrays<Space, Fx>::bytes_per_contact() + sizeof(double) * (9 + 3 + 1 + 1) +
-           sizeof(int);  // and the sort's contact order
+           3 * sizeof(int);  // and the locality sort's: the contact order, the partners' ids, its sort's order
   }
   // And with n_walls walls: the contact bits, the list of particles near the walls, the wall contacts and their spare.
   static std::size_t particle_bytes_with(int n_walls) {
     return particle_bytes() + (n_walls > 0 ? 2 * sizeof(int) + 2 * n_walls * sizeof(WallContact) : 0);
   }
   // What the locality sort keeps so that it allocates nothing: per particle the two orders, a spare row
-  // of 3 and of 4 doubles, a spare int and a spare candidate list.
+  // of 3 and of 4 doubles, a spare int and a spare candidate list, the Morton key, and the counting
+  // sorts' bins (start and fill of the particles' and of the contacts', the particles' order).
   static std::size_t locality_sort_bytes() {
-    return sizeof(int) * (2 + 1 + Search::candidates_per_particle) + sizeof(double) * (3 + 4);
+    return sizeof(int) * (2 + 1 + Search::candidates_per_particle + 5) + sizeof(double) * (3 + 4) + sizeof(std::uint64_t);
   }
 
  // The passes of a step are public: the kernel benchmarks (bench/kernels.cpp) time them one by one.
