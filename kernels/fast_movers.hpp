@@ -11,10 +11,10 @@
 // where fast1, fast2 and slow1, slow2 are the two largest moves of each kind since the search. Which
 // particles count as movers changes how often the search runs, never what it finds: the candidates stay
 // complete under either test, and the engine keeps them while one of the two holds.
-// When the test fails, the search need not be done everywhere: every particle that has moved half a
-// skin or more since its search position joins the movers, and the movers alone are searched again
-// (NeighbourSearch::search_around_movers), their moves starting from zero; the others have each moved
-// less than half a skin, so no two of them can have met unseen.
+// When the test fails, the search need not be done everywhere: every particle that has moved a quarter
+// of a skin or more since its search position joins the movers, and the movers alone are searched again
+// (NeighbourSearch::renew and search_around_movers), their moves starting from zero; the others have
+// each moved less than a quarter skin, so no two of them can have met unseen.
 #pragma once
 
 #include <algorithm>
@@ -26,7 +26,7 @@
 namespace dustagg::kernels {
 
 // The two largest squared moves (m^2) of the movers and of the others, and how many of the others moved
-// half a skin or more (far_slow); `+=` merges two partial results (the monoid Kokkos::Sum reduces with).
+// far2 or more (far_slow); `+=` merges two partial results (the monoid Kokkos::Sum reduces with).
 struct TopMoves {
   double fast1 = 0.0, fast2 = 0.0, slow1 = 0.0, slow2 = 0.0;
   int far_slow = 0;
