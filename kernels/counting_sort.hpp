@@ -8,6 +8,14 @@
 
 namespace dustagg::kernels {
 
+// One step of an insertion sort: puts `value` into slot u of a list whose slots lo .. u - 1 are in the
+// order before(a, b), moving the entries it comes before up by one (slot(k) gives slot k's reference).
+template <class Slot, class Before>
+KOKKOS_INLINE_FUNCTION void insert_in_order(const Slot& slot, int lo, int u, int value, const Before& before) {
+  for (; u > lo && before(value, slot(u - 1)); --u) slot(u) = slot(u - 1);
+  slot(u) = value;
+}
+
 template <class Space>
 struct CountingSort {
   // Bin b holds the elements order(start(b)) .. order(start(b + 1) - 1).
@@ -43,12 +51,8 @@ struct CountingSort {
     const auto first = start, listed = order;
     Kokkos::parallel_for(
         "dustagg::order_within_bins", Kokkos::RangePolicy<Space>(0, bins), KOKKOS_LAMBDA(const int b) {
-          for (int u = first(b) + 1; u < first(b + 1); ++u) {  // insertion sort: bins hold a few
-            const int i = listed(u);
-            int w = u;
-            for (; w > first(b) && before(i, listed(w - 1)); --w) listed(w) = listed(w - 1);
-            listed(w) = i;
-          }
+          const auto slot = [&](int u) -> int& { return listed(u); };
+          for (int u = first(b) + 1; u < first(b + 1); ++u) insert_in_order(slot, first(b), u, listed(u), before);  // bins hold a few
         });
   }
 };

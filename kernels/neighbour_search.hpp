@@ -118,8 +118,8 @@ struct NeighbourSearch {
   // alone passes half the skin (below that, no two particles can have moved a skin together).
   void renew(int n, const ParticleViews<Space>& p, double contact_m, double skin_m, double fast_m_s, std::int64_t step) {
     const double reach_m = contact_m + skin_m, half2 = 0.25 * skin_m * skin_m, far2 = 0.0625 * skin_m * skin_m;
-    if (searched() && largest_move2 < half2) return;
     if (searched() && largest_move2 == largest_move2) {  // not NaN
+      if (largest_move2 < half2) return;
       const TopMoves top = movers.top_moves(n, p.x, x_at_search, p.id, far2);
       if (top.candidates_hold(skin_m, movers.gap_m)) return;
       if (movers.count > 0 && movers.count + top.far_slow <= FastMovers<Space>::max_movers) {
@@ -148,16 +148,14 @@ struct NeighbourSearch {
         "dustagg::candidate_pairs", Kokkos::RangePolicy<Space>(0, n),
         KOKKOS_LAMBDA(const int i, int& largest) {
           int found = 0;
+          const auto slot = [&](int u) -> int& { return found_in(i, u); };
+          const auto by_id = [&](int a, int b) { return id(a) < id(b); };
           grid.for_each_near(i, [&](const int j) {
             if (id(j) <= id(i)) return;        // each pair once, the lower original id first
             if (group(j) != group(i)) return;  // a hash collision with another ensemble member
             const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
             if (!(ddx * ddx + ddy * ddy + ddz * ddz < reach2)) return;  // NaN is never a candidate
-            if (found < candidates_per_particle) {
-              int u = found;  // insertion into the sorted list
-              for (; u > 0 && id(found_in(i, u - 1)) > id(j); --u) found_in(i, u) = found_in(i, u - 1);
-              found_in(i, u) = j;
-            }
+            if (found < candidates_per_particle) insert_in_order(slot, 0, found, j, by_id);  // the list stays sorted
             ++found;
           });
           found_count(i) = found;
@@ -219,12 +217,9 @@ struct NeighbourSearch {
         "dustagg::sort_candidates", Kokkos::RangePolicy<Space>(0, n),
         KOKKOS_LAMBDA(const int i, int& largest) {
           const int listed_here = found_count(i) < candidates_per_particle ? found_count(i) : candidates_per_particle;
-          for (int c = 1; c < listed_here; ++c) {  // the appended pairs, in the order of ids
-            const int j = found_in(i, c);
-            int u = c;
-            for (; u > 0 && id(found_in(i, u - 1)) > id(j); --u) found_in(i, u) = found_in(i, u - 1);
-            found_in(i, u) = j;
-          }
+          const auto slot = [&](int u) -> int& { return found_in(i, u); };
+          const auto by_id = [&](int a, int b) { return id(a) < id(b); };
+          for (int c = 1; c < listed_here; ++c) insert_in_order(slot, 0, c, found_in(i, c), by_id);  // the appended pairs, by id
           if (found_count(i) > largest) largest = found_count(i);
         },
         Kokkos::Max<int>(most));
