@@ -1,5 +1,5 @@
 // Steps 1, 2 and 5 of physics.md §5.1, particle-parallel: the predictor with the exact rotation, and the
-// corrector with the check that the state is finite and the next predictor's skin check. The formulas
+// corrector with the check that the state is finite and the next step's prediction and skin check. The formulas
 // are core/physics/verlet.hpp's.
 #pragma once
 
@@ -13,38 +13,37 @@ struct Integrator {
   double dt_s, mass_kg, inertia_kg_m2;
 };
 
-// One particle's prediction: x from x_old, v and the old force, q turned by omega and the old torque;
-// returns its squared move (m^2) since the positions x_search.
+// One particle's prediction: the position from x, v and the step's force, the orientation turned by
+// omega and the step's torque, written into the next step's rows (x_next, q_next); returns the squared
+// move (m^2) since the positions x_search. The predictor reads the old rows (x_old, f_old, t_old) and the
+// corrector its own step's (x, f, t, with v and omega just corrected): one formula for both.
 template <class Space>
-struct PredictParticle {
+struct Prediction {
   Integrator s;
-  ParticleViews<Space> p;
+  ViewOf<Space, double* [3]> x, v, f, w, t;
+  ViewOf<Space, double* [4]> q;
+  ViewOf<Space, double* [3]> x_next;
+  ViewOf<Space, double* [4]> q_next;
   ViewOf<Space, double* [3]> x_search;
 
   KOKKOS_INLINE_FUNCTION double operator()(const int k) const {
-    const Vec3 moved = predicted_position_m(row(p.x_old, k), row(p.v, k), row(p.f_old, k), s.dt_s, s.mass_kg);
-    set_row(p.x, k, moved);
-    set_quat(p.q, k, rotated_orientation(quat(p.q, k), row(p.w, k), row(p.t_old, k), s.dt_s, s.inertia_kg_m2));
+    const Vec3 moved = predicted_position_m(row(x, k), row(v, k), row(f, k), s.dt_s, s.mass_kg);
+    set_row(x_next, k, moved);
+    set_quat(q_next, k, rotated_orientation(quat(q, k), row(w, k), row(t, k), s.dt_s, s.inertia_kg_m2));
     return (moved - row(x_search, k)).squaredNorm();
   }
 };
 
-// Every particle's prediction. With measure_move, returns the largest squared move since x_search (the
-// skin check; a NaN there forces a new search, and the corrector stops the run on it in any case).
-// Without it (the last step's corrector measured that move already: Corrected::next_move2) the pass
-// reduces nothing, so a device step does not wait for it, and returns 0.
+// Every particle's prediction from the old rows (x_old, f_old, t_old) into x and q_next (the caller then
+// exchanges q and q_next), where no corrector made it: the first step, and those after a restore or a
+// removal. Returns the largest squared move since x_search (the skin check; a NaN there forces a new
+// search, and the corrector stops the run on it in any case).
 template <class Space>
-double predict(const Integrator& s, int n, const ParticleViews<Space>& p, const ViewOf<Space, double* [3]>& x_search,
-               bool measure_move) {
-  const PredictParticle<Space> particle{s, p, x_search};
-  const Kokkos::RangePolicy<Space> all(0, n);
-  if (!measure_move) {
-    Kokkos::parallel_for("dustagg::predict", all, KOKKOS_LAMBDA(const int k) { particle(k); });
-    return 0.0;
-  }
+double predict(const Integrator& s, int n, const ParticleViews<Space>& p, const ViewOf<Space, double* [3]>& x_search) {
+  const Prediction<Space> particle{s, p.x_old, p.v, p.f_old, p.w, p.t_old, p.q, p.x, p.q_next, x_search};
   double largest = 0.0;
   Kokkos::parallel_reduce(
-      "dustagg::predict", all,
+      "dustagg::predict", Kokkos::RangePolicy<Space>(0, n),
       KOKKOS_LAMBDA(const int k, double& most) {
         const double d2 = particle(k);
         if (!(d2 <= most)) most = d2;
@@ -54,17 +53,21 @@ double predict(const Integrator& s, int n, const ParticleViews<Space>& p, const 
 }
 
 // What the corrector tells the host: the lowest stored index of a particle whose position or velocity
-// is not finite (n: none), and the largest squared move since x_search that the next step's predictor
-// will make (its x_old, v and F_old are this step's x, v and F), so that the next step need not wait for it.
+// is not finite (n: none), and the largest squared move since x_search of the next step's prediction,
+// so that the next step need not wait for it.
 struct Corrected {
   int first_non_finite;
   double next_move2;
 };
 
-// v and omega from the old and new forces and torques.
+// v and omega from the old and new forces and torques, and the next step's prediction made in the same
+// pass (its x_old, v and F_old are this step's x, v and F): positions into x_old's rows, which this step
+// no longer reads and the next step takes as its x, orientations into q_next. One pass over the
+// particles a step instead of two; the same formulas and operands, so the same bits.
 template <class Space>
 Corrected correct(const Integrator& s, int n, const ParticleViews<Space>& p, const ViewOf<Space, double* [3]>& x_search) {
   const auto x = p.x, v = p.v, w = p.w, f = p.f, t = p.t, f_old = p.f_old, t_old = p.t_old;
+  const Prediction<Space> next{s, x, v, f, w, t, p.q, p.x_old, p.q_next, x_search};
   Corrected out{n, 0.0};
   Kokkos::parallel_reduce(
       "dustagg::correct", Kokkos::RangePolicy<Space>(0, n),
@@ -75,7 +78,7 @@ Corrected correct(const Integrator& s, int n, const ParticleViews<Space>& p, con
         bool finite = true;
         for (int d = 0; d < 3; ++d) finite = finite && kokkos_math::isfinite(x(k, d)) && kokkos_math::isfinite(velocity[d]);
         if (!finite && k < lowest) lowest = k;
-        const double d2 = (predicted_position_m(row(x, k), velocity, row(f, k), s.dt_s, s.mass_kg) - row(x_search, k)).squaredNorm();
+        const double d2 = next(k);
         if (!(d2 <= most)) most = d2;
       },
       Kokkos::Min<int>(out.first_non_finite), Kokkos::Max<double>(out.next_move2));

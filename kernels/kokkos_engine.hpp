@@ -90,16 +90,18 @@ class KokkosEngine final : public Engine {
     if (step_count_ > 0 && step_count_ % kernels::LocalitySort<Space>::interval == 0) sort_for_locality();
     // The current forces and positions become the old ones by exchanging views, not copying them: the
     // predictor writes every position from the old ones, the force evaluation every force.
+    // Where the last corrector predicted this step, its positions are in x_old's rows and become x here.
     std::swap(p_.f_old, p_.f);
     std::swap(p_.t_old, p_.t);
     std::swap(p_.x_old, p_.x);
     geometry_valid_ = false;
-    const double measured_move2 = kernels::predict<Space>(integrator(), n_, p_, search_.x_at_search, !next_move_known_);
-    search_.largest_move2 = next_move_known_ ? next_move2_ : measured_move2;
+    if (!predicted_) search_.largest_move2 = kernels::predict<Space>(integrator(), n_, p_, search_.x_at_search);
+    else search_.largest_move2 = next_move2_;
+    std::swap(p_.q, p_.q_next);
     update_contacts(find_touching_pairs());
     compute_forces(false);
     const kernels::Corrected corrected = kernels::correct<Space>(integrator(), n_, p_, search_.x_at_search);
-    next_move2_ = corrected.next_move2, next_move_known_ = true;
+    next_move2_ = corrected.next_move2, predicted_ = true;
     ++step_count_;
     host_valid_ = false;
     if (corrected.first_non_finite < n_) {
@@ -239,7 +241,7 @@ class KokkosEngine final : public Engine {
     if (!s.storage_order.empty()) restore_storage_order(s.storage_order);
     rebuild_slots();
     search_.forget();
-    next_move_known_ = false;
+    predicted_ = false;
     geometry_valid_ = false;
     if (ledger_.groups() != static_cast<int>(s.ledgers.size())) ledger_ = kernels::DeviceLedger<Space>(static_cast<int>(s.ledgers.size()));
     ledger_.write(s.ledgers);
@@ -272,11 +274,11 @@ class KokkosEngine final : public Engine {
 
   // Bytes the engine allocates per particle and per contact slot of its capacity (run summaries).
   // Per particle: 9 rows of 3 doubles (x, v, omega, force, torque and their old copies, x at the last
-  // search) and the orientation (walls add their contacts); ints: contact slots with their partners, new
+  // search) and the orientation with the next step's (walls add their contacts); ints: contact slots with their partners, new
   // touching partners, skin candidates and those not in contact, 7 counters, indices, the group and the
   // fast-mover flag, and the cell buckets (2 per particle, start and fill).
   static std::size_t particle_bytes() {
-    return sizeof(double) * (9 * 3 + 4) + sizeof(int) * (3 * slots_per_particle + 2 * Search::candidates_per_particle + 8 + 2 * 2) +
+    return sizeof(double) * (9 * 3 + 2 * 4) + sizeof(int) * (3 * slots_per_particle + 2 * Search::candidates_per_particle + 8 + 2 * 2) +
            locality_sort_bytes();
   }
   // Per contact: the history, double-buffered for the survivors' copy, plus the force results (force and
@@ -321,7 +323,7 @@ class KokkosEngine final : public Engine {
   // Every per-particle view at n rows (the scratch views follow the first time they are used).
   void allocate_particles(int n) {
     p_.x = View<double* [3]>("x", n), p_.v = View<double* [3]>("v", n), p_.w = View<double* [3]>("omega", n);
-    p_.q = View<double* [4]>("orientation", n);
+    p_.q = View<double* [4]>("orientation", n), p_.q_next = View<double* [4]>("next_orientation", n);
     p_.id = View<int*>("original_id", n);
     p_.group = View<int*>("group", n);
     p_.f = View<double* [3]>("f", n), p_.t = View<double* [3]>("tau", n);
@@ -370,7 +372,7 @@ class KokkosEngine final : public Engine {
     n_ = kept;
     rebuild_slots();
     search_.forget();
-    next_move_known_ = false;
+    predicted_ = false;
     geometry_valid_ = false;
     host_valid_ = false;
   }
@@ -439,8 +441,8 @@ class KokkosEngine final : public Engine {
   // are renumbered (their own order is left as it is).
   void reorder_particles() {
     const View<int*> from = locality_.from, to = locality_.to;
-    for (View<double* [3]>* v : {&p_.x, &p_.v, &p_.w, &p_.f, &p_.t}) kernels::permute_rows<Space>(*v, spare_rows3_, from, n_);
-    kernels::permute_rows<Space>(p_.q, spare_rows4_, from, n_);
+    for (View<double* [3]>* v : {&p_.x, &p_.x_old, &p_.v, &p_.w, &p_.f, &p_.t}) kernels::permute_rows<Space>(*v, spare_rows3_, from, n_);
+    for (View<double* [4]>* q : {&p_.q, &p_.q_next}) kernels::permute_rows<Space>(*q, spare_rows4_, from, n_);
     kernels::permute_rows<Space>(p_.id, spare_ints_, from, n_);
     kernels::permute_rows<Space>(p_.group, spare_ints_, from, n_);
     kernels::permute_wall_contacts<Space>(n_, walls_, from, spare_ints_);
@@ -531,10 +533,11 @@ class KokkosEngine final : public Engine {
   View<double* [4]> spare_rows4_;
   View<int**> spare_lists_;
   int n_contacts_ = 0;
-  // The largest squared move since the search that the next predictor will make, as the last corrector
-  // measured it; not known after a restore or a removal (the predictor then measures it).
+  // Whether the last corrector predicted the next step (positions in x_old's rows, orientations in
+  // q_next) and the largest squared move since the search it makes; not after a restore or a removal
+  // (the predictor then predicts and measures).
   double next_move2_ = 0.0;
-  bool next_move_known_ = false;
+  bool predicted_ = false;
   kernels::DeviceLedger<Space> ledger_;  // one per group; read only by group_energies() and state()
   std::int64_t step_count_ = 0;
   mutable Particles host_;

@@ -21,7 +21,8 @@ template <class Space>
 struct ParticleViews {
   ViewOf<Space, double* [3]> x, v, w, f, t;  // position, velocity, angular velocity, force, torque
   ViewOf<Space, double* [3]> f_old, t_old, x_old;  // at the start of the step
-  ViewOf<Space, double* [4]> q;  // orientation
+  ViewOf<Space, double* [4]> q;       // orientation
+  ViewOf<Space, double* [4]> q_next;  // the next step's, as predicted (integration.hpp)
   ViewOf<Space, int*> id;     // original index of each stored particle
   ViewOf<Space, int*> group;  // its ensemble group: particles of different groups never interact
 };

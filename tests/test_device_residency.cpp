@@ -31,7 +31,7 @@ struct EventCounts {
   std::int64_t reductions = 0;                     // parallel_reduce launches
   std::int64_t searches = 0;                       // of them, candidate searches everywhere
   std::int64_t searches_around_movers = 0;         // and around the movers
-  std::int64_t predictor_reductions = 0;           // and predictors that reduced their skin check
+  std::int64_t predictor_passes = 0;               // and predictors (the correctors predict the next step)
 };
 EventCounts counted;
 
@@ -50,7 +50,7 @@ void on_reduction(const char* name, std::uint32_t, std::uint64_t* kernel_id) {
   ++counted.reductions;
   if (std::strcmp(name, "dustagg::candidate_pairs") == 0) ++counted.searches;
   if (std::strcmp(name, "dustagg::sort_candidates") == 0) ++counted.searches_around_movers;
-  if (std::strcmp(name, "dustagg::predict") == 0) ++counted.predictor_reductions;
+  if (std::strcmp(name, "dustagg::predict") == 0) ++counted.predictor_passes;
 }
 
 // Installs the hooks for its lifetime.
@@ -75,7 +75,7 @@ EventCounts operator-(const EventCounts& a, const EventCounts& b) {
   return {a.transfers - b.transfers,   a.transfer_bytes - b.transfer_bytes,
           a.allocations - b.allocations, a.reductions - b.reductions,
           a.searches - b.searches,       a.searches_around_movers - b.searches_around_movers,
-          a.predictor_reductions - b.predictor_reductions};
+          a.predictor_passes - b.predictor_passes};
 }
 
 // The first 60 steps include the first locality sort (step 50), which allocates its spare storage.
@@ -90,9 +90,9 @@ void expect_resident_steps(Engine& engine, const std::string& what) {
   const EventCounts steps = counted;
   EXPECT_EQ(steps.transfers, 0) << what << ": host copies in " << counted_steps << " steps";
   EXPECT_EQ(steps.allocations, 0) << what << ": allocations in " << counted_steps << " steps";
-  // A reduction into a host value is a wait on a device: the skin check's comes with the last step's
-  // corrector's (kernels/integration.hpp), so the predictor reduces nothing.
-  EXPECT_EQ(steps.predictor_reductions, 0) << what << ": predictors that waited for their skin check";
+  // The last step's corrector predicted each step and measured its skin check (kernels/integration.hpp):
+  // no predictor pass, and so no reduction into a host value (a wait on a device) for the check.
+  EXPECT_EQ(steps.predictor_passes, 0) << what << ": predictor passes, each a wait for its skin check";
   const Observation observed = engine.observe();
   const EventCounts check = counted - steps;
   const EngineState state = engine.state();
@@ -153,8 +153,8 @@ class CountedEngine final : public Engine {
     // The first steps of the engine and those after each removal (storage of the new size) make the
     // neighbour search's and the sort's storage: only transfers are judged there.
     in_steps.transfers += made.transfers;
-    // Only the first step after the construction or a removal measures its move in the predictor.
-    if (own_steps_ > 0) in_steps.predictor_reductions += made.predictor_reductions;
+    // Only the first step after the construction or a removal runs the predictor.
+    if (own_steps_ > 0) in_steps.predictor_passes += made.predictor_passes;
     if (++own_steps_ > warm_up_steps) in_steps.allocations += made.allocations;
     ++steps;
   }
@@ -218,7 +218,7 @@ TEST(DeviceResidency, AnErosionLaunchCopiesOnlyAtItsChecksAndReadsItsWholeStateO
   EXPECT_GE(CountedEngine::removals, 1) << "no member left the engine before the last: the test tests no removal";
   EXPECT_EQ(CountedEngine::in_steps.transfers, 0) << "host copies in " << CountedEngine::steps << " steps of the launch";
   EXPECT_EQ(CountedEngine::in_steps.allocations, 0) << "allocations in the launch's steps after each warm-up";
-  EXPECT_EQ(CountedEngine::in_steps.predictor_reductions, 0) << "predictors that waited, not after a removal";
+  EXPECT_EQ(CountedEngine::in_steps.predictor_passes, 0) << "predictor passes in steps not after a removal";
   EXPECT_GT(CountedEngine::in_checks.transfers, 0) << "the hooks did not see the checks' copies";
   EXPECT_EQ(CountedEngine::in_removals.transfers, CountedEngine::removals) << "a removal uploads its selection and nothing else";
   // The whole state is read only when members end, for their results (three members: at most three times).
