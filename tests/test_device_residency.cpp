@@ -15,9 +15,11 @@
 #include <memory>
 
 #include "erosion/erosion_run.hpp"
+#include "experiments/cake_walls.hpp"
 #include "kokkos/kokkos_engines.hpp"
 #include "physics/characteristic.hpp"
 #include "test_scenes.hpp"
+#include "views.hpp"
 
 namespace dustagg {
 namespace {
@@ -28,6 +30,7 @@ const Material mat = silicate();
 struct EventCounts {
   std::int64_t transfers = 0, transfer_bytes = 0;  // deep copies from or to a host mirror
   std::int64_t allocations = 0;                    // of anything, mirrors and the locality sorts' included
+  std::int64_t live_bytes = 0;                     // allocated less freed
   std::int64_t reductions = 0;                     // parallel_reduce launches
   std::int64_t searches = 0;                       // of them, candidate searches everywhere
   std::int64_t searches_around_movers = 0;         // and around the movers
@@ -44,7 +47,13 @@ void on_deep_copy(Kokkos_Profiling_SpaceHandle, const char* dst_label, const voi
                   const char* src_label, const void*, std::uint64_t bytes) {
   if (is_mirror(dst_label) || is_mirror(src_label)) ++counted.transfers, counted.transfer_bytes += static_cast<std::int64_t>(bytes);
 }
-void on_allocation(Kokkos_Profiling_SpaceHandle, const char*, const void*, std::uint64_t) { ++counted.allocations; }
+void on_allocation(Kokkos_Profiling_SpaceHandle, const char*, const void*, std::uint64_t bytes) {
+  ++counted.allocations;
+  counted.live_bytes += static_cast<std::int64_t>(bytes);
+}
+void on_deallocation(Kokkos_Profiling_SpaceHandle, const char*, const void*, std::uint64_t bytes) {
+  counted.live_bytes -= static_cast<std::int64_t>(bytes);
+}
 void on_reduction(const char* name, std::uint32_t, std::uint64_t* kernel_id) {
   *kernel_id = 0;
   ++counted.reductions;
@@ -60,11 +69,13 @@ class KokkosEventCounter {
     counted = {};
     Kokkos::Tools::Experimental::set_begin_deep_copy_callback(on_deep_copy);
     Kokkos::Tools::Experimental::set_allocate_data_callback(on_allocation);
+    Kokkos::Tools::Experimental::set_deallocate_data_callback(on_deallocation);
     Kokkos::Tools::Experimental::set_begin_parallel_reduce_callback(on_reduction);
   }
   ~KokkosEventCounter() {
     Kokkos::Tools::Experimental::set_begin_deep_copy_callback(nullptr);
     Kokkos::Tools::Experimental::set_allocate_data_callback(nullptr);
+    Kokkos::Tools::Experimental::set_deallocate_data_callback(nullptr);
     Kokkos::Tools::Experimental::set_begin_parallel_reduce_callback(nullptr);
   }
   KokkosEventCounter(const KokkosEventCounter&) = delete;
@@ -73,7 +84,7 @@ class KokkosEventCounter {
 
 EventCounts operator-(const EventCounts& a, const EventCounts& b) {
   return {a.transfers - b.transfers,   a.transfer_bytes - b.transfer_bytes,
-          a.allocations - b.allocations, a.reductions - b.reductions,
+          a.allocations - b.allocations, a.live_bytes - b.live_bytes, a.reductions - b.reductions,
           a.searches - b.searches,       a.searches_around_movers - b.searches_around_movers,
           a.predictor_passes - b.predictor_passes};
 }
@@ -128,6 +139,42 @@ TEST(DeviceResidency, ABombardedCakeStepsWithoutHostCopiesOrAllocations) {
   const EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, cake.walls, {}};
   const auto engine = make_kokkos_engine(backend(), config, cake.particles);
   expect_resident_steps(*engine, "bombarded cake");
+}
+
+// The bytes an engine reports (bytes_per_particle and bytes_per_contact: run summaries, and the
+// out-of-memory message's request) are the bytes it holds. Two cakes in their walls, of 1000 and 4000
+// monomers, each past its first locality sort (step 50, which makes the sort's spare storage) and a
+// search: what the engine holds grows by what the counts give for the 3000 more particles and their
+// contact capacity (six contacts each, slots_per_particle / 2). What is neither per particle nor per
+// contact (the ledgers, the walls, a few counts) is the same in both and drops out of the difference.
+// What is left is 0.08 % (10 kB: the cell grid's bucket count is rounded); 0.25 % (about 11 B a
+// monomer) fails on a forgotten row of three doubles (24 B, 0.55 %) or two ints.
+TEST(DeviceResidency, AnEngineHoldsTheBytesItsCountsSay) {
+  struct Held {
+    std::int64_t bytes;
+    std::size_t per_particle, per_contact;
+  };
+  const auto held_by = [](std::int64_t n) {
+    const Sample cake = rbd_cake(mat, n, 12e-6);
+    Particles particles;
+    for (const Vec3& x : cake.position_m) particles.add(x, Vec3::Zero());
+    const std::vector<Wall> walls = cake_walls(cake.position_m, *cake.floor_y_m, mat.radius_m, {}).walls;
+    const EngineConfig config{mat, {}, characteristic_scales(mat).dt_default_s, 12, walls, {}};
+    const KokkosEventCounter counter;
+    const auto engine = make_kokkos_engine(backend(), config, particles);
+    for (int k = 0; k < warm_up_steps; ++k) engine->step();
+    return Held{counted.live_bytes, engine->bytes_per_particle(), engine->bytes_per_contact()};
+  };
+  const Held small = held_by(1000), large = held_by(4000);
+  ASSERT_EQ(small.per_particle, large.per_particle);
+  ASSERT_EQ(small.per_contact, large.per_contact);
+  const double per_monomer_B = static_cast<double>(small.per_particle) + kernels::slots_per_particle / 2 * static_cast<double>(small.per_contact);
+  const double predicted = 3000.0 * per_monomer_B;
+  const double held = static_cast<double>(large.bytes - small.bytes);
+  EXPECT_NEAR(held, predicted, 0.0025 * predicted) << "bytes held for 3000 more monomers, against "
+                                                 << small.per_particle << " B per particle and " << small.per_contact << " B per contact";
+  std::printf("[ counted  ] 3000 more monomers in walls hold %.0f B, the counts give %.0f B (%+.3f %%)\n", held, predicted,
+              100.0 * (held - predicted) / predicted);
 }
 
 TEST(DeviceResidency, AnEnsembleOfTwoCakesStepsWithoutHostCopiesOrAllocations) {
