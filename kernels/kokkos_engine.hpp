@@ -89,8 +89,8 @@ class KokkosEngine final : public Engine {
   void step() override {
     if (step_count_ > 0 && step_count_ % kernels::LocalitySort<Space>::interval == 0) sort_for_locality();
     // The current forces and positions become the old ones by exchanging views, not copying them: the
-    // predictor writes every position from the old ones, the force evaluation every force.
-    // Where the last corrector predicted this step, its positions are in x_old's rows and become x here.
+    // force evaluation writes every force, and the last corrector wrote this step's positions into
+    // x_old's rows, which become x here (the predictor writes them where no corrector did).
     std::swap(p_.f_old, p_.f);
     std::swap(p_.t_old, p_.t);
     std::swap(p_.x_old, p_.x);
@@ -274,9 +274,9 @@ class KokkosEngine final : public Engine {
 
   // Bytes the engine allocates per particle and per contact slot of its capacity (run summaries).
   // Per particle: 9 rows of 3 doubles (x, v, omega, force, torque and their old copies, x at the last
-  // search) and the orientation with the next step's (walls add their contacts); ints: contact slots with their partners, new
-  // touching partners, skin candidates and those not in contact, 7 counters, indices, the group and the
-  // fast-mover flag, and the cell buckets (2 per particle, start and fill).
+  // search), the orientation and the next step's (walls add their contacts); ints: contact slots with
+  // their partners, new touching partners, skin candidates and those not in contact, 7 counters,
+  // indices, the group and the fast-mover flag, and the cell buckets (2 per particle, start and fill).
   static std::size_t particle_bytes() {
     return sizeof(double) * (9 * 3 + 2 * 4) + sizeof(int) * (3 * slots_per_particle + 2 * Search::candidates_per_particle + 8 + 2 * 2) +
            locality_sort_bytes();
