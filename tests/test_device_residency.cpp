@@ -210,6 +210,7 @@ class CountedEngine final : public Engine {
   std::vector<ContactSnapshot> contacts() const override { return inner_->contacts(); }
   std::size_t contact_count() const override { return inner_->contact_count(); }
   double max_compression_m() const override { return inner_->max_compression_m(); }
+  double peak_compression_m() const override { return inner_->peak_compression_m(); }
   double time_s() const override { return inner_->time_s(); }
   std::int64_t step_count() const override { return inner_->step_count(); }
   std::size_t bytes_per_particle() const override { return inner_->bytes_per_particle(); }

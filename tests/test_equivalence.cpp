@@ -150,9 +150,13 @@ TEST_P(Equivalence, BombardedCakeHasTheSameContactsPositionsAndEnergies) {
   const auto engine = make_kokkos_engine(GetParam(), config, start);
   const int first_projectile = static_cast<int>(start.size()) - 10;
   std::size_t most_contacts = 0, projectile_contacts = 0;
+  // Each engine's running peak compression must be the largest of its evaluations' (0 at the least).
+  double oracle_largest = std::max(0.0, oracle.max_compression_m()), engine_largest = std::max(0.0, engine->max_compression_m());
   for (int step = 1; step <= 2000; ++step) {
     oracle.step();
     engine->step();
+    oracle_largest = std::max(oracle_largest, oracle.max_compression_m());
+    engine_largest = std::max(engine_largest, engine->max_compression_m());
     if (step % 50 != 0) continue;
     const auto expected = pairs_of(oracle.contacts());
     ASSERT_EQ(expected, pairs_of(engine->contacts())) << "contact sets differ at step " << step;
@@ -176,6 +180,9 @@ TEST_P(Equivalence, BombardedCakeHasTheSameContactsPositionsAndEnergies) {
     for (std::size_t k = 0; k < ca.size(); ++k)
       ASSERT_LE(std::fabs(ca[k].second - cb[k].second), energy_tolerance * scale) << ca[k].first << " at step " << step;
   }
+  EXPECT_EQ(oracle.peak_compression_m(), oracle_largest);
+  EXPECT_EQ(engine->peak_compression_m(), engine_largest) << engine->name();
+  EXPECT_NEAR(oracle.peak_compression_m(), engine->peak_compression_m(), position_tolerance_r * mat.radius_m);
   // The run did what it is meant to test: the projectiles hit and made contacts.
   EXPECT_GT(projectile_contacts, 0u);
   std::printf("[ compared ] %s vs reference: %zu monomers, up to %zu contacts\n", GetParam().c_str(), start.size(), most_contacts);

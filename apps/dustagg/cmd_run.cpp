@@ -135,13 +135,14 @@ void run_scene(const RunOptions& o) {
     fs::copy_file(trajectory, copy, fs::copy_options::overwrite_existing);
     fs::rename(copy, snapshot);
     info.frames_written = writer->frames();
+    info.max_compression_m = std::max(info.max_compression_m, engine->peak_compression_m());
     write_checkpoint((staged->staging() / "checkpoint.h5").string(), engine->state(), info);
     if (engine->step_count() > 0) staged->mark_resumable();  // resuming from step 0 would only start again
   };
   if (!restored) {
     info.initial_energies = engine->group_energies();
     info.max_contacts = engine->contact_count();
-    info.max_compression_m = engine->max_compression_m();
+    info.max_compression_m = engine->peak_compression_m();
     write_frame();
     checkpoint();
   }
@@ -164,7 +165,6 @@ void run_scene(const RunOptions& o) {
     const std::size_t contacts = engine->contact_count();
     contact_updates += static_cast<double>(contacts);
     info.max_contacts = std::max(info.max_contacts, contacts);
-    info.max_compression_m = std::max(info.max_compression_m, engine->max_compression_m());
     const std::int64_t step = engine->step_count();
     if (step % scene.output_every == 0 || step == scene.steps) write_frame();
     if (step % checkpoint_every == 0 && step < scene.steps) checkpoint();
@@ -176,6 +176,7 @@ void run_scene(const RunOptions& o) {
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  info.max_compression_m = std::max(info.max_compression_m, engine->peak_compression_m());
   writer->close();
   write_xdmf((staged->staging() / "trajectory.h5").string(), (staged->staging() / "trajectory.xdmf").string());
   if (!ensemble.walls.empty())

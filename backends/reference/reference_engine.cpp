@@ -150,6 +150,7 @@ void ReferenceEngine::compute_forces(bool first_evaluation) {
     const Vec3 normal = separation / distance;
     const double compression = 2.0 * r - distance;
     compression_m_[k] = compression;
+    peak_compression_m_ = std::max(peak_compression_m_, compression);
 
     // Normal force: JKR plus damping with the backward-difference compression rate (physics.md §4).
     const NormalInteraction nrm = normal_interaction(law_, config_.effects.damping, config_.dt_s, compression,
@@ -238,6 +239,7 @@ void ReferenceEngine::restore(const EngineState& s) {
   ledgers_ = s.ledgers;
   contacts_.clear();
   compression_m_.clear();
+  peak_compression_m_ = 0.0;  // the restored engine has made no evaluation yet
   for (const ContactRecord& r : s.contacts) {
     contacts_.push_back({r.i, r.j, r.tangential, r.normal_old, r.compression_m, false, r.damping_force_old_N, r.springs_old});
     compression_m_.push_back(r.compression_m);

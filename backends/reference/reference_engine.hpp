@@ -35,6 +35,7 @@ class ReferenceEngine final : public Engine {
   std::vector<ContactSnapshot> contacts() const override;
   std::size_t contact_count() const override { return contacts_.size(); }
   double max_compression_m() const override;
+  double peak_compression_m() const override { return peak_compression_m_; }
   double time_s() const override { return static_cast<double>(step_count_) * config_.dt_s; }
   std::int64_t step_count() const override { return step_count_; }
   // Position, velocity, spin, orientation, new and old force and torque, old position.
@@ -67,6 +68,7 @@ class ReferenceEngine final : public Engine {
   ContactLaw wall_law_;
   std::vector<WallContact> wall_contacts_;         // [particle * walls + wall]
   std::vector<double> compression_m_;              // per contact, at the last force evaluation
+  double peak_compression_m_ = 0.0;                // the largest of them since the construction or a restore
   std::vector<Vec3> force_N_, torque_Nm_;          // at the current positions
   std::vector<Vec3> force_old_N_, torque_old_Nm_;  // at the previous positions
   std::vector<Vec3> position_old_m_;               // at the start of the step

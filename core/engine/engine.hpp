@@ -112,6 +112,10 @@ class Engine {
   // (negative when every contact is stretched, 0 without contacts), without building the snapshot:
   // how hard a scene presses its contacts, in a model that stays elastic however hard that is.
   virtual double max_compression_m() const = 0;
+  // The largest compression of any monomer-monomer contact at the force evaluations this engine made
+  // since it was built or last restored (0 when none was compressed): a run's peak, kept by the engine
+  // so that a run need not ask for max_compression_m() after every step (a wait on a device).
+  virtual double peak_compression_m() const = 0;
   virtual double time_s() const = 0;
   virtual std::int64_t step_count() const = 0;
   // Bytes of state the engine keeps per particle and per contact (depends on the effects simulated).
