@@ -276,11 +276,12 @@ class KokkosEngine final : public Engine {
 
   // Bytes the engine allocates per particle and per contact slot of its capacity (run summaries).
   // Per particle: 9 rows of 3 doubles (x, v, omega, force, torque and their old copies, x at the last
-  // search), the orientation and the next step's (walls add their contacts); ints: contact slots with
-  // their partners, new touching partners, skin candidates and those not in contact, 7 counters,
-  // indices, the group and the fast-mover flag, and the cell buckets (2 per particle, start and fill).
+  // search), the orientation and the next step's, the free candidates' gap (walls add their contacts);
+  // ints: contact slots with their partners, new touching partners, skin candidates and those not in
+  // contact, 7 counters, indices, the group and the fast-mover flag, and the cell buckets (2 per
+  // particle, start and fill).
   static std::size_t particle_bytes() {
-    return sizeof(double) * (9 * 3 + 2 * 4) + sizeof(int) * (3 * slots_per_particle + 2 * Search::candidates_per_particle + 8 + 2 * 2) +
+    return sizeof(double) * (9 * 3 + 2 * 4 + 1) + sizeof(int) * (3 * slots_per_particle + 2 * Search::candidates_per_particle + 8 + 2 * 2) +
            locality_sort_bytes();
   }
   // Per contact: the history, double-buffered for the survivors' copy, plus the force results (force and

@@ -4,8 +4,10 @@
 // contacts yet down to the pairs that touch (d < 2r). Pairs are i < j by original id, lists in that order.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <fmt/format.h>
+#include <limits>
 #include <stdexcept>
 
 #include "counting_sort.hpp"
@@ -88,7 +90,11 @@ struct NeighbourSearch {
   // Per particle: its candidates j (id(j) > id(i), sorted by id) and those of them that are not contacts.
   ViewOf<Space, int**> candidates, free_candidates;
   ViewOf<Space, int*> candidate_count, free_count;
-  bool free_valid = false;  // free_candidates agree with the candidates and the contact slots
+  // Per particle: how far beyond touching (m) its nearest free candidate was at the two particles' search
+  // positions (+inf with none): the look for new touching pairs skips a particle whose gap the moves
+  // since the search cannot have closed.
+  ViewOf<Space, double*> free_gap;
+  bool free_valid = false;  // free_candidates and free_gap agree with the candidates and the contact slots
   // This step's new touching pairs: their number per particle (then its prefix sum) and partners.
   ViewOf<Space, int*> new_pair_count;
   ViewOf<Space, int**> new_partners;
@@ -250,12 +256,18 @@ struct NeighbourSearch {
   // here. A contact's partner needs no distance check. slot_partner and slot_count: the contact slots.
   // device_count: a count an earlier pass of the step left on the device (the broken contacts), read in
   // the same wait as the new pairs (one wait a step for both on a GPU) and returned.
+  // A particle's free pairs are looked at only where its gap is less than twice the largest move since
+  // the search positions (largest_move2): a pair at distance s there is at least s minus the two moves
+  // apart now, so a larger gap cannot have closed. The margin of 1e-9 of the contact distance covers
+  // the roundings of the distances (1e-16 of them); the pairs found are those of the full look.
   int filter(int n, const ViewOf<Space, double* [3]>& x, double touch_m, const ViewOf<Space, int**>& slot_partner,
              const ViewOf<Space, int*>& slot_count, const ViewOf<Space, int>& device_count, std::int64_t step) {
-    if (!free_valid) list_free(n, slot_partner, slot_count);
+    if (!free_valid) list_free(n, touch_m, slot_partner, slot_count);
     const double touch2 = touch_m * touch_m;
+    const double closable_m = 2.0 * std::sqrt(largest_move2) + 1e-9 * touch_m;  // NaN: every particle is looked at
     const auto free_in = free_candidates;
     const auto free_n = free_count;
+    const auto gap = free_gap;
     const auto count = new_pair_count;
     const auto partners = new_partners;
     int overfull = 0, carried = 0;
@@ -264,7 +276,8 @@ struct NeighbourSearch {
         KOKKOS_LAMBDA(const int i, int& found_total, int& overfull_particles, int& carried_count) {
           if (i == 0) carried_count += device_count();
           int found = 0;
-          for (int c = 0; c < free_n(i); ++c) {
+          const int looked_at = gap(i) >= closable_m ? 0 : free_n(i);
+          for (int c = 0; c < looked_at; ++c) {
             const int j = free_in(i, c);
             const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
             if (!(ddx * ddx + ddy * ddy + ddz * ddz < touch2)) continue;  // NaN never touches
@@ -284,22 +297,31 @@ struct NeighbourSearch {
   }
 
   // Each particle's candidates that are not its contacts (a contact is known when i's slots hold j as a
-  // second particle), in candidate order. Listed anew after the candidates or the contacts changed.
-  void list_free(int n, const ViewOf<Space, int**>& slot_partner, const ViewOf<Space, int*>& slot_count) {
+  // second particle), in candidate order, and their gap (free_gap, touch_m: 2r). Listed anew after the
+  // candidates or the contacts changed.
+  void list_free(int n, double touch_m, const ViewOf<Space, int**>& slot_partner, const ViewOf<Space, int*>& slot_count) {
     const auto all = candidates;
     const auto all_count = candidate_count;
     const auto free_in = free_candidates;
     const auto free_n = free_count;
+    const auto gap = free_gap;
+    const auto at = x_at_search;
+    const double none2 = std::numeric_limits<double>::max();  // no free candidate: a gap nothing closes
     Kokkos::parallel_for(
         "dustagg::free_candidates", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
           int kept = 0;
+          double nearest2 = none2;
           for (int c = 0; c < all_count(i) && c < candidates_per_particle; ++c) {
             const int j = all(i, c);
             bool known = false;
             for (int s = 0; s < slot_count(i); ++s) known = known || slot_partner(i, s) == j;
-            if (!known) free_in(i, kept++) = j;
+            if (known) continue;
+            free_in(i, kept++) = j;
+            const double d2 = (row(at, i) - row(at, j)).squaredNorm();
+            if (!(d2 >= nearest2)) nearest2 = d2;  // a NaN distance gives a NaN gap: looked at every step
           }
           free_n(i) = kept;
+          gap(i) = kokkos_math::sqrt(nearest2) - touch_m;
         });
     free_valid = true;
   }
@@ -338,6 +360,7 @@ struct NeighbourSearch {
     candidate_count = ViewOf<Space, int*>("candidate_count", n);
     free_candidates = ViewOf<Space, int**>("free_candidates", n, candidates_per_particle);
     free_count = ViewOf<Space, int*>("free_candidate_count", n);
+    free_gap = ViewOf<Space, double*>("free_candidate_gap", n);
     x_at_search = ViewOf<Space, double* [3]>("x_at_search", n);
     hash = make_cell_hash(bucket_count);
   }
