@@ -25,12 +25,14 @@ struct ContactGeometry {
   // How many contacts the last measurement found stretched beyond breaking: left on the device, read
   // with the step's new touching pairs in one wait (NeighbourSearch::filter).
   ViewOf<Space, int> broken;
-  // The largest compression among the contacts the last measurement kept (those that do not break),
-  // on the device too: the engine's peak compression is raised with it (diagnostics.hpp, raise_to).
-  ViewOf<Space, double> largest_compression;
+  // The largest compression of the contacts kept (those that do not break) at any measurement since
+  // the engine was built or restored (0: none compressed), on the device: every contact an evaluation
+  // takes is measured here, and a measurement raises it by an atomic max only where it exceeds it (after
+  // the first steps, almost never), so a step neither waits for it nor launches a kernel for it.
+  ViewOf<Space, double> peak_compression;
   explicit ContactGeometry(int capacity = 0)
       : normal("contact_normal", capacity), distance("contact_distance", capacity), radius("contact_radius", capacity),
-        broken("broken_contacts"), largest_compression("largest_compression") {}
+        broken("broken_contacts"), peak_compression("peak_compression") {}
 };
 
 // Per particle its contacts, sorted by partner original id; beside each slot its partner's stored index,
@@ -60,19 +62,20 @@ KOKKOS_INLINE_FUNCTION double measure(const Rows& x, int i, int j, int c, const 
   return 2.0 * r - d;
 }
 
-// A measured contact's compression counted: as breaking, or into the largest compression of those kept.
-KOKKOS_INLINE_FUNCTION void count_breaking(const ContactLaw& law, double compression, int& breaking, double& most) {
+// A measured contact's compression counted: as breaking, or as kept, raising the peak compression.
+template <class Peak>
+KOKKOS_INLINE_FUNCTION void count_breaking(const ContactLaw& law, double compression, int& breaking, const Peak& peak) {
   if (jkr_contact_breaks(law, compression)) ++breaking;
-  else if (compression > most) most = compression;
+  else if (compression > peak()) Kokkos::atomic_fetch_max(&peak(), compression);
 }
 
 #if defined(DUSTAGG_HOST_LANES)
 // measure() for a batch of contacts in lanes (the contact-radius solve stops lane by lane where the
-// scalar one stops); returns how many of them are stretched beyond breaking, and raises `most` to the
-// largest compression of the others.
+// scalar one stops); returns how many of them are stretched beyond breaking, and raises the peak
+// compression with the others.
 template <class Rows, class Arrays, class Geometry>
 __attribute__((flatten)) int measure_in_lanes(const Rows& x, const Arrays& a, int c0, const Geometry& g, const ContactLaw& law,
-                                              double r, double& most) {
+                                              double r) {
   const LaneBatch batch{c0};
   const Vector3<Lanes> separation = batch.vector(x, [&](int c) { return a.ci(c); }) - batch.vector(x, [&](int c) { return a.cj(c); });
   const Lanes d = math::sqrt(squared_norm(separation));
@@ -84,7 +87,7 @@ __attribute__((flatten)) int measure_in_lanes(const Rows& x, const Arrays& a, in
     const int c = c0 + l;
     for (int k = 0; k < 3; ++k) g.normal(c, k) = unit[k][l];
     g.distance(c) = d[l], g.radius(c) = contact_radius[l];
-    count_breaking(law, compression[l], broken, most);
+    count_breaking(law, compression[l], broken, g.peak_compression);
   }
   return broken;
 }
@@ -101,15 +104,15 @@ void measure_contacts_in_lanes(const PairPhysics& s, int n_contacts, const ViewO
   const int batches = (n_contacts + lane_count - 1) / lane_count;
   Kokkos::parallel_reduce(
       "dustagg::contact_geometry_in_lanes", Kokkos::RangePolicy<Space>(0, batches),
-      [=](const int b, int& count, double& most) {
+      [=](const int b, int& count) {
         const int c0 = b * lane_count;
         if (c0 + lane_count <= n_contacts) {
-          count += measure_in_lanes(x, a, c0, g, law, r, most);
+          count += measure_in_lanes(x, a, c0, g, law, r);
           return;
         }
-        for (int c = c0; c < n_contacts; ++c) count_breaking(law, measure(x, a.ci(c), a.cj(c), c, g, law, r), count, most);
+        for (int c = c0; c < n_contacts; ++c) count_breaking(law, measure(x, a.ci(c), a.cj(c), c, g, law, r), count, g.peak_compression);
       },
-      Kokkos::Sum<int, typename Space::memory_space>(g.broken), Kokkos::Max<double, typename Space::memory_space>(g.largest_compression));
+      Kokkos::Sum<int, typename Space::memory_space>(g.broken));
 #else
   (void)s, (void)n_contacts, (void)x, (void)a, (void)g;
 #endif
@@ -118,8 +121,8 @@ void measure_contacts_in_lanes(const PairPhysics& s, int n_contacts, const ViewO
 // Every contact's geometry at the current positions, in a loop of its own: its short body lets a core
 // overlap the chains of divisions and square roots (distance, normal, Newton iterations) of consecutive
 // contacts, which the long force kernel cannot, and the force kernel then reads no partner positions.
-// Counts the contacts stretched beyond breaking into g.broken, and the others' largest compression
-// into g.largest_compression, on the device.
+// Counts the contacts stretched beyond breaking into g.broken, on the device, and raises the peak
+// compression with the others.
 template <class Space, class Fx>
 void measure_contacts(const PairPhysics& s, int n_contacts, const ViewOf<Space, double* [3]>& x, const ContactArrays<Space, Fx>& a,
                       const ContactGeometry<Space>& g) {
@@ -128,8 +131,8 @@ void measure_contacts(const PairPhysics& s, int n_contacts, const ViewOf<Space, 
   const double r = s.radius_m;
   Kokkos::parallel_reduce(
       "dustagg::contact_geometry", Kokkos::RangePolicy<Space>(0, n_contacts),
-      KOKKOS_LAMBDA(const int c, int& count, double& most) { count_breaking(law, measure(x, a.ci(c), a.cj(c), c, g, law, r), count, most); },
-      Kokkos::Sum<int, typename Space::memory_space>(g.broken), Kokkos::Max<double, typename Space::memory_space>(g.largest_compression));
+      KOKKOS_LAMBDA(const int c, int& count) { count_breaking(law, measure(x, a.ci(c), a.cj(c), c, g, law, r), count, g.peak_compression); },
+      Kokkos::Sum<int, typename Space::memory_space>(g.broken));
 }
 
 // The losses of the contacts that break at this geometry (physics.md §2.4, contact_interaction.hpp),
@@ -198,7 +201,7 @@ int keep_survivors(const PairPhysics& s, int n_contacts, const ContactArrays<Spa
 }
 
 // New contacts for the search's new touching pairs, appended after the first `base` in (i, j) order, with
-// their geometry (their largest compression into g.largest_compression). initial: a loaded sample's contacts, at delta_old = delta (physics.md §10.6); else made
+// their geometry (raising the peak compression). initial: a loaded sample's contacts, at delta_old = delta (physics.md §10.6); else made
 // in a step, from the true compression at the step's start and the damping rate counted from 0 (§4a).
 template <class Space, class Fx>
 void append_new_contacts(const PairPhysics& s, int n, int base, const ParticleViews<Space>& p, const NeighbourSearch<Space>& search,
@@ -216,13 +219,13 @@ void append_new_contacts(const PairPhysics& s, int n, int base, const ParticleVi
         if (final) count(i) = sum;
         sum += here;
       });
-  Kokkos::parallel_reduce(
-      "dustagg::create_contacts", Kokkos::RangePolicy<Space>(0, n),
-      KOKKOS_LAMBDA(const int i, double& most) {
+  const auto peak = g.peak_compression;
+  Kokkos::parallel_for(
+      "dustagg::create_contacts", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
         for (int k = count(i); k < count(i + 1); ++k) {
           const int j = partners(i, k - count(i)), c = base + k;
           const double compression = measure(x, i, j, c, g, law, r);
-          if (compression > most) most = compression;
+          if (compression > peak()) Kokkos::atomic_fetch_max(&peak(), compression);
           const Vec3 normal = row(g.normal, c);
           a.ci(c) = i, a.cj(c) = j;
           set_row(a.normal_old, c, normal);
@@ -231,8 +234,7 @@ void append_new_contacts(const PairPhysics& s, int n, int base, const ParticleVi
           a.store_history(c, new_contact_history(quat(q, i), quat(q, j), normal));
           if (Fx::damping_history) a.damping_old(c) = 0.0;
         }
-      },
-      Kokkos::Max<double, typename Space::memory_space>(g.largest_compression));
+      });
 }
 
 // Every particle's slots from the first n_contacts contacts, sorted by partner original id. More

@@ -1,6 +1,5 @@
-// Reductions read only when a caller asks (kinetic energies, the largest compression), and the running
-// peak compression kept on the device; largest_value also finds the most contacts on a particle when the
-// contact slots are rebuilt.
+// Reductions read only when a caller asks (kinetic energies, the largest compression); largest_value also
+// finds the most contacts on a particle when the contact slots are rebuilt.
 #pragma once
 
 #include "energy_channels.hpp"
@@ -32,15 +31,6 @@ T largest_value(int n, const ViewOf<Space, T*>& values) {
       },
       Kokkos::Max<T>(largest));
   return largest;
-}
-
-// peak = max(peak, value), both on the device: a step raises a running peak without waiting for it.
-template <class Space>
-void raise_to(const ViewOf<Space, double>& peak, const ViewOf<Space, double>& value) {
-  Kokkos::parallel_for(
-      "dustagg::raise_peak", Kokkos::RangePolicy<Space>(0, 1), KOKKOS_LAMBDA(const int) {
-        if (value() > peak()) peak() = value();
-      });
 }
 
 }  // namespace dustagg::kernels

@@ -125,7 +125,7 @@ class KokkosEngine final : public Engine {
 
   // As of the last evaluation.
   double max_compression_m() const override { return kernels::largest_value<Space>(n_contacts_, cur_.delta_old); }
-  double peak_compression_m() const override { return kernels::host_copy(peak_compression_)(); }
+  double peak_compression_m() const override { return kernels::host_copy(geometry_.peak_compression)(); }
 
   std::vector<ContactSnapshot> contacts() const override {
     auto ci = kernels::host_copy(cur_.ci);
@@ -242,7 +242,7 @@ class KokkosEngine final : public Engine {
     if (!s.storage_order.empty()) restore_storage_order(s.storage_order);
     rebuild_slots();
     search_.forget();
-    Kokkos::deep_copy(peak_compression_, 0.0);  // the restored engine has made no evaluation yet
+    Kokkos::deep_copy(geometry_.peak_compression, 0.0);  // the restored engine has made no evaluation yet
     predicted_ = false;
     geometry_valid_ = false;
     if (ledger_.groups() != static_cast<int>(s.ledgers.size())) ledger_ = kernels::DeviceLedger<Space>(static_cast<int>(s.ledgers.size()));
@@ -478,7 +478,6 @@ class KokkosEngine final : public Engine {
 
   void measure_contacts() {
     kernels::measure_contacts<Space, Fx>(pair_physics(), n_contacts_, p_.x, cur_, geometry_);
-    kernels::raise_to<Space>(peak_compression_, geometry_.largest_compression);
     geometry_valid_ = true;
   }
 
@@ -489,7 +488,6 @@ class KokkosEngine final : public Engine {
     if (added == 0) return 0;
     if (base + added > capacity_) throw std::runtime_error("contact capacity exceeded");
     kernels::append_new_contacts<Space, Fx>(pair_physics(), n_, base, p_, search_, cur_, geometry_, initial);
-    kernels::raise_to<Space>(peak_compression_, geometry_.largest_compression);
     if (!initial) kernels::book_made_contacts<Space>(contact_making_J(law_), base, base + added, cur_.ci, p_.group, ledger_);
     n_contacts_ = base + added;
     return added;
@@ -527,7 +525,6 @@ class KokkosEngine final : public Engine {
   kernels::WallViews<Space> walls_;
   kernels::ContactArrays<Space, Fx> cur_, next_;  // next_: the survivors' copy, and the sort's scratch
   kernels::ContactGeometry<Space> geometry_;
-  View<double> peak_compression_{"peak_compression"};  // the evaluations' largest compression (0: none)
   bool geometry_valid_ = false;  // geometry_ holds the current positions' values
   kernels::ContactLoads<Space> loads_;
   kernels::ContactSlots<Space> slots_;
