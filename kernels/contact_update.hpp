@@ -216,8 +216,9 @@ int keep_survivors(const PairPhysics& s, int n_contacts, const ContactArrays<Spa
 }
 
 // New contacts for the search's new touching pairs, appended after the first `base` in (i, j) order, with
-// their geometry (raising the peak compression). initial: a loaded sample's contacts, at delta_old = delta (physics.md §10.6); else made
-// in a step, from the true compression at the step's start and the damping rate counted from 0 (§4a).
+// their geometry (raising the peak compression). initial: a loaded sample's contacts, at delta_old =
+// delta (physics.md §10.6); else made in a step, from the true compression at the step's start and the
+// damping rate counted from 0 (§4a).
 template <class Space, class Fx>
 void append_new_contacts(const PairPhysics& s, int n, int base, const ParticleViews<Space>& p, const NeighbourSearch<Space>& search,
                          const ContactArrays<Space, Fx>& a, const ContactGeometry<Space>& g, bool initial) {

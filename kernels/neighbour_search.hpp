@@ -91,8 +91,8 @@ struct NeighbourSearch {
   ViewOf<Space, int**> candidates, free_candidates;
   ViewOf<Space, int*> candidate_count, free_count;
   // Per particle: how far beyond touching (m) its nearest free candidate was at the two particles' search
-  // positions (+inf with none): the look for new touching pairs skips a particle whose gap the moves
-  // since the search cannot have closed.
+  // positions (about 1e154 with none): the look for new touching pairs skips a particle whose gap the
+  // moves since the search cannot have closed.
   ViewOf<Space, double*> free_gap;
   bool free_valid = false;  // free_candidates and free_gap agree with the candidates and the contact slots
   // This step's new touching pairs: their number per particle (then its prefix sum) and partners.
