@@ -142,9 +142,8 @@ void run_scene(const RunOptions& o) {
   if (!restored) {
     info.initial_energies = engine->group_energies();
     info.max_contacts = engine->contact_count();
-    info.max_compression_m = engine->peak_compression_m();
     write_frame();
-    checkpoint();
+    checkpoint();  // with the first evaluation's peak compression
   }
   Progress progress(scene.steps);
   double contact_updates = 0.0;  // of this invocation, for its throughput
