@@ -10,16 +10,15 @@
 #include "lane_batch.hpp"
 #include "views.hpp"
 
+#include "physics/contact_energies.hpp"
+
 namespace dustagg::kernels {
 
 // One contact's energy channels at this evaluation.
-KOKKOS_INLINE_FUNCTION EnergyChannels contact_energies(double potential_J, double damping_work_J, const SpringEnergies& elastic,
-                                                      const SpringEnergies& dissipated) {
-  EnergyChannels e;
-  e.elastic_normal_J = potential_J, e.elastic_rolling_J = elastic.rolling_J, e.elastic_sliding_J = elastic.sliding_J;
-  e.elastic_twisting_J = elastic.twisting_J, e.dissipated_damping_J = damping_work_J;
-  e.dissipated_rolling_J = dissipated.rolling_J, e.dissipated_sliding_J = dissipated.sliding_J;
-  e.dissipated_twisting_J = dissipated.twisting_J;
+KOKKOS_INLINE_FUNCTION EnergyLedger contact_energies(double potential_J, double damping_work_J, const SpringEnergies& elastic,
+                                                    const SpringEnergies& dissipated) {
+  EnergyLedger e;
+  add_evaluation_energies(e, potential_J, damping_work_J, elastic, dissipated);
   return e;
 }
 

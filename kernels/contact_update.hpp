@@ -15,6 +15,8 @@
 #include "neighbour_search.hpp"
 #include "views.hpp"
 
+#include "physics/contact_energies.hpp"
+
 namespace dustagg::kernels {
 
 // This evaluation's normal, distance and contact radius of every contact.
@@ -166,19 +168,18 @@ void book_broken_contacts(const PairPhysics& s, int n_contacts, const ParticleVi
         const int i = a.ci(c), j = a.cj(c);
         const double compression = 2.0 * r - g.distance(c);  // as measured by measure_contacts
         if (!jkr_contact_breaks(law, compression)) return;
-        EnergyChannels lost;
-        lost.dissipated_contact_J += potential_at_break;
-        if (Fx::damping_history) lost.dissipated_damping_J += broken_damping_work_J(a.damping_old(c), compression, a.delta_old(c));
+        const double damping_work_J = Fx::damping_history ? broken_damping_work_J(a.damping_old(c), compression, a.delta_old(c)) : 0.0;
+        SpringEnergies springs;
         if (Fx::pointers || Fx::twisting) {
           TangentialHistory h = a.history(c);
           const SpinState spin{row(w, i), row(w, j), row(t_old, i), row(t_old, j)};
           const TangentialInteraction end = tangential_interaction(law, fx, r, inertia, dt, quat(q, i), quat(q, j), spin,
                                                                    row(a.normal_old, c), row(g.normal, c), g.distance(c), false, h);
           const SpringEnergies last{a.springs_old(c, 0), a.springs_old(c, 1), a.springs_old(c, 2)};
-          const SpringEnergies springs = broken_spring_loss(last, end);
-          lost.dissipated_rolling_J += springs.rolling_J, lost.dissipated_sliding_J += springs.sliding_J;
-          lost.dissipated_twisting_J += springs.twisting_J;
+          springs = broken_spring_loss(last, end);
         }
+        EnergyLedger lost;
+        add_breaking_energies(lost, potential_at_break, damping_work_J, springs);
         sum.add(i, lost);
       });
   ledger.book(/*replaces_elastic=*/false);
@@ -190,7 +191,7 @@ template <class Space>
 void book_made_contacts(double making_J, int begin, int end, const ViewOf<Space, int*>& ci, const ViewOf<Space, int*>& group,
                         const DeviceLedger<Space>& ledger) {
   ledger.sum("dustagg::made_contacts", begin, end, group, KOKKOS_LAMBDA(const int c, const EnergySum<Space>& sum) {
-    EnergyChannels made;
+    EnergyLedger made;
     made.dissipated_contact_J = making_J;
     sum.add(ci(c), made);
   });

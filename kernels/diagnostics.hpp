@@ -12,7 +12,7 @@ template <class Space>
 void sum_kinetic_energies(int n, const ParticleViews<Space>& p, double mass_kg, double inertia_kg_m2, const DeviceLedger<Space>& ledger) {
   const auto v = p.v, w = p.w;
   ledger.sum("dustagg::kinetic_energy", 0, n, p.group, KOKKOS_LAMBDA(const int k, const EnergySum<Space>& sum) {
-    EnergyChannels e;
+    EnergyLedger e;
     e.kinetic_translational_J = 0.5 * mass_kg * (v(k, 0) * v(k, 0) + v(k, 1) * v(k, 1) + v(k, 2) * v(k, 2));
     e.kinetic_rotational_J = 0.5 * inertia_kg_m2 * (w(k, 0) * w(k, 0) + w(k, 1) * w(k, 1) + w(k, 2) * w(k, 2));
     sum.add(k, e);

@@ -132,7 +132,7 @@ void wall_forces(const WallPhysics& s, const ParticleViews<Space>& p, const Wall
         if (acting == 0) return;
         const WallMotion motion{xp, row(x_old, k), quat(q, k), row(w, k), row(t_old, k)};
         Vec3 force = row(f, k), torque = row(t, k);
-        EnergyChannels e;
+        EnergyLedger e;
         int now_in_contact = 0;
         for (int u = 0; u < count; ++u) {
           if (!((acting >> u) & 1)) continue;

@@ -20,6 +20,7 @@ add_executable(dustagg_tests
   test_cell_list.cpp
   test_pair_collisions.cpp
   test_energy_conservation.cpp
+  test_energy_ledger.cpp
   test_h5md.cpp
   test_generators.cpp
   test_structure.cpp

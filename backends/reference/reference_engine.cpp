@@ -4,18 +4,11 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "physics/contact_energies.hpp"
 #include "physics/verlet.hpp"
 #include "reference/cell_list.hpp"
 
 namespace dustagg::reference {
-
-namespace {
-void add(EnergyLedger& ledger, const SpringEnergies& dissipated) {
-  ledger.dissipated_rolling_J += dissipated.rolling_J;
-  ledger.dissipated_sliding_J += dissipated.sliding_J;
-  ledger.dissipated_twisting_J += dissipated.twisting_J;
-}
-}  // namespace
 
 ReferenceEngine::ReferenceEngine(const EngineConfig& config, Particles initial)
     : config_(config),
@@ -112,14 +105,13 @@ void ReferenceEngine::update_contacts() {
 
 void ReferenceEngine::book_broken_contact(const Contact& c) {
   // The JKR potential at the pull-off point leaves with the contact (physics.md §2.4).
-  EnergyLedger& ledger = ledger_of(c.i);
-  ledger.dissipated_contact_J += contact_breaking_J(law_);
   const Vec3 separation = particles_.position_m[c.i] - particles_.position_m[c.j];
   const double compression = 2.0 * monomer_.radius_m - separation.norm();
-  ledger.dissipated_damping_J += broken_damping_work_J(c.damping_force_old_N, compression, c.compression_old_m);
   // The tangential springs vanish too (contact_interaction.hpp: broken_spring_loss).
   Contact at_end = c;
-  add(ledger, broken_spring_loss(c.springs_old, tangential(at_end, separation.normalized(), separation.norm(), false)));
+  const SpringEnergies springs = broken_spring_loss(c.springs_old, tangential(at_end, separation.normalized(), separation.norm(), false));
+  add_breaking_energies(ledger_of(c.i), contact_breaking_J(law_),
+                        broken_damping_work_J(c.damping_force_old_N, compression, c.compression_old_m), springs);
 }
 
 TangentialInteraction ReferenceEngine::tangential(Contact& c, const Vec3& normal, double distance_m,
@@ -141,7 +133,7 @@ void ReferenceEngine::compute_forces(bool first_evaluation) {
   std::fill(force_N_.begin(), force_N_.end(), Vec3::Zero());
   std::fill(torque_Nm_.begin(), torque_Nm_.end(), Vec3::Zero());
   compression_m_.resize(contacts_.size());
-  for (EnergyLedger& ledger : ledgers_) ledger.elastic_normal_J = ledger.elastic_rolling_J = ledger.elastic_sliding_J = ledger.elastic_twisting_J = 0.0;
+  for (EnergyLedger& ledger : ledgers_) ledger.clear_elastic();
 
   for (std::size_t k = 0; k < contacts_.size(); ++k) {
     Contact& c = contacts_[k];
@@ -155,15 +147,8 @@ void ReferenceEngine::compute_forces(bool first_evaluation) {
     // Normal force: JKR plus damping with the backward-difference compression rate (physics.md §4).
     const NormalInteraction nrm = normal_interaction(law_, config_.effects.damping, config_.dt_s, compression,
                                                      c.compression_old_m, c.is_new, c.damping_force_old_N);
-    EnergyLedger& ledger = ledger_of(c.i);
-    ledger.dissipated_damping_J += nrm.damping_work_J;
-    ledger.elastic_normal_J += nrm.potential_J;
-
     const TangentialInteraction t = tangential(c, normal, distance, first_evaluation);
-    add(ledger, t.dissipated);
-    ledger.elastic_rolling_J += t.elastic.rolling_J;
-    ledger.elastic_sliding_J += t.elastic.sliding_J;
-    ledger.elastic_twisting_J += t.elastic.twisting_J;
+    add_evaluation_energies(ledger_of(c.i), nrm.potential_J, nrm.damping_work_J, t.elastic, t.dissipated);
 
     const Vec3 force_i = nrm.force_N * normal + t.force_i;
     force_N_[c.i] += force_i;

@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 #include <hdf5.h>
 #include <stdexcept>
-#include <tuple>
 
 #include "io/atomic_output.hpp"
 #include "io/hdf5_util.hpp"
@@ -68,7 +67,7 @@ std::string read_text(hid_t object, const char* name, const std::string& path) {
 // 3: the run's initial energy and its maxima, for summaries of resumed runs; 4: the engine's storage order;
 // 5: an energy ledger per particle group.
 constexpr const char* checkpoint_format = "dustagg-checkpoint-5";
-constexpr std::size_t ledger_columns = std::tuple_size_v<decltype(EnergyLedger().channels())>;
+constexpr std::size_t ledger_columns = EnergyLedger::channel_count;
 
 // One row per ledger, the channels in EnergyLedger::channels() order.
 void write_ledgers(hid_t file, const char* name, const std::vector<EnergyLedger>& ledgers) {
@@ -216,12 +215,8 @@ EngineState read_checkpoint(const std::string& path, CheckpointInfo& info) {
       const std::vector<double> values = read_table(file, name, ledger_columns, rows, path);
       std::vector<EnergyLedger> ledgers(rows);
       for (hsize_t g = 0; g < rows; ++g) {
-        EnergyLedger& ledger = ledgers[g];
-        double* channel[] = {&ledger.kinetic_translational_J, &ledger.kinetic_rotational_J, &ledger.elastic_normal_J,
-                             &ledger.elastic_rolling_J, &ledger.elastic_sliding_J, &ledger.elastic_twisting_J,
-                             &ledger.dissipated_damping_J, &ledger.dissipated_rolling_J, &ledger.dissipated_sliding_J,
-                             &ledger.dissipated_twisting_J, &ledger.dissipated_contact_J};
-        for (std::size_t k = 0; k < ledger_columns; ++k) *channel[k] = values[g * ledger_columns + k];
+        std::size_t k = g * ledger_columns;
+        EnergyLedger::for_each_channel([&](const char*, double& channel) { channel = values[k++]; }, ledgers[g]);
       }
       return ledgers;
     };

@@ -4,6 +4,7 @@
 // wall, in wall order, after the particle-particle forces, so they evaluate the same expressions.
 #pragma once
 
+#include "contact_energies.hpp"
 #include "contact_interaction.hpp"
 #include "wall.hpp"
 
@@ -157,18 +158,9 @@ DUSTAGG_HD WallStepResult wall_contact_step(const ContactLaw& law, DampingModel 
   return out;
 }
 
-// Adds a wall step's energy terms to channels of energy: the reference's EnergyLedger or a kernel's
-// EnergyChannels (the same field names), so that both engines book wall contacts alike.
-template <class Channels>
-DUSTAGG_HD void add_wall_step_energies(Channels& e, const WallStepResult& r) {
-  e.elastic_normal_J += r.potential_J;
-  e.elastic_rolling_J += r.elastic.rolling_J;
-  e.elastic_sliding_J += r.elastic.sliding_J;
-  e.elastic_twisting_J += r.elastic.twisting_J;
-  e.dissipated_damping_J += r.damping_work_J;
-  e.dissipated_rolling_J += r.dissipated.rolling_J;
-  e.dissipated_sliding_J += r.dissipated.sliding_J;
-  e.dissipated_twisting_J += r.dissipated.twisting_J;
+// Adds a wall step's energy terms to e, so that both engines book wall contacts alike.
+DUSTAGG_HD void add_wall_step_energies(EnergyLedger& e, const WallStepResult& r) {
+  add_evaluation_energies(e, r.potential_J, r.damping_work_J, r.elastic, r.dissipated);
   e.dissipated_contact_J += r.contact_J;
 }
 DUSTAGG_FORMULAS_END

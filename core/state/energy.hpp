@@ -7,9 +7,12 @@
 #include <utility>
 #include <vector>
 
+#include "physics/shared_type.hpp"
+
 namespace dustagg {
 
 struct EnergyLedger {
+  static constexpr int channel_count = 11;
   double kinetic_translational_J = 0.0;
   double kinetic_rotational_J = 0.0;
   double elastic_normal_J = 0.0;     // JKR potential, zero at contact radius 0
@@ -22,19 +25,29 @@ struct EnergyLedger {
   double dissipated_twisting_J = 0.0;
   double dissipated_contact_J = 0.0;  // JKR hysteresis: -U booked at creation, +U at breaking
 
-  // Every channel with its name, for reports; the order is the reporting order.
-  std::array<std::pair<const char*, double>, 11> channels() const {
-    return {{{"kinetic_translational", kinetic_translational_J},
-             {"kinetic_rotational", kinetic_rotational_J},
-             {"elastic_normal", elastic_normal_J},
-             {"elastic_rolling", elastic_rolling_J},
-             {"elastic_sliding", elastic_sliding_J},
-             {"elastic_twisting", elastic_twisting_J},
-             {"dissipated_damping", dissipated_damping_J},
-             {"dissipated_rolling", dissipated_rolling_J},
-             {"dissipated_sliding", dissipated_sliding_J},
-             {"dissipated_twisting", dissipated_twisting_J},
-             {"dissipated_contact", dissipated_contact_J}}};
+  // visit(name, the channel of each ledger...) for every channel, in the reporting order: the one list
+  // of the channels, for reports, files, sums and the kernels' reductions (const and volatile ledgers too).
+  template <class Visit, class... Ledgers>
+  DUSTAGG_SHARED_HD static void for_each_channel(const Visit& visit, Ledgers&... ledgers) {
+    visit("kinetic_translational", ledgers.kinetic_translational_J...);
+    visit("kinetic_rotational", ledgers.kinetic_rotational_J...);
+    visit("elastic_normal", ledgers.elastic_normal_J...);
+    visit("elastic_rolling", ledgers.elastic_rolling_J...);
+    visit("elastic_sliding", ledgers.elastic_sliding_J...);
+    visit("elastic_twisting", ledgers.elastic_twisting_J...);
+    visit("dissipated_damping", ledgers.dissipated_damping_J...);
+    visit("dissipated_rolling", ledgers.dissipated_rolling_J...);
+    visit("dissipated_sliding", ledgers.dissipated_sliding_J...);
+    visit("dissipated_twisting", ledgers.dissipated_twisting_J...);
+    visit("dissipated_contact", ledgers.dissipated_contact_J...);
+  }
+
+  // Every channel with its name, in the reporting order.
+  std::array<std::pair<const char*, double>, channel_count> channels() const {
+    std::array<std::pair<const char*, double>, channel_count> named;
+    int k = 0;
+    for_each_channel([&](const char* name, double value) { named[k++] = {name, value}; }, *this);
+    return named;
   }
   double kinetic() const { return kinetic_translational_J + kinetic_rotational_J; }
   double elastic() const { return elastic_normal_J + elastic_rolling_J + elastic_sliding_J + elastic_twisting_J; }
@@ -44,16 +57,22 @@ struct EnergyLedger {
   }
   double total() const { return kinetic() + elastic() + dissipated(); }
 
-  EnergyLedger& operator+=(const EnergyLedger& o) {
-    kinetic_translational_J += o.kinetic_translational_J, kinetic_rotational_J += o.kinetic_rotational_J;
-    elastic_normal_J += o.elastic_normal_J, elastic_rolling_J += o.elastic_rolling_J;
-    elastic_sliding_J += o.elastic_sliding_J, elastic_twisting_J += o.elastic_twisting_J;
-    dissipated_damping_J += o.dissipated_damping_J, dissipated_rolling_J += o.dissipated_rolling_J;
-    dissipated_sliding_J += o.dissipated_sliding_J, dissipated_twisting_J += o.dissipated_twisting_J;
-    dissipated_contact_J += o.dissipated_contact_J;
+  // The elastic channels describe the contacts' state: an evaluation of every contact replaces them.
+  DUSTAGG_SHARED_HD void clear_elastic() {
+    elastic_normal_J = elastic_rolling_J = elastic_sliding_J = elastic_twisting_J = 0.0;
+  }
+
+  DUSTAGG_SHARED_HD EnergyLedger& operator+=(const EnergyLedger& o) {
+    for_each_channel([](const char*, double& mine, double theirs) { mine += theirs; }, *this, o);
     return *this;
   }
+  // Kokkos 3 joins the values of a reduction through volatile references.
+  DUSTAGG_SHARED_HD void operator+=(const volatile EnergyLedger& o) volatile {
+    for_each_channel([](const char*, volatile double& mine, double theirs) { mine += theirs; }, *this, o);
+  }
 };
+// Every field is a channel that for_each_channel lists (counted here; named in test_energy_ledger).
+static_assert(sizeof(EnergyLedger) == EnergyLedger::channel_count * sizeof(double), "a channel is missing from the count");
 
 // The channels of several ledgers added in order (an engine's particle groups: its whole ledger).
 inline EnergyLedger sum_of(const std::vector<EnergyLedger>& ledgers) {
