@@ -35,6 +35,7 @@ struct EventCounts {
   std::int64_t searches = 0;                       // of them, candidate searches everywhere
   std::int64_t searches_around_movers = 0;         // and around the movers
   std::int64_t predictor_passes = 0;               // and predictors (the correctors predict the next step)
+  std::int64_t energy_bookings = 0;                // book_energies kernels (parallel_for)
 };
 EventCounts counted;
 
@@ -62,6 +63,11 @@ void on_reduction(const char* name, std::uint32_t, std::uint64_t* kernel_id) {
   if (std::strcmp(name, "dustagg::predict") == 0) ++counted.predictor_passes;
 }
 
+void on_for(const char* name, std::uint32_t, std::uint64_t* kernel_id) {
+  *kernel_id = 0;
+  if (std::strcmp(name, "dustagg::book_energies") == 0) ++counted.energy_bookings;
+}
+
 // Installs the hooks for its lifetime.
 class KokkosEventCounter {
  public:
@@ -71,12 +77,14 @@ class KokkosEventCounter {
     Kokkos::Tools::Experimental::set_allocate_data_callback(on_allocation);
     Kokkos::Tools::Experimental::set_deallocate_data_callback(on_deallocation);
     Kokkos::Tools::Experimental::set_begin_parallel_reduce_callback(on_reduction);
+    Kokkos::Tools::Experimental::set_begin_parallel_for_callback(on_for);
   }
   ~KokkosEventCounter() {
     Kokkos::Tools::Experimental::set_begin_deep_copy_callback(nullptr);
     Kokkos::Tools::Experimental::set_allocate_data_callback(nullptr);
     Kokkos::Tools::Experimental::set_deallocate_data_callback(nullptr);
     Kokkos::Tools::Experimental::set_begin_parallel_reduce_callback(nullptr);
+    Kokkos::Tools::Experimental::set_begin_parallel_for_callback(nullptr);
   }
   KokkosEventCounter(const KokkosEventCounter&) = delete;
   KokkosEventCounter& operator=(const KokkosEventCounter&) = delete;
@@ -86,7 +94,7 @@ EventCounts operator-(const EventCounts& a, const EventCounts& b) {
   return {a.transfers - b.transfers,   a.transfer_bytes - b.transfer_bytes,
           a.allocations - b.allocations, a.live_bytes - b.live_bytes, a.reductions - b.reductions,
           a.searches - b.searches,       a.searches_around_movers - b.searches_around_movers,
-          a.predictor_passes - b.predictor_passes};
+          a.predictor_passes - b.predictor_passes, a.energy_bookings - b.energy_bookings};
 }
 
 // The first 60 steps include the first locality sort (step 50), which allocates its spare storage.
@@ -104,6 +112,11 @@ void expect_resident_steps(Engine& engine, const std::string& what) {
   // The last step's corrector predicted each step and measured its skin check (kernels/integration.hpp):
   // no predictor pass, and so no reduction into a host value (a wait on a device) for the check.
   EXPECT_EQ(steps.predictor_passes, 0) << what << ": predictor passes, each a wait for its skin check";
+  // A step sums two passes (pair forces, walls) and more where contacts break or form; their sums wait
+  // in the ledger's slots (kernels/energy_channels.hpp), so far fewer bookings than steps (two a step if
+  // each pass booked its own).
+  EXPECT_GT(steps.energy_bookings, 0) << what << ": the hooks did not see the bookings";
+  EXPECT_LT(steps.energy_bookings, counted_steps / 2) << what << ": energy bookings in " << counted_steps << " steps";
   const Observation observed = engine.observe();
   const EventCounts check = counted - steps;
   const EngineState state = engine.state();
@@ -121,11 +134,12 @@ void expect_resident_steps(Engine& engine, const std::string& what) {
   EXPECT_EQ(observed.particles.velocity_m_s, of_state.particles.velocity_m_s) << what;
   EXPECT_GT(std::count(observed.wall_bits.begin(), observed.wall_bits.end(), 0), 0) << what;
   std::printf("[ counted  ] %s (%s, %zu monomers, %zu contacts): %d steps: %lld host copies, %lld allocations, %.1f "
-              "reductions a step, %lld candidate searches everywhere and %lld around the movers; a check: %lld host "
+              "reductions and %.2f energy bookings a step, %lld candidate searches everywhere and %lld around the movers; a check: %lld host "
               "copies, %.2f MB; the whole state: %.2f MB (total energy %.3g J)\n",
               what.c_str(), engine.name().c_str(), state.particles.size(), state.contacts.size(), counted_steps,
               static_cast<long long>(steps.transfers), static_cast<long long>(steps.allocations),
-              static_cast<double>(steps.reductions) / counted_steps, static_cast<long long>(steps.searches),
+              static_cast<double>(steps.reductions) / counted_steps, static_cast<double>(steps.energy_bookings) / counted_steps,
+              static_cast<long long>(steps.searches),
               static_cast<long long>(steps.searches_around_movers),
               static_cast<long long>(check.transfers),
               static_cast<double>(check.transfer_bytes) / 1e6, static_cast<double>(whole.transfer_bytes) / 1e6, energies.total());

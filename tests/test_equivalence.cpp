@@ -312,6 +312,40 @@ TEST_P(Equivalence, GroupedMembersInOneEngineFollowTheirOwnRunsToTheBit) {
   EXPECT_TRUE(interacted);
 }
 
+TEST_P(Equivalence, EnergiesBookedSeveralStepsLateAreTheEnergiesBookedAtOnce) {
+  // The passes' energy sums wait in the ledger's slots and are booked together when the slots fill or
+  // the ledgers are read (kernels/energy_channels.hpp): an engine read after every step books each
+  // step's two passes (pair forces, walls) at once, one read at the end books them four steps at a time;
+  // the same additions in the same order, so the same bits, with one group and with two. A GPU adds
+  // several groups' sums with atomics in an order that changes from run to run: to round-off there.
+  const Material mat = silicate();
+  const Ensemble cake = bombarded_cake(mat);
+  const EngineConfig one{mat, {}, characteristic_scales(mat).dt_default_s, 12, cake.walls, {}};
+  Particles both = cake.particles;
+  for (std::size_t p = 0; p < cake.particles.size(); ++p) both.add(cake.particles.position_m[p], 0.5 * cake.particles.velocity_m_s[p]);
+  EngineConfig two = one;
+  two.particle_group.assign(both.size(), 1);
+  std::fill(two.particle_group.begin(), two.particle_group.begin() + cake.particles.size(), 0);
+  for (const auto& [config, particles] : {std::pair{one, cake.particles}, std::pair{two, both}}) {
+    const auto read_often = make_kokkos_engine(GetParam(), config, particles);
+    const auto read_once = make_kokkos_engine(GetParam(), config, particles);
+    for (int step = 0; step < 300; ++step) {
+      read_often->step(), read_once->step();
+      ASSERT_EQ(read_often->group_energies().size(), config.particle_group.empty() ? 1u : 2u);
+    }
+    const bool atomic_sums = !config.particle_group.empty() && (GetParam() == "kokkos-cuda" || GetParam() == "kokkos-hip");
+    const std::vector<EnergyLedger> often = read_often->group_energies(), once = read_once->group_energies();
+    for (std::size_t g = 0; g < often.size(); ++g) {
+      EXPECT_NE(once[g].dissipated_contact_J, 0.0) << "group " << g << ": no contact made or broken";
+      const auto a = often[g].channels(), b = once[g].channels();
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        if (atomic_sums) EXPECT_LE(std::fabs(a[k].second - b[k].second), energy_tolerance * std::fabs(often[g].total())) << a[k].first;
+        else EXPECT_EQ(a[k].second, b[k].second) << "group " << g << ", " << a[k].first;
+      }
+    }
+  }
+}
+
 TEST_P(Equivalence, RemovedParticlesLeaveAnEngineThatGoesOnAsOneRestoredWithoutThem) {
   // Two bombarded cakes in groups 0 and 1 (as above), 120 steps (Morton-sorted twice); then the first
   // cake and every monomer of the second touching nothing (a fragment of one) leave the engine, so that
