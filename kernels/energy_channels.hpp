@@ -119,6 +119,31 @@ class DeviceLedger {
     ++pending_;
   }
 
+  // Adds the kept sums to the ledgers, slot by slot in the order they were kept. (Public: nvcc refuses
+  // a device lambda in a private member function.)
+  void flush() const {
+    if (pending_ == 0) return;
+    const auto booked = booked_;
+    const auto sums = one_sums_;
+    const GroupRows<Space> rows = group_sums_;
+    const int pending = pending_, groups = groups_;
+    const unsigned replaces = replaces_elastic_;
+    Kokkos::parallel_for(
+        "dustagg::book_energies", Kokkos::RangePolicy<Space>(0, groups_), KOKKOS_LAMBDA(const int g) {
+          EnergyLedger& e = booked(g);
+          for (int s = 0; s < pending; ++s) {
+            if ((replaces >> s) & 1u) e.clear_elastic();
+            if (groups == 1) {
+              e += sums(s);
+            } else {
+              int k = 0;
+              EnergyLedger::for_each_channel([&](const char*, double& channel) { channel += rows(s * groups + g, k++); }, e);
+            }
+          }
+        });
+    pending_ = 0, replaces_elastic_ = 0;
+  }
+
   // The last sums, per group; a copy from the device.
   std::vector<EnergyLedger> read_sums() const {
     std::vector<EnergyLedger> out(groups_);
@@ -156,30 +181,6 @@ class DeviceLedger {
   GroupRows<Space> slot_rows(int s) const {
     return GroupRows<Space>(group_sums_.data() + static_cast<std::size_t>(s) * groups_ * EnergyLedger::channel_count, groups_,
                             EnergyLedger::channel_count);
-  }
-
-  // Adds the kept sums to the ledgers, slot by slot in the order they were kept.
-  void flush() const {
-    if (pending_ == 0) return;
-    const auto booked = booked_;
-    const auto sums = one_sums_;
-    const GroupRows<Space> rows = group_sums_;
-    const int pending = pending_, groups = groups_;
-    const unsigned replaces = replaces_elastic_;
-    Kokkos::parallel_for(
-        "dustagg::book_energies", Kokkos::RangePolicy<Space>(0, groups_), KOKKOS_LAMBDA(const int g) {
-          EnergyLedger& e = booked(g);
-          for (int s = 0; s < pending; ++s) {
-            if ((replaces >> s) & 1u) e.clear_elastic();
-            if (groups == 1) {
-              e += sums(s);
-            } else {
-              int k = 0;
-              EnergyLedger::for_each_channel([&](const char*, double& channel) { channel += rows(s * groups + g, k++); }, e);
-            }
-          }
-        });
-    pending_ = 0, replaces_elastic_ = 0;
   }
 
   int groups_;
