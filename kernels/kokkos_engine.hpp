@@ -99,8 +99,12 @@ class KokkosEngine final : public Engine {
     else search_.largest_move2 = next_move2_;
     std::swap(p_.q, p_.q_next);
     update_contacts(find_touching_pairs());
-    compute_forces(false);
-    const kernels::Corrected corrected = kernels::correct<Space>(integrator(), n_, p_, search_.x_at_search);
+    // Where no pass adds to the gathered sums (no walls), the corrector gathers them itself.
+    const bool corrector_gathers = !config_.numerics.atomic_accumulation && walls_.count == 0;
+    compute_forces(false, /*gather=*/!corrector_gathers);
+    const kernels::Corrected corrected =
+        corrector_gathers ? kernels::correct<Space>(integrator(), n_, p_, search_.x_at_search, kernels::GatheredLoads<Space>(slots_, loads_, p_))
+                          : kernels::correct<Space>(integrator(), n_, p_, search_.x_at_search, kernels::StoredLoads<Space>{p_.f, p_.t});
     next_move2_ = corrected.next_move2, predicted_ = true;
     ++step_count_;
     host_valid_ = false;
@@ -500,7 +504,8 @@ class KokkosEngine final : public Engine {
   }
 
   // ---- 4: forces -----------------------------------------------------------------------------------
-  void compute_forces(bool first_evaluation) {
+  // gather: sum the contacts' loads into f and t here (false: the corrector does, kernels::GatheredLoads).
+  void compute_forces(bool first_evaluation, bool gather = true) {
     const bool atomics = config_.numerics.atomic_accumulation;
     if (atomics) Kokkos::deep_copy(p_.f, 0.0), Kokkos::deep_copy(p_.t, 0.0);
     if (!geometry_valid_) measure_contacts();
@@ -508,7 +513,7 @@ class KokkosEngine final : public Engine {
                                             config_.dt_s, monomer_.inertia_kg_m2, first_evaluation, atomics, n_contacts_};
     // The energy channels are summed in the kernel (one pass, no per-contact energy terms stored).
     kernels::contact_forces<Space, Fx>(k, ledger_);
-    if (!atomics) kernels::gather<Space>(n_, slots_, loads_, p_);
+    if (!atomics && gather) kernels::gather<Space>(n_, kernels::GatheredLoads<Space>(slots_, loads_, p_));
     if (walls_.near_for != search_.version)
       kernels::list_particles_near_walls<Space>(n_, walls_, search_.x_at_search, search_.version, monomer_.radius_m, skin_m());
     kernels::wall_forces<Space, Fx>({wall_law_, monomer_.radius_m, monomer_.inertia_kg_m2, config_.dt_s}, p_, walls_,

@@ -203,8 +203,13 @@ TEST_P(Equivalence, HostBackendsReproduceTheReferenceToTheBit) {
                                  {DampingModel::none, true, true, true},
                                  {DampingModel::viscoelastic, false, false, false},
                                  {DampingModel::none, false, false, false}};
-  for (const Effects& effects : effect_sets) {
-    const EngineConfig config{mat, effects, characteristic_scales(mat).dt_default_s, 12, cake.walls, {}};
+  // The cake in its walls with every effect set, and without walls (where the corrector gathers the
+  // contacts' loads itself, kernels/gather.hpp) with the full model.
+  std::vector<std::pair<Effects, std::vector<Wall>>> runs;
+  for (const Effects& effects : effect_sets) runs.emplace_back(effects, cake.walls);
+  runs.emplace_back(effect_sets[0], std::vector<Wall>{});
+  for (const auto& [effects, walls] : runs) {
+    const EngineConfig config{mat, effects, characteristic_scales(mat).dt_default_s, 12, walls, {}};
     reference::ReferenceEngine oracle(config, cake.particles);
     const auto engine = make_kokkos_engine(GetParam(), config, cake.particles);
     const int steps = effects.rolling ? 600 : 200;  // the full model: long enough for springs to slip
@@ -216,7 +221,8 @@ TEST_P(Equivalence, HostBackendsReproduceTheReferenceToTheBit) {
       for (std::size_t p = 0; p < a.size(); ++p)
         differing += a.position_m[p] != b.position_m[p] || a.velocity_m_s[p] != b.velocity_m_s[p] ||
                      a.angular_velocity_rad_s[p] != b.angular_velocity_rad_s[p];
-      ASSERT_EQ(differing, 0u) << "step " << step << ", damping " << int(effects.damping) << ", tangential " << effects.rolling;
+      ASSERT_EQ(differing, 0u) << "step " << step << ", damping " << int(effects.damping) << ", tangential " << effects.rolling
+                               << ", " << walls.size() << " walls";
     }
     // The impacts made springs slip, so batches also took the per-contact path.
     if (effects.rolling) {
