@@ -8,6 +8,7 @@
 #include "views.hpp"
 
 #include <Kokkos_ScatterView.hpp>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -60,6 +61,14 @@ class EnergySum {
   const int* group_ = nullptr;
 };
 
+// Whether a scatter view adds into copies of the rows, which contribute() then adds to the rows (host
+// threads), or into the rows themselves, which its reset() clears (Serial, and GPUs with atomics).
+template <class Scatter>
+struct AddsIntoCopies : std::true_type {};
+template <class Data, class Layout, class Device, class Op, class Contribution>
+struct AddsIntoCopies<Kokkos::Experimental::ScatterView<Data, Layout, Device, Op, Kokkos::Experimental::ScatterNonDuplicated, Contribution>>
+    : std::false_type {};
+
 // The ledgers in the memory of Space, and the sums of the last passes. A pass's sums wait in a slot and
 // are booked with those of later passes by one kernel when the slots are full or the ledgers are read:
 // the same additions in the same order as booking each pass at once, with one kernel every few steps
@@ -97,11 +106,14 @@ class DeviceLedger {
       return;
     }
     GroupRows<Space> rows = slot_rows(last_slot_);  // (contribute takes a non-const view)
-    Kokkos::parallel_for(
-        "dustagg::clear_group_sums", Kokkos::RangePolicy<Space>(0, groups_), KOKKOS_LAMBDA(const int g) {
-          for (int k = 0; k < EnergyLedger::channel_count; ++k) rows(g, k) = 0.0;
-        });
-    typename EnergySum<Space>::Scatter scatter = scatter_[last_slot_];
+    using Scatter = typename EnergySum<Space>::Scatter;
+    if constexpr (AddsIntoCopies<Scatter>::value) {
+      Kokkos::parallel_for(
+          "dustagg::clear_group_sums", Kokkos::RangePolicy<Space>(0, groups_), KOKKOS_LAMBDA(const int g) {
+            for (int k = 0; k < EnergyLedger::channel_count; ++k) rows(g, k) = 0.0;
+          });
+    }
+    Scatter scatter = scatter_[last_slot_];
     scatter.reset();
     const int* group_of = group.data();
     Kokkos::parallel_for(
