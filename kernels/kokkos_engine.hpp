@@ -102,9 +102,9 @@ class KokkosEngine final : public Engine {
     // Where no pass adds to the gathered sums (no walls), the corrector gathers them itself.
     const bool corrector_gathers = !config_.numerics.atomic_accumulation && walls_.count == 0;
     compute_forces(false, /*gather=*/!corrector_gathers);
-    const kernels::Corrected corrected =
-        corrector_gathers ? kernels::correct<Space>(integrator(), n_, p_, search_.x_at_search, kernels::GatheredLoads<Space>(slots_, loads_, p_))
-                          : kernels::correct<Space>(integrator(), n_, p_, search_.x_at_search, kernels::StoredLoads<Space>{p_.f, p_.t});
+    const auto correct = [&](const auto& loads) { return kernels::correct<Space>(integrator(), n_, p_, search_.x_at_search, loads); };
+    const kernels::Corrected corrected = corrector_gathers ? correct(kernels::GatheredLoads<Space>(slots_, loads_, p_))
+                                                           : correct(kernels::StoredLoads<Space>{p_.f, p_.t});
     next_move2_ = corrected.next_move2, predicted_ = true;
     ++step_count_;
     host_valid_ = false;
