@@ -16,17 +16,19 @@ struct ContactArrays {
   ViewOf<Space, double*> delta_old, twist, damping_old;  // delta_old: the compression at the last evaluation
   ViewOf<Space, double* [3]> springs_old;  // the springs' energies at the last evaluation
 
+  // Uncleared: a contact's row is written when the contact is made (create_contacts, copy_to, a restore),
+  // and no pass reads a row from n_contacts on (the lanes' last, incomplete batch runs contact by contact).
   explicit ContactArrays(int capacity = 0)
-      : ci("ci", capacity),
-        cj("cj", capacity),
-        is_new("is_new", capacity),
-        normal_old("normal_old", capacity),
-        b1("pointer_i", Fx::pointers ? capacity : 0),
-        b2("pointer_j", Fx::pointers ? capacity : 0),
-        delta_old("delta_old", capacity),
-        twist("twist", Fx::twisting ? capacity : 0),
-        damping_old("damping_old", Fx::damping_history ? capacity : 0),
-        springs_old("springs_old", Fx::pointers || Fx::twisting ? capacity : 0) {}
+      : ci(uncleared<decltype(ci)>("ci", capacity)),
+        cj(uncleared<decltype(cj)>("cj", capacity)),
+        is_new(uncleared<decltype(is_new)>("is_new", capacity)),
+        normal_old(uncleared<decltype(normal_old)>("normal_old", capacity)),
+        b1(uncleared<decltype(b1)>("pointer_i", Fx::pointers ? capacity : 0)),
+        b2(uncleared<decltype(b2)>("pointer_j", Fx::pointers ? capacity : 0)),
+        delta_old(uncleared<decltype(delta_old)>("delta_old", capacity)),
+        twist(uncleared<decltype(twist)>("twist", Fx::twisting ? capacity : 0)),
+        damping_old(uncleared<decltype(damping_old)>("damping_old", Fx::damping_history ? capacity : 0)),
+        springs_old(uncleared<decltype(springs_old)>("springs_old", Fx::pointers || Fx::twisting ? capacity : 0)) {}
 
   // Bytes per contact: ids and new flag, previous normal, compression, and what the effect set needs.
   static constexpr std::size_t bytes_per_contact() {

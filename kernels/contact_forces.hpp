@@ -26,8 +26,11 @@ KOKKOS_INLINE_FUNCTION EnergyLedger contact_energies(double potential_J, double 
 template <class Space>
 struct ContactLoads {
   ViewOf<Space, double* [3]> force, torque_i, torque_j;
+  // The rows uncleared, as ContactArrays's: a contact's loads are evaluated before the gather reads them.
   explicit ContactLoads(int capacity = 0)
-      : force("contact_force", capacity), torque_i("contact_torque_i", capacity), torque_j("contact_torque_j", capacity) {}
+      : force(uncleared<decltype(force)>("contact_force", capacity)),
+        torque_i(uncleared<decltype(torque_i)>("contact_torque_i", capacity)),
+        torque_j(uncleared<decltype(torque_j)>("contact_torque_j", capacity)) {}
 };
 
 // What the force kernel reads and writes. contact_force evaluates one contact on any backend;

@@ -32,9 +32,13 @@ struct ContactGeometry {
   // takes is measured here, and a measurement raises it by an atomic max only where it exceeds it (after
   // the first steps, almost never), so a step neither waits for it nor launches a kernel for it.
   ViewOf<Space, double> peak_compression;
+  // The rows uncleared, as ContactArrays's: a contact is measured before its geometry is read.
   explicit ContactGeometry(int capacity = 0)
-      : normal("contact_normal", capacity), distance("contact_distance", capacity), radius("contact_radius", capacity),
-        broken("broken_contacts"), peak_compression("peak_compression") {}
+      : normal(uncleared<decltype(normal)>("contact_normal", capacity)),
+        distance(uncleared<decltype(distance)>("contact_distance", capacity)),
+        radius(uncleared<decltype(radius)>("contact_radius", capacity)),
+        broken("broken_contacts"),
+        peak_compression("peak_compression") {}
 };
 
 // Per particle its contacts, sorted by partner original id; beside each slot its partner's stored index,

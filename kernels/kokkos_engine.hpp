@@ -132,9 +132,9 @@ class KokkosEngine final : public Engine {
   double peak_compression_m() const override { return kernels::host_copy(geometry_.peak_compression)(); }
 
   std::vector<ContactSnapshot> contacts() const override {
-    auto ci = kernels::host_copy(cur_.ci);
-    auto cj = kernels::host_copy(cur_.cj);
-    auto delta = kernels::host_copy(cur_.delta_old);  // as of the last evaluation
+    auto ci = kernels::host_copy_rows(cur_.ci, n_contacts_);
+    auto cj = kernels::host_copy_rows(cur_.cj, n_contacts_);
+    auto delta = kernels::host_copy_rows(cur_.delta_old, n_contacts_);  // as of the last evaluation
     auto id = kernels::host_copy(p_.id);
     std::vector<ContactSnapshot> out;
     for (int c = 0; c < n_contacts_; ++c) out.push_back({id(ci(c)), id(cj(c)), delta(c)});
@@ -163,13 +163,13 @@ class KokkosEngine final : public Engine {
       s.torque_Nm[id(k)] = Vec3(t(k, 0), t(k, 1), t(k, 2));
       for (int w = 0; w < n_walls; ++w) s.wall_contacts[static_cast<std::size_t>(id(k)) * n_walls + w] = wc(k * n_walls + w);
     }
-    using kernels::host_copy;
-    auto ci = host_copy(cur_.ci), cj = host_copy(cur_.cj);
-    auto normal = host_copy(cur_.normal_old);
-    auto delta = host_copy(cur_.delta_old);
-    auto b1 = host_copy(cur_.b1), b2 = host_copy(cur_.b2);
-    auto twist = host_copy(cur_.twist), damping = host_copy(cur_.damping_old);
-    auto springs = host_copy(cur_.springs_old);
+    const auto in_use = [&](const auto& rows) { return kernels::host_copy_rows(rows, n_contacts_); };
+    auto ci = in_use(cur_.ci), cj = in_use(cur_.cj);
+    auto normal = in_use(cur_.normal_old);
+    auto delta = in_use(cur_.delta_old);
+    auto b1 = in_use(cur_.b1), b2 = in_use(cur_.b2);
+    auto twist = in_use(cur_.twist), damping = in_use(cur_.damping_old);
+    auto springs = in_use(cur_.springs_old);
     for (int c = 0; c < n_contacts_; ++c) {
       ContactRecord r{id(ci(c)), id(cj(c)), {Vec3::Zero(), Vec3::Zero(), 0.0}, Vec3(normal(c, 0), normal(c, 1), normal(c, 2)),
                       delta(c), 0.0, {}};
@@ -192,7 +192,7 @@ class KokkosEngine final : public Engine {
     o.step = step_count_;
     o.particles = particles();
     const auto& id = host_id_;  // read with the particles
-    auto ci = kernels::host_copy(cur_.ci), cj = kernels::host_copy(cur_.cj);
+    auto ci = kernels::host_copy_rows(cur_.ci, n_contacts_), cj = kernels::host_copy_rows(cur_.cj, n_contacts_);
     for (int c = 0; c < n_contacts_; ++c) o.contacts.emplace_back(id(ci(c)), id(cj(c)));  // as state() lists them
     o.wall_bits.assign(n_, 0);
     if (walls_.count > 0) {

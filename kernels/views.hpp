@@ -45,12 +45,21 @@ KOKKOS_INLINE_FUNCTION void set_quat(const Rows& q, int i, const Quat& v) {
   q(i, 0) = v.w(), q(i, 1) = v.x(), q(i, 2) = v.y(), q(i, 3) = v.z();
 }
 
-// A view of `extent` rows, allocated (uninitialised) only when it has another size: a step allocates
-// nothing after the first (a fresh allocation costs page faults and a clear on a CPU, a synchronising
-// cudaMalloc on a GPU).
+// A view allocated without being cleared, for storage whose rows are written before they are read. A
+// clear writes every page: on a CPU that is a page fault and a memset per page of the whole capacity
+// (the contact arrays are sized for 6 contacts a particle, a porous sample uses 1: the clear was 15 % of
+// a 600-step run of PCA 5e4), where an uncleared view faults in only the pages its rows reach.
+template <class V, class... Extents>
+V uncleared(const std::string& label, Extents... extents) {
+  return V(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), extents...);
+}
+
+// A view of `extent` rows, allocated (uncleared) only when it has another size: a step allocates
+// nothing after the first (a fresh allocation costs page faults on a CPU, a synchronising cudaMalloc on
+// a GPU).
 template <class V>
 void ensure_extent(V& view, const std::string& label, int extent) {
-  if (static_cast<int>(view.extent(0)) != extent) view = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), extent);
+  if (static_cast<int>(view.extent(0)) != extent) view = uncleared<V>(label, extent);
 }
 
 // to(k) = from_rows(from(k)) for k < count (two overloads: nvcc rejects first captures in if constexpr).
