@@ -9,17 +9,13 @@
 
 namespace dustagg::kernels {
 
-struct Integrator {
-  double dt_s, mass_kg, inertia_kg_m2;
-};
-
 // One particle's prediction: the position from x, v and the step's force, the orientation turned by
 // omega and the step's torque, written into the next step's rows (x_next, q_next); returns the squared
 // move (m^2) since the positions x_search. The predictor takes the old rows (x_old, F_old, tau_old) and
 // the corrector its own step's (x, F, tau, with v and omega just corrected): one formula for both.
 template <class Space>
 struct Prediction {
-  Integrator s;
+  VerletFactors s;
   ViewOf<Space, double* [3]> x, v, w;
   ViewOf<Space, double* [4]> q;
   ViewOf<Space, double* [3]> x_next;
@@ -27,9 +23,9 @@ struct Prediction {
   ViewOf<Space, double* [3]> x_search;
 
   KOKKOS_INLINE_FUNCTION double operator()(const int k, const Vec3& force_N, const Vec3& torque_Nm) const {
-    const Vec3 moved = predicted_position_m(row(x, k), row(v, k), force_N, s.dt_s, s.mass_kg);
+    const Vec3 moved = predicted_position_m(row(x, k), row(v, k), force_N, s);
     set_row(x_next, k, moved);
-    set_quat(q_next, k, rotated_orientation(quat(q, k), row(w, k), torque_Nm, s.dt_s, s.inertia_kg_m2));
+    set_quat(q_next, k, rotated_orientation(quat(q, k), row(w, k), torque_Nm, s));
     return (moved - row(x_search, k)).squaredNorm();
   }
 };
@@ -49,7 +45,7 @@ struct StoredLoads {
 // removal. Returns the largest squared move since x_search (the skin check; a NaN there forces a new
 // search, and the corrector stops the run on it in any case).
 template <class Space>
-double predict(const Integrator& s, int n, const ParticleViews<Space>& p, const ViewOf<Space, double* [3]>& x_search) {
+double predict(const VerletFactors& s, int n, const ParticleViews<Space>& p, const ViewOf<Space, double* [3]>& x_search) {
   const Prediction<Space> particle{s, p.x_old, p.v, p.w, p.q, p.x, p.q_next, x_search};
   const auto f_old = p.f_old, t_old = p.t_old;
   double largest = 0.0;
@@ -77,7 +73,7 @@ struct Corrected {
 // no longer reads and the next step takes as its x, orientations into q_next. One pass over the
 // particles a step instead of two; the same formulas and operands, so the same bits.
 template <class Space, class Loads>
-Corrected correct(const Integrator& s, int n, const ParticleViews<Space>& p, const ViewOf<Space, double* [3]>& x_search,
+Corrected correct(const VerletFactors& s, int n, const ParticleViews<Space>& p, const ViewOf<Space, double* [3]>& x_search,
                   const Loads& loads) {
   const auto x = p.x, v = p.v, w = p.w, f_old = p.f_old, t_old = p.t_old;
   const Prediction<Space> next{s, x, v, w, p.q, p.x_old, p.q_next, x_search};
@@ -87,9 +83,9 @@ Corrected correct(const Integrator& s, int n, const ParticleViews<Space>& p, con
       KOKKOS_LAMBDA(const int k, int& lowest, double& most) {
         Vec3 force_N, torque_Nm;
         loads(k, force_N, torque_Nm);
-        const Vec3 velocity = corrected_velocity(row(v, k), row(f_old, k), force_N, s.dt_s, s.mass_kg);
+        const Vec3 velocity = corrected_velocity(row(v, k), row(f_old, k), force_N, s.velocity_per_force_m_s_N);
         set_row(v, k, velocity);
-        set_row(w, k, corrected_velocity(row(w, k), row(t_old, k), torque_Nm, s.dt_s, s.inertia_kg_m2));
+        set_row(w, k, corrected_velocity(row(w, k), row(t_old, k), torque_Nm, s.spin_per_torque_rad_s_Nm));
         bool finite = true;
         for (int d = 0; d < 3; ++d) finite = finite && kokkos_math::isfinite(x(k, d)) && kokkos_math::isfinite(velocity[d]);
         if (!finite && k < lowest) lowest = k;

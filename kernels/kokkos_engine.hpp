@@ -95,14 +95,14 @@ class KokkosEngine final : public Engine {
     std::swap(p_.t_old, p_.t);
     std::swap(p_.x_old, p_.x);
     geometry_valid_ = false;
-    if (!predicted_) search_.largest_move2 = kernels::predict<Space>(integrator(), n_, p_, search_.x_at_search);
+    if (!predicted_) search_.largest_move2 = kernels::predict<Space>(verlet(), n_, p_, search_.x_at_search);
     else search_.largest_move2 = next_move2_;
     std::swap(p_.q, p_.q_next);
     update_contacts(find_touching_pairs());
     // Where no pass adds to the gathered sums (no walls), the corrector gathers them itself.
     const bool corrector_gathers = !config_.numerics.atomic_accumulation && walls_.count == 0;
     compute_forces(false, /*gather=*/!corrector_gathers);
-    const auto correct = [&](const auto& loads) { return kernels::correct<Space>(integrator(), n_, p_, search_.x_at_search, loads); };
+    const auto correct = [&](const auto& loads) { return kernels::correct<Space>(verlet(), n_, p_, search_.x_at_search, loads); };
     const kernels::Corrected corrected = corrector_gathers ? correct(kernels::GatheredLoads<Space>(slots_, loads_, p_))
                                                            : correct(kernels::StoredLoads<Space>{p_.f, p_.t});
     next_move2_ = corrected.next_move2, predicted_ = true;
@@ -306,7 +306,7 @@ class KokkosEngine final : public Engine {
   }
 
  // The passes of a step are public: the kernel benchmarks (bench/kernels.cpp) time them one by one.
-  kernels::Integrator integrator() const { return {config_.dt_s, monomer_.mass_kg, monomer_.inertia_kg_m2}; }
+  VerletFactors verlet() const { return verlet_factors(config_.dt_s, monomer_.mass_kg, monomer_.inertia_kg_m2); }
   kernels::PairPhysics pair_physics() const { return {law_, monomer_.radius_m, monomer_.inertia_kg_m2, config_.dt_s}; }
   double skin_m() const { return config_.numerics.skin_radii * monomer_.radius_m; }
   // A mover of the neighbour search crosses the skin in fewer than 100 steps (a 15 m/s projectile at the

@@ -14,6 +14,7 @@ namespace {
 
 constexpr double dt_s = 1e-10;
 constexpr double inertia_kg_m2 = 1e-28;
+const VerletFactors verlet = verlet_factors(dt_s, 1e-15, inertia_kg_m2);  // the mass plays no part in a turn
 
 Quat closed_form_turn(const Quat& q, const Vec3& spin_rad_s) {
   Quat turned = Quat(Eigen::AngleAxisd(spin_rad_s.norm() * dt_s, spin_rad_s.normalized())) * q;
@@ -32,8 +33,8 @@ TEST(Verlet, TheRotationOfASmallTurnIsTheClosedFormToRoundOff) {
       // The torque adds tau dt / (2I) to the spin; here it is given as all of it, the spin as zero.
       const Vec3 torque_Nm = spin_rad_s * (2.0 * inertia_kg_m2 / dt_s);
       const Quat expected = closed_form_turn(q, spin_rad_s);
-      for (const Quat& got : {rotated_orientation(q, spin_rad_s, Vec3::Zero(), dt_s, inertia_kg_m2),
-                              rotated_orientation(q, Vec3::Zero(), torque_Nm, dt_s, inertia_kg_m2)})
+      for (const Quat& got : {rotated_orientation(q, spin_rad_s, Vec3::Zero(), verlet),
+                              rotated_orientation(q, Vec3::Zero(), torque_Nm, verlet)})
         EXPECT_LT((got.coeffs() - expected.coeffs()).cwiseAbs().maxCoeff(), 4e-16) << "turn " << turn_rad << " rad";
     }
   }
@@ -44,17 +45,17 @@ TEST(Verlet, TheOrientationStaysAUnitQuaternionOverManyTurns) {
   // renormalised it stays within a few roundings of 1. An orientation given off unit length comes back unit.
   const Vec3 spin_rad_s = Vec3(0.3, -0.5, 0.8).normalized() * (1e-3 / dt_s);
   Quat q = Quat(0.6, 0.2, -0.7, 0.1).normalized();
-  for (int step = 0; step < 100000; ++step) q = rotated_orientation(q, spin_rad_s, Vec3::Zero(), dt_s, inertia_kg_m2);
+  for (int step = 0; step < 100000; ++step) q = rotated_orientation(q, spin_rad_s, Vec3::Zero(), verlet);
   EXPECT_NEAR(q.norm(), 1.0, 1e-15);
   const Quat off_unit(Quat(0.6, 0.2, -0.7, 0.1).coeffs() * 1.1);
-  EXPECT_NEAR(rotated_orientation(off_unit, spin_rad_s, Vec3::Zero(), dt_s, inertia_kg_m2).norm(), 1.0, 1e-15);
+  EXPECT_NEAR(rotated_orientation(off_unit, spin_rad_s, Vec3::Zero(), verlet).norm(), 1.0, 1e-15);
 }
 
 TEST(Verlet, NoSpinOrANonFiniteOneLeavesTheOrientation) {
   const Quat q = Quat(0.3, -0.1, 0.8, 0.2).normalized();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (const Vec3& spin : {Vec3(Vec3::Zero()), Vec3(nan, 0.0, 0.0)})
-    EXPECT_EQ(rotated_orientation(q, spin, Vec3::Zero(), dt_s, inertia_kg_m2).coeffs(), q.coeffs());
+    EXPECT_EQ(rotated_orientation(q, spin, Vec3::Zero(), verlet).coeffs(), q.coeffs());
 }
 
 }  // namespace

@@ -48,8 +48,7 @@ Contact ReferenceEngine::make_contact(int i, int j, double compression_old_m) co
 }
 
 void ReferenceEngine::step() {
-  const double dt = config_.dt_s;
-  const double m = monomer_.mass_kg, inertia = monomer_.inertia_kg_m2;
+  const VerletFactors verlet = verlet_factors(config_.dt_s, monomer_.mass_kg, monomer_.inertia_kg_m2);
   force_old_N_ = force_N_;
   torque_old_Nm_ = torque_Nm_;
   position_old_m_ = particles_.position_m;
@@ -57,18 +56,19 @@ void ReferenceEngine::step() {
   // 1. Predictor and 2. exact rotation (physics/verlet.hpp).
   for (std::size_t p = 0; p < particles_.size(); ++p) {
     particles_.position_m[p] =
-        predicted_position_m(particles_.position_m[p], particles_.velocity_m_s[p], force_old_N_[p], dt, m);
+        predicted_position_m(particles_.position_m[p], particles_.velocity_m_s[p], force_old_N_[p], verlet);
     particles_.orientation[p] =
-        rotated_orientation(particles_.orientation[p], particles_.angular_velocity_rad_s[p], torque_old_Nm_[p], dt, inertia);
+        rotated_orientation(particles_.orientation[p], particles_.angular_velocity_rad_s[p], torque_old_Nm_[p], verlet);
   }
   // 3. Contact update, 4. forces.
   update_contacts();
   compute_forces(false);
   // 5. Corrector.
   for (std::size_t p = 0; p < particles_.size(); ++p) {
-    particles_.velocity_m_s[p] = corrected_velocity(particles_.velocity_m_s[p], force_old_N_[p], force_N_[p], dt, m);
-    particles_.angular_velocity_rad_s[p] =
-        corrected_velocity(particles_.angular_velocity_rad_s[p], torque_old_Nm_[p], torque_Nm_[p], dt, inertia);
+    particles_.velocity_m_s[p] =
+        corrected_velocity(particles_.velocity_m_s[p], force_old_N_[p], force_N_[p], verlet.velocity_per_force_m_s_N);
+    particles_.angular_velocity_rad_s[p] = corrected_velocity(particles_.angular_velocity_rad_s[p], torque_old_Nm_[p],
+                                                              torque_Nm_[p], verlet.spin_per_torque_rad_s_Nm);
   }
   ++step_count_;
   check_finite();

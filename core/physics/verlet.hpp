@@ -6,12 +6,26 @@
 #include "portability.hpp"
 
 namespace dustagg {
+
+// The step's factors of the formulas below, the same for every particle: computed once, not four
+// divisions a particle and step.
+struct VerletFactors {
+  double dt_s;
+  double position_per_force_m_N;    // dt^2 / (2m)
+  double velocity_per_force_m_s_N;  // dt / (2m)
+  double spin_per_torque_rad_s_Nm;  // dt / (2I)
+};
+
 DUSTAGG_FORMULAS_BEGIN
 
+DUSTAGG_HD VerletFactors verlet_factors(double dt_s, double mass_kg, double inertia_kg_m2) {
+  return {dt_s, dt_s * dt_s / (2.0 * mass_kg), dt_s / (2.0 * mass_kg), dt_s / (2.0 * inertia_kg_m2)};
+}
+
 // Step 1: x_new = x + (v dt + F_old dt^2 / (2m)).
-DUSTAGG_HD Vec3 predicted_position_m(const Vec3& position_m, const Vec3& velocity_m_s, const Vec3& force_old_N, double dt_s,
-                                     double mass_kg) {
-  return position_m + (velocity_m_s * dt_s + force_old_N * (dt_s * dt_s / (2.0 * mass_kg)));
+DUSTAGG_HD Vec3 predicted_position_m(const Vec3& position_m, const Vec3& velocity_m_s, const Vec3& force_old_N,
+                                     const VerletFactors& f) {
+  return position_m + (velocity_m_s * f.dt_s + force_old_N * f.position_per_force_m_N);
 }
 
 // The exact rotation by the mean angular velocity of the step, omega + tau_old dt / (2I): second-order
@@ -22,9 +36,9 @@ DUSTAGG_HD Vec3 predicted_position_m(const Vec3& position_m, const Vec3& velocit
 // out, h^10/10!, is below 3e-17): no sine, cosine or square root per particle. Larger turns take the
 // closed form.
 DUSTAGG_HD Quat rotated_orientation(const Quat& orientation, const Vec3& angular_velocity_rad_s, const Vec3& torque_old_Nm,
-                                    double dt_s, double inertia_kg_m2) {
-  const Vec3 spin = angular_velocity_rad_s + torque_old_Nm * (dt_s / (2.0 * inertia_kg_m2));
-  const double half_dt_s = 0.5 * dt_s;
+                                    const VerletFactors& f) {
+  const Vec3 spin = angular_velocity_rad_s + torque_old_Nm * f.spin_per_torque_rad_s_Nm;
+  const double half_dt_s = 0.5 * f.dt_s;
   const double h2 = spin.squaredNorm() * (half_dt_s * half_dt_s);
   if (!(h2 > 0.0)) return orientation;
   double cos_h, sin_h_per_spin_s;
@@ -47,10 +61,10 @@ DUSTAGG_HD Quat rotated_orientation(const Quat& orientation, const Vec3& angular
   return turned;
 }
 
-// Step 5: v += (F_old + F_new) dt / (2m); the same with torques and I for omega.
-DUSTAGG_HD Vec3 corrected_velocity(const Vec3& velocity, const Vec3& load_old, const Vec3& load_new, double dt_s,
-                                   double mass_or_inertia) {
-  return velocity + (load_old + load_new) * (dt_s / (2.0 * mass_or_inertia));
+// Step 5: v += (F_old + F_new) dt / (2m); the same with torques and I for omega (per_load: the factor
+// dt / (2m) or dt / (2I) of VerletFactors).
+DUSTAGG_HD Vec3 corrected_velocity(const Vec3& velocity, const Vec3& load_old, const Vec3& load_new, double per_load) {
+  return velocity + (load_old + load_new) * per_load;
 }
 
 DUSTAGG_FORMULAS_END
