@@ -47,8 +47,8 @@ KOKKOS_INLINE_FUNCTION void set_quat(const Rows& q, int i, const Quat& v) {
 
 // A view allocated without being cleared, for storage whose rows are written before they are read. A
 // clear writes every page: on a CPU that is a page fault and a memset per page of the whole capacity
-// (the contact arrays are sized for 6 contacts a particle, a porous sample uses 1: the clear was 15 % of
-// a 600-step run of PCA 5e4), where an uncleared view faults in only the pages its rows reach.
+// (the contact arrays hold six rows a particle, a porous sample uses about one: the clear was 15 % of a
+// 600-step run of PCA 5e4), where an uncleared view faults in only the pages its rows reach.
 template <class V, class... Extents>
 V uncleared(const std::string& label, Extents... extents) {
   return V(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), extents...);
