@@ -48,8 +48,11 @@ template <class Space>
 struct ContactSlots {
   ViewOf<Space, int**> slot, partner;
   ViewOf<Space, int*> count;
+  // The slots uncleared (views.hpp): a particle's slots from its count on are never read.
   explicit ContactSlots(int n = 0)
-      : slot("slot", n, slots_per_particle), partner("slot_partner", n, slots_per_particle), count("slot_count", n) {}
+      : slot(uncleared<decltype(slot)>("slot", n, slots_per_particle)),
+        partner(uncleared<decltype(partner)>("slot_partner", n, slots_per_particle)),
+        count("slot_count", n) {}
 };
 
 struct PairPhysics {

@@ -334,8 +334,7 @@ struct NeighbourSearch {
     ++version;
     if (!searched()) return;
     if (spare_lists.extent(0) != candidates.extent(0))
-      spare_lists = ViewOf<Space, int**>(Kokkos::view_alloc(Kokkos::WithoutInitializing, candidates.label()), n,
-                                         int(candidates_per_particle));
+      spare_lists = uncleared<ViewOf<Space, int**>>(candidates.label(), n, int(candidates_per_particle));
     ensure_extent(spare_counts, candidate_count.label(), n);
     const auto moved = spare_lists;
     const auto moved_count = spare_counts;
@@ -354,11 +353,12 @@ struct NeighbourSearch {
 
   void allocate(int n, int bucket_count) {
     buckets = bucket_count;
+    // The lists uncleared (views.hpp): a particle's entries from its count on are never read.
     new_pair_count = ViewOf<Space, int*>("new_pair_count", n + 1);
-    new_partners = ViewOf<Space, int**>("new_partners", n, slots_per_particle);
-    candidates = ViewOf<Space, int**>("candidates", n, candidates_per_particle);
+    new_partners = uncleared<ViewOf<Space, int**>>("new_partners", n, slots_per_particle);
+    candidates = uncleared<ViewOf<Space, int**>>("candidates", n, candidates_per_particle);
     candidate_count = ViewOf<Space, int*>("candidate_count", n);
-    free_candidates = ViewOf<Space, int**>("free_candidates", n, candidates_per_particle);
+    free_candidates = uncleared<ViewOf<Space, int**>>("free_candidates", n, candidates_per_particle);
     free_count = ViewOf<Space, int*>("free_candidate_count", n);
     free_gap = ViewOf<Space, double*>("free_candidate_gap", n);
     x_at_search = ViewOf<Space, double* [3]>("x_at_search", n);
