@@ -1,8 +1,10 @@
-// The velocity-Verlet rotation (core/physics/verlet.hpp): the series form of small turns gives the same
-// quaternion as the closed form (Eigen's angle-axis) to round-off, on both sides of the switch at
-// h = 0.1 (h: half the turn). A unit quaternion's components are at most 1, and q is renormalised after
-// the product, so the two differ by a few roundings of 1: 4e-16. A series cut one term short errs by
-// h^8/8! = 2.5e-13 just below the switch. The renormalisation keeps |q| at 1 to round-off.
+// The velocity-Verlet rotation (core/physics/verlet.hpp): the series forms of small turns give the same
+// quaternion as the closed form (Eigen's angle-axis) to round-off, on both sides of the switches at
+// h = 1e-4 and h = 0.1 (h: half the turn). A unit quaternion's components are at most 1, and q is
+// renormalised after the product, so the two differ by a few roundings of 1: 4e-16. A series cut one
+// term short errs by h^8/8! = 2.5e-13 just below h = 0.1. The renormalisation takes out most of a short
+// series' error (which mostly changes the length): what is left, about h^5/4!, is 1.3e-13 at a turn of
+// 1e-2 if the series to h^2 were taken there. The renormalisation keeps |q| at 1 to round-off.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -26,7 +28,7 @@ TEST(Verlet, TheRotationOfASmallTurnIsTheClosedFormToRoundOff) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> gauss;
   const auto random_vector = [&] { return Vec3(gauss(rng), gauss(rng), gauss(rng)); };
-  for (const double turn_rad : {1e-12, 1e-6, 1e-3, 0.05, 0.1, 0.1999, 0.2001, 0.5, 2.0, 3.1}) {
+  for (const double turn_rad : {1e-12, 1e-6, 1.999e-4, 2.001e-4, 1e-3, 1e-2, 0.05, 0.1, 0.1999, 0.2001, 0.5, 2.0, 3.1}) {
     for (int trial = 0; trial < 20; ++trial) {
       const Quat q = Quat(gauss(rng), gauss(rng), gauss(rng), gauss(rng)).normalized();
       const Vec3 spin_rad_s = random_vector().normalized() * (turn_rad / dt_s);

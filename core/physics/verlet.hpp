@@ -33,8 +33,10 @@ DUSTAGG_HD Vec3 predicted_position_m(const Vec3& position_m, const Vec3& velocit
 // unit quaternion (cos h, sin h spin/|spin|), h = |spin| dt / 2. A monomer's h is small (one of 0.6 um
 // rolling at 15 m/s turns by 5e-3 rad in a step of the default 2e-10 s), so for h < 0.1 cos h and
 // sin h / |spin| come from their Taylor series to h^8, exact to round-off there (the first term left
-// out, h^10/10!, is below 3e-17): no sine, cosine or square root per particle. Larger turns take the
-// closed form.
+// out, h^10/10!, is below 3e-17): no sine, cosine or square root per particle. For h < 1e-4 (a resting
+// or slowly rolling monomer: most of a cake) the series to h^2 is as exact: the terms left out, h^4/4!
+// and h^4/5!, are below 5e-18, a twentieth of the round-off of 1, and it costs half the full series.
+// Larger turns take the closed form.
 DUSTAGG_HD Quat rotated_orientation(const Quat& orientation, const Vec3& angular_velocity_rad_s, const Vec3& torque_old_Nm,
                                     const VerletFactors& f) {
   const Vec3 spin = angular_velocity_rad_s + torque_old_Nm * f.spin_per_torque_rad_s_Nm;
@@ -42,7 +44,10 @@ DUSTAGG_HD Quat rotated_orientation(const Quat& orientation, const Vec3& angular
   const double h2 = spin.squaredNorm() * (half_dt_s * half_dt_s);
   if (!(h2 > 0.0)) return orientation;
   double cos_h, sin_h_per_spin_s;
-  if (h2 < 0.01) {
+  if (h2 < 1e-8) {
+    cos_h = 1.0 - 0.5 * h2;
+    sin_h_per_spin_s = half_dt_s * (1.0 - h2 * (1.0 / 6));
+  } else if (h2 < 0.01) {
     cos_h = 1.0 + h2 * (-1.0 / 2 + h2 * (1.0 / 24 + h2 * (-1.0 / 720 + h2 * (1.0 / 40320))));
     sin_h_per_spin_s = half_dt_s * (1.0 + h2 * (-1.0 / 6 + h2 * (1.0 / 120 + h2 * (-1.0 / 5040 + h2 * (1.0 / 362880)))));
   } else {
