@@ -16,8 +16,9 @@ struct ContactArrays {
   ViewOf<Space, double*> delta_old, twist, damping_old;  // delta_old: the compression at the last evaluation
   ViewOf<Space, double* [3]> springs_old;  // the springs' energies at the last evaluation
 
-  // Uncleared: a contact's row is written when the contact is made (create_contacts, copy_to, a restore),
-  // and no pass reads a row from n_contacts on (the lanes' last, incomplete batch runs contact by contact).
+  // Uncleared: a contact's row is written when the contact is made (create_contacts, copy_to, a restore;
+  // springs_old by its first evaluation, which comes before any breaking reads it), and no pass reads a
+  // row from n_contacts on (the lanes' last, incomplete batch runs contact by contact).
   explicit ContactArrays(int capacity = 0)
       : ci(uncleared<decltype(ci)>("ci", capacity)),
         cj(uncleared<decltype(cj)>("cj", capacity)),
