@@ -124,10 +124,6 @@ __attribute__((flatten)) bool contact_forces_in_lanes(const ForceKernel<Space, F
   const auto contact = [](int c) { return c; };
   const auto first = [&](int c) { return a.ci(c); };
   const auto second = [&](int c) { return a.cj(c); };
-  const auto orientation = [&](const auto& index) {
-    const auto component = [&](int d) { return batch.lanes([&](int c) { return k.q(index(c), d); }); };
-    return Eigen::Quaternion<Lanes>(component(0), component(1), component(2), component(3));
-  };
   const TangentialSwitches fx{Fx::rolling, Fx::sliding, Fx::twisting};
   for (int l = 0; l < lane_count; ++l) prefetch_partner(k, c0 + l);
   const Vector3<Lanes> normal = batch.vector(k.g.normal, contact);
@@ -137,8 +133,8 @@ __attribute__((flatten)) bool contact_forces_in_lanes(const ForceKernel<Space, F
   if constexpr (Fx::pointers || Fx::twisting) {
     SpringStretch<Lanes> stretch{Vector3<Lanes>::Zero(), Vector3<Lanes>::Zero()};
     if constexpr (Fx::pointers) {
-      stretch = spring_stretch(k.law, fx, k.r, rotate(orientation(first), batch.vector(a.b1, contact)),
-                               rotate(orientation(second), batch.vector(a.b2, contact)), normal);
+      stretch = spring_stretch(k.law, fx, k.r, rotate(batch.quaternion(k.q, first), batch.vector(a.b1, contact)),
+                               rotate(batch.quaternion(k.q, second), batch.vector(a.b2, contact)), normal);
       if (any(slips(k.law, stretch))) return false;
     }
     if constexpr (Fx::twisting) twist = batch.lanes([&](int c) { return a.twist(c); });

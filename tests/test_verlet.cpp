@@ -7,7 +7,9 @@
 // 1e-2 if the series to h^2 were taken there. The renormalisation keeps |q| at 1 to round-off.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "physics/verlet.hpp"
 
@@ -52,6 +54,43 @@ TEST(Verlet, TheOrientationStaysAUnitQuaternionOverManyTurns) {
   const Quat off_unit(Quat(0.6, 0.2, -0.7, 0.1).coeffs() * 1.1);
   EXPECT_NEAR(rotated_orientation(off_unit, spin_rad_s, Vec3::Zero(), verlet).norm(), 1.0, 1e-15);
 }
+
+#if defined(DUSTAGG_HOST_LANES)
+TEST(Verlet, ABatchInLanesTurnsEachParticleAsItTurnsAlone) {
+  // The host corrector turns lane_count particles at once, each form of the turn computed where a lane
+  // needs it and selected lane by lane: every mixture of the forms in one batch must give each lane the
+  // bits of its own particle's scalar turn (a lane that took a neighbour's form, or a selection the wrong
+  // way round, would differ in the last bits at least). The cases: no spin, a turn of 1e-6 rad (series to
+  // h^2), 1e-3 rad (series to h^8), 0.5 rad (closed form), a non-finite spin, and an orientation 10 %
+  // off unit length (renormalised by division, not by the Newton step).
+  const Quat unit = Quat(0.6, 0.2, -0.7, 0.1).normalized();
+  const Vec3 axis = Vec3(0.3, -0.5, 0.8).normalized();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Case {
+    Quat q;
+    Vec3 spin_rad_s;
+  };
+  const std::vector<Case> cases{{unit, Vec3::Zero()},           {unit, axis * (1e-6 / dt_s)},
+                                {unit, axis * (1e-3 / dt_s)},   {unit, axis * (0.5 / dt_s)},
+                                {unit, Vec3(nan, 0.0, 0.0)},    {Quat(unit.coeffs() * 1.1), axis * (1e-3 / dt_s)}};
+  const int n = static_cast<int>(cases.size());
+  for (int first = 0; first < n; ++first)
+    for (int stride = 1; stride < n; ++stride) {
+      const auto lane_case = [&](int l) { return cases[(first + l * stride) % n]; };
+      const auto lanes = [&](const auto& value) { return Lanes([&](auto l) { return value(lane_case(int(l))); }); };
+      const Eigen::Quaternion<Lanes> q(lanes([](const Case& c) { return c.q.w(); }), lanes([](const Case& c) { return c.q.x(); }),
+                                       lanes([](const Case& c) { return c.q.y(); }), lanes([](const Case& c) { return c.q.z(); }));
+      const Vector3<Lanes> spin(lanes([](const Case& c) { return c.spin_rad_s.x(); }), lanes([](const Case& c) { return c.spin_rad_s.y(); }),
+                                lanes([](const Case& c) { return c.spin_rad_s.z(); }));
+      const Eigen::Quaternion<Lanes> got = rotated_orientation(q, spin, Vector3<Lanes>::Zero(), verlet);
+      for (int l = 0; l < lane_count; ++l) {
+        const Quat alone = rotated_orientation(lane_case(l).q, lane_case(l).spin_rad_s, Vec3::Zero(), verlet);
+        EXPECT_EQ(Eigen::Vector4d(got.w()[l], got.x()[l], got.y()[l], got.z()[l]), Eigen::Vector4d(alone.w(), alone.x(), alone.y(), alone.z()))
+            << "lane " << l << " of the batch from case " << first << " by " << stride;
+      }
+    }
+}
+#endif
 
 TEST(Verlet, NoSpinOrANonFiniteOneLeavesTheOrientation) {
   const Quat q = Quat(0.3, -0.1, 0.8, 0.2).normalized();

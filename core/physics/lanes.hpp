@@ -32,6 +32,7 @@ inline Lanes select(const LaneMask& m, const Lanes& a, const Lanes& b) {
   return out;
 }
 inline bool any(const LaneMask& m) { return std::experimental::any_of(m); }
+inline bool all(const LaneMask& m) { return std::experimental::all_of(m); }
 inline LaneMask all_lanes(const Lanes&) { return LaneMask(true); }
 
 namespace math {

@@ -68,6 +68,7 @@ DUSTAGG_HD constexpr double pi() { return dustagg::pi; }
 // The scalar forms of the lane operations: a mask is a bool.
 DUSTAGG_HD double select(bool m, double a, double b) { return m ? a : b; }
 DUSTAGG_HD bool any(bool m) { return m; }
+DUSTAGG_HD bool all(bool m) { return m; }
 DUSTAGG_HD bool all_lanes(double) { return true; }  // a mask with every lane set
 
 DUSTAGG_FORMULAS_END

@@ -1,0 +1,98 @@
+// The host corrector in SIMD lanes (kernels/integration.hpp's correct_in_lanes) gives every particle the
+// bits the scalar corrector gives it, and reports the same first non-finite particle and largest move.
+// The engine takes the lanes only where a register holds four (lane_batch.hpp's particles_in_lanes), so
+// a build with two would never run them in the equivalence suite: here they run with whatever the build
+// has, on Kokkos's host space.
+#include "kokkos_compat.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+
+#include "integration.hpp"
+
+namespace dustagg {
+namespace {
+
+#if defined(DUSTAGG_HOST_LANES)
+using Space = Kokkos::DefaultHostExecutionSpace;
+using Rows3 = kernels::ViewOf<Space, double* [3]>;
+using Rows4 = kernels::ViewOf<Space, double* [4]>;
+
+struct Particles {
+  kernels::ParticleViews<Space> p;
+  Rows3 x_search;
+};
+
+// n particles whose spins span every form of the turn (none, the series to h^2 and to h^8, the closed
+// form), loads for StoredLoads in f and t, and a NaN velocity at nan_at (none if it is negative).
+Particles particles(int n, int nan_at) {
+  Particles out;
+  kernels::ParticleViews<Space>& p = out.p;
+  const auto rows3 = [&](const std::string& label) { return Rows3(label, n); };
+  p.x = rows3("x"), p.v = rows3("v"), p.w = rows3("w"), p.f = rows3("f"), p.t = rows3("t");
+  p.f_old = rows3("f_old"), p.t_old = rows3("t_old"), p.x_old = rows3("x_old"), out.x_search = rows3("x_search");
+  p.q = Rows4("q", n), p.q_next = Rows4("q_next", n);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> gauss;
+  const double turns_rad[] = {0.0, 1e-6, 1e-3, 0.5};
+  for (int k = 0; k < n; ++k) {
+    for (int d = 0; d < 3; ++d) {
+      p.x(k, d) = 1e-6 * gauss(rng), out.x_search(k, d) = p.x(k, d) + 1e-8 * gauss(rng);
+      p.v(k, d) = gauss(rng), p.f(k, d) = 1e-7 * gauss(rng), p.f_old(k, d) = 1e-7 * gauss(rng);
+      p.t(k, d) = 1e-14 * gauss(rng), p.t_old(k, d) = 1e-14 * gauss(rng);
+    }
+    const double turn = turns_rad[k % 4], dt_s = 1e-10;
+    for (int d = 0; d < 3; ++d) p.w(k, d) = gauss(rng) * turn / dt_s / std::sqrt(3.0);
+    Quat q(gauss(rng), gauss(rng), gauss(rng), gauss(rng));
+    q.normalize();
+    p.q(k, 0) = q.w(), p.q(k, 1) = q.x(), p.q(k, 2) = q.y(), p.q(k, 3) = q.z();
+  }
+  if (nan_at >= 0) p.v(nan_at, 1) = std::numeric_limits<double>::quiet_NaN();
+  return out;
+}
+
+template <class View>
+void expect_same_bits(const View& a, const View& b, const char* what) {
+  for (std::size_t k = 0; k < a.extent(0); ++k)
+    for (std::size_t d = 0; d < a.extent(1); ++d) {
+      const double x = a(k, d), y = b(k, d);
+      EXPECT_TRUE(x == y || (std::isnan(x) && std::isnan(y))) << what << " of particle " << k << ": " << x << " against " << y;
+    }
+}
+
+TEST(CorrectorInLanes, GivesEveryParticleTheScalarCorrectorsBits) {
+  // Three full batches and an incomplete one; the NaN, where there is one, in the second batch.
+  const int n = 3 * lane_count + lane_count / 2 + 1;
+  const VerletFactors verlet = verlet_factors(1e-10, 2.4e-15, 3.5e-28);  // a silicate monomer of 0.6 um
+  for (const int nan_at : {-1, lane_count + 1}) {
+    const Particles in_lanes = particles(n, nan_at), alone = particles(n, nan_at);
+    const auto loads_of = [](const Particles& s) { return kernels::StoredLoads<Space>{s.p.f, s.p.t}; };
+    const kernels::Corrected by_lanes =
+        kernels::correct_in_lanes(n, kernels::correction_of(verlet, in_lanes.p, in_lanes.x_search, loads_of(in_lanes)));
+    const auto particle = kernels::correction_of(verlet, alone.p, alone.x_search, loads_of(alone));
+    kernels::Corrected by_particle{n, 0.0};
+    for (int k = 0; k < n; ++k) kernels::raise_move(particle(k, by_particle.first_non_finite), by_particle.next_move2);
+
+    const int first_non_finite = nan_at < 0 ? n : nan_at;  // n or more: none
+    EXPECT_EQ(std::min(by_lanes.first_non_finite, n), first_non_finite);
+    EXPECT_EQ(std::min(by_particle.first_non_finite, n), first_non_finite);
+    // The largest move is the same whatever the order it is reduced in (threads), but for a NaN, which
+    // stops the run anyway.
+    if (nan_at < 0) {
+      EXPECT_EQ(by_lanes.next_move2, by_particle.next_move2);
+    }
+    expect_same_bits(in_lanes.p.v, alone.p.v, "velocity");
+    expect_same_bits(in_lanes.p.w, alone.p.w, "angular velocity");
+    expect_same_bits(in_lanes.p.x_old, alone.p.x_old, "predicted position");
+    expect_same_bits(in_lanes.p.q_next, alone.p.q_next, "predicted orientation");
+  }
+}
+#endif
+
+}  // namespace
+}  // namespace dustagg
