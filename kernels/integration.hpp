@@ -68,8 +68,8 @@ double predict(const VerletFactors& s, int n, const ParticleViews<Space>& p, con
 }
 
 // What the corrector tells the host: the lowest stored index of a particle whose position or velocity
-// is not finite (n or more: none; a Min reducer starts from the largest int), and the largest squared move since x_search of the next step's prediction,
-// so that the next step need not wait for it.
+// is not finite (n or more: none; a Min reducer starts from the largest int), and the largest squared
+// move since x_search of the next step's prediction, so that the next step need not wait for it.
 struct Corrected {
   int first_non_finite;
   double next_move2;
@@ -99,10 +99,9 @@ struct Correction {
   __attribute__((flatten)) Lanes operator()(const LaneBatch& b, int& lowest) const {
     Vec3 force_N[lane_count], torque_Nm[lane_count];
     for (int l = 0; l < lane_count; ++l) loads(b.c0 + l, force_N[l], torque_Nm[l]);
-    // Each component built whole from the particles' (a lane written one at a time goes through memory).
-    const auto component = [&](const Vec3* of, int d) { return Lanes([&](auto l) { return of[int(l)][d]; }); };
-    const auto lanes = [&](const Vec3* of) { return Vector3<Lanes>(component(of, 0), component(of, 1), component(of, 2)); };
-    return corrected(b, lanes(force_N), lanes(torque_Nm), lowest);
+    // Read into lanes as rows are (a lane written one at a time would go through memory).
+    const auto rows = [&](const Vec3* sums) { return [=](int k, int d) { return sums[k - b.c0][d]; }; };
+    return corrected(b, row(rows(force_N), b), row(rows(torque_Nm), b), lowest);
   }
 #endif
 
