@@ -159,11 +159,15 @@ __attribute__((flatten)) bool contact_forces_in_lanes(const ForceKernel<Space, F
       a.springs_old(c, 0) = tan.elastic.rolling_J[l], a.springs_old(c, 1) = tan.elastic.sliding_J[l];
       a.springs_old(c, 2) = tan.elastic.twisting_J[l];
     }
-    sum.add(a.ci(c), contact_energies(nrm.potential_J[l], nrm.damping_work_J[l],
-                                      {tan.elastic.rolling_J[l], tan.elastic.sliding_J[l], tan.elastic.twisting_J[l]},
-                                      {tan.dissipated.rolling_J[l], tan.dissipated.sliding_J[l], tan.dissipated.twisting_J[l]}));
     keep_evaluation<Fx>(a, c, Vec3(normal[0][l], normal[1][l], normal[2][l]), compression[l], nrm.damping_N[l]);
   }
+  sum.add_in_order(
+      lane_count, [&](int l) { return a.ci(c0 + l); },
+      [&](int l) {
+        return contact_energies(nrm.potential_J[l], nrm.damping_work_J[l],
+                                {tan.elastic.rolling_J[l], tan.elastic.sliding_J[l], tan.elastic.twisting_J[l]},
+                                {tan.dissipated.rolling_J[l], tan.dissipated.sliding_J[l], tan.dissipated.twisting_J[l]});
+      });
   return true;
 }
 #endif

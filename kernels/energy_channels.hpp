@@ -55,6 +55,19 @@ class EnergySum {
         e);
   }
 
+  // add(particle(l), energies(l)) for l = 0 ... count - 1, in that order. With one sum it is read once
+  // and written once: added through the pointer, it was reloaded after every store of the pass.
+  template <class Particle, class Energies>
+  KOKKOS_INLINE_FUNCTION void add_in_order(int count, const Particle& particle, const Energies& energies) const {
+    if (one_) {
+      EnergyLedger sum = *one_;
+      for (int l = 0; l < count; ++l) sum += energies(l);
+      *one_ = sum;
+      return;
+    }
+    for (int l = 0; l < count; ++l) add(particle(l), energies(l));
+  }
+
  private:
   EnergyLedger* one_ = nullptr;
   const Access* rows_ = nullptr;
