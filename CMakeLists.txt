@@ -11,12 +11,11 @@ endif()
 
 option(DUSTAGG_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(DUSTAGG_BUILD_BENCH "Build the benchmarks" ON)
-# Code for this machine's instruction set: the host contact kernels then use its widest SIMD lanes
-# (docs/kernels.md). Multiply-adds stay uncontracted so that every engine still rounds alike.
-option(DUSTAGG_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
 
 # Kokkos: Debian's 3.4.1 by default, or the user's 4.x through -DKokkos_ROOT=...
 include(backends/kokkos/kokkos.cmake)
+# The instruction set of the host code (DUSTAGG_CPU: auto, generic, x86-64-v3, native).
+include(backends/cpu_target.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -27,9 +26,6 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PNG REQUIRED)
 
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
-if(DUSTAGG_NATIVE)
-  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native> $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
-endif()
 
 add_subdirectory(core)
 add_subdirectory(kernels)

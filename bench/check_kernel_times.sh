@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The kernel timer (bench/kernel_times.cpp) times what a run does: loaded into `dustagg run` of 40 steps
-# on kokkos-serial it must list one corrector call a step and one predictor call (the first step's; each
-# corrector predicts the next step), kernel times that fit in the whole, and leave no temporary file.
+# on kokkos-serial it must list one corrector call a step (scalar or in lanes) and one predictor call
+# (the first step's; each corrector predicts the next step), kernel times that fit in the whole, and
+# leave no temporary file.
 set -eu
 build=$1; examples=$2; work=$3
 rm -rf "$work"; mkdir -p "$work"
@@ -11,8 +12,10 @@ rm -rf "$work"; mkdir -p "$work"
 python3 - "$work/times.csv" <<'PY'
 import csv, sys
 rows = {(r["kind"], r["name"]): r for r in csv.DictReader(open(sys.argv[1]))}
-calls = lambda name: int(rows[("kernel", name)]["calls"])
-assert calls("dustagg::correct") == 40, calls("dustagg::correct")
+calls = lambda name: int(rows[("kernel", name)]["calls"]) if ("kernel", name) in rows else 0
+# The corrector is correct_in_lanes where a register holds four doubles (kernels/lane_batch.hpp).
+correctors = calls("dustagg::correct") + calls("dustagg::correct_in_lanes")
+assert correctors == 40, correctors
 assert calls("dustagg::predict") == 1, calls("dustagg::predict")
 total = float(rows[("total", "initialise to finalise")]["seconds"])
 host = float(rows[("host", "outside kernels, copies and fences")]["seconds"])

@@ -63,7 +63,7 @@ void run_info(const InfoOptions& o) {
   const nlohmann::json j{{"version", version_string},
                          {"build_type", build_type},
                          {"compiler", compiler},
-                         {"native_build", native_build},
+                         {"cpu_target", cpu_target},
                          {"precision", "double"},
                          {"units", "SI"},
                          {"kokkos_version", kokkos.version},
@@ -75,7 +75,7 @@ void run_info(const InfoOptions& o) {
     std::cout << j.dump(2) << "\n";
     return;
   }
-  fmt::print("dustagg {} ({} build, {}{})\n", version_string, build_type, compiler, native_build ? ", -march=native" : "");
+  fmt::print("dustagg {} ({} build, {}, host code for {})\n", version_string, build_type, compiler, cpu_target);
   fmt::print("Kokkos {} with execution spaces: {}\n", kokkos.version, fmt::join(kokkos.spaces, ", "));
   fmt::print("backends: {}\n", fmt::join(available_backends(), ", "));
   fmt::print("units: SI; precision: double\n");

@@ -31,6 +31,8 @@ add_test(NAME cli.version COMMAND dustagg --version)
 set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^dustagg [0-9]+\\.[0-9]+\\.[0-9]+")
 add_test(NAME cli.info_lists_backends COMMAND dustagg info)
 set_tests_properties(cli.info_lists_backends PROPERTIES PASS_REGULAR_EXPRESSION "backends: reference")
+# The build's instruction set, on a CPU without it (under QEMU): a clear stop, or a normal run if generic.
+add_test(NAME cli.cpu_target COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_cpu.sh $<TARGET_FILE:dustagg> ${DUSTAGG_CPU_TARGET} ${out}/cpu_target)
 
 # Samples: generate, analyze, render, export.
 set(foreign ${CMAKE_CURRENT_SOURCE_DIR}/../data/incomplete_material.toml)
