@@ -106,6 +106,37 @@ TEST_P(Equivalence, WallImpactsFollowTheReferenceStepByStep) {
     }
 }
 
+TEST_P(Equivalence, ADimerInACornerFollowsTheReferenceToTheBit) {
+  // Two stuck monomers driven into the edge between a floor and a side wall, spinning: each then touches
+  // both walls and its partner, where the order of the sums shows in the last bits. Both engines add the
+  // walls one by one, in wall order, to the contacts' sum (the Kokkos engine's gather, then its wall
+  // pass); an engine that added the walls' own sum instead fails here from the second step.
+  if (GetParam() != "kokkos-serial" && GetParam() != "kokkos-openmp") GTEST_SKIP() << "a GPU may contract multiply-adds";
+  const Material mat = silicate();
+  const double r = mat.radius_m;
+  const EngineConfig config{mat, {DampingModel::viscoelastic, true, true, true}, characteristic_scales(mat).dt_default_s, 12,
+                            {Wall{Vec3::Zero(), Vec3::UnitY(), 1e300}, Wall{Vec3::Zero(), Vec3::UnitX(), 1e300}}, {}};
+  Particles start;
+  const Vec3 into_the_edge_m_s(-0.05, -0.05, 0.01), spin_rad_s = Vec3(0.02, -0.01, 0.03) / r;
+  start.add(Vec3(r, r, 0.0), into_the_edge_m_s, spin_rad_s);
+  start.add(Vec3(r, r, 2.0 * r - 1.4e-10), into_the_edge_m_s, spin_rad_s);
+  reference::ReferenceEngine oracle(config, start);
+  const auto engine = make_kokkos_engine(GetParam(), config, start);
+  int steps_on_both_walls = 0;
+  for (int step = 1; step <= 400; ++step) {
+    oracle.step(), engine->step();
+    const Particles &a = oracle.particles(), &b = engine->particles();
+    for (std::size_t p = 0; p < a.size(); ++p)
+      ASSERT_TRUE(a.position_m[p] == b.position_m[p] && a.velocity_m_s[p] == b.velocity_m_s[p] &&
+                  a.angular_velocity_rad_s[p] == b.angular_velocity_rad_s[p])
+          << "particle " << p << " at step " << step;
+    const std::vector<int> bits = oracle.observe().wall_bits;
+    steps_on_both_walls += bits[0] == 3 && bits[1] == 3;
+  }
+  EXPECT_GT(oracle.contacts().size(), 0u) << "the dimer came apart";
+  EXPECT_GT(steps_on_both_walls, 100) << "the monomers did not stay on both walls";
+}
+
 // Every set of the list is accepted (the dispatch instantiates each of them).
 template <class... Sets>
 void expect_accepted(EffectSetList<Sets...>, const std::string& backend, EngineConfig config, const Particles& start) {
