@@ -10,8 +10,9 @@
 namespace dustagg::kernels {
 
 // Particle k's sums, written into f's and t's rows (the next step reads them as F_old, tau_old) and
-// returned; the corrector can take it as its loads (integration.hpp) where no pass adds to them after
-// the gather (no walls), saving the pass and the reread of the sums.
+// returned; the scalar corrector can take it as its loads (integration.hpp) where no pass adds to them
+// after the gather (no walls), saving the pass and the reread of the sums. (The corrector in lanes would
+// gather its four particles one after the other before its lanes start: slower than this pass.)
 template <class Space>
 struct GatheredLoads {
   ViewOf<Space, int**> slot, slot_partner;

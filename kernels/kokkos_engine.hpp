@@ -99,8 +99,10 @@ class KokkosEngine final : public Engine {
     else search_.largest_move2 = next_move2_;
     std::swap(p_.q, p_.q_next);
     update_contacts(find_touching_pairs());
-    // Where no pass adds to the gathered sums (no walls), the corrector gathers them itself.
-    const bool corrector_gathers = !config_.numerics.atomic_accumulation && walls_.count == 0;
+    // Where no pass adds to the gathered sums (no walls), the scalar corrector gathers them itself; the
+    // corrector in lanes takes them from the gather's pass, which is faster there (bench/README.md).
+    const bool corrector_gathers =
+        !config_.numerics.atomic_accumulation && walls_.count == 0 && !kernels::particles_in_lanes<Space>();
     compute_forces(false, /*gather=*/!corrector_gathers);
     const auto correct = [&](const auto& loads) { return kernels::correct<Space>(verlet(), n_, p_, search_.x_at_search, loads); };
     const kernels::Corrected corrected = corrector_gathers ? correct(kernels::GatheredLoads<Space>(slots_, loads_, p_))

@@ -2,7 +2,9 @@
 // bits the scalar corrector gives it, and reports the same first non-finite particle and largest move.
 // The engine takes the lanes only where a register holds four (lane_batch.hpp's particles_in_lanes), so
 // a build with two would never run them in the equivalence suite: here they run with whatever the build
-// has, on Kokkos's host space.
+// has, on Kokkos's host space. And the corrector that gathers its loads itself (gather.hpp's
+// GatheredLoads: the scalar corrector's where there are no walls, as on a GPU) gives the bits of a
+// corrector handed the sums computed here, contact by contact, whichever corrector the build has.
 #include "kokkos_compat.hpp"
 
 #include <gtest/gtest.h>
@@ -13,6 +15,7 @@
 #include <random>
 #include <string>
 
+#include "gather.hpp"
 #include "integration.hpp"
 
 namespace dustagg {
@@ -91,6 +94,55 @@ TEST(CorrectorInLanes, GivesEveryParticleTheScalarCorrectorsBits) {
     expect_same_bits(in_lanes.p.x_old, alone.p.x_old, "predicted position");
     expect_same_bits(in_lanes.p.q_next, alone.p.q_next, "predicted orientation");
   }
+}
+TEST(CorrectorInLanes, GatheringItsLoadsGivesTheBitsOfTheContactsSums) {
+  const int n = 5 * lane_count + 1;
+  const VerletFactors verlet = verlet_factors(1e-10, 2.4e-15, 3.5e-28);
+  const Particles gathering = particles(n, -1), handed = particles(n, -1);
+  // Contacts of each particle with the next one and with the one three on (up to four a particle), their
+  // loads at random; the slots list each particle's contacts in partner order, a partner >= 0 where the
+  // particle is the contact's first (contact_update.hpp's rebuild_slots).
+  std::vector<std::pair<int, int>> pairs;
+  for (int i = 0; i < n; ++i)
+    for (const int step : {1, 3})
+      if (i + step < n) pairs.emplace_back(i, i + step);
+  const int m = static_cast<int>(pairs.size());
+  kernels::ContactLoads<Space> loads(m);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> gauss;
+  for (int c = 0; c < m; ++c)
+    for (int d = 0; d < 3; ++d)
+      loads.force(c, d) = 1e-7 * gauss(rng), loads.torque_i(c, d) = 1e-14 * gauss(rng), loads.torque_j(c, d) = 1e-14 * gauss(rng);
+  kernels::ContactSlots<Space> slots(n);
+  for (int k = 0; k < n; ++k) {
+    std::vector<std::pair<int, int>> mine;  // (partner, contact)
+    for (int c = 0; c < m; ++c)
+      if (pairs[c].first == k || pairs[c].second == k) mine.emplace_back(pairs[c].first == k ? pairs[c].second : pairs[c].first, c);
+    std::sort(mine.begin(), mine.end());
+    slots.count(k) = static_cast<int>(mine.size());
+    for (std::size_t s = 0; s < mine.size(); ++s) {
+      const auto [partner, c] = mine[s];
+      slots.slot(k, s) = c, slots.partner(k, s) = pairs[c].first == k ? partner : -1 - partner;
+      // The force acts on the first particle as stored and on the second reversed; each has its torque.
+      const Vec3 force = kernels::row(loads.force, c) * (pairs[c].first == k ? 1.0 : -1.0);
+      const Vec3 torque = pairs[c].first == k ? kernels::row(loads.torque_i, c) : kernels::row(loads.torque_j, c);
+      for (int d = 0; d < 3; ++d) {
+        if (s == 0) handed.p.f(k, d) = 0.0, handed.p.t(k, d) = 0.0;
+        handed.p.f(k, d) += force[d], handed.p.t(k, d) += torque[d];
+      }
+    }
+  }
+  const kernels::Corrected by_gathering = kernels::correct<Space>(verlet, n, gathering.p, gathering.x_search,
+                                                                 kernels::GatheredLoads<Space>(slots, loads, gathering.p));
+  const kernels::Corrected by_handed =
+      kernels::correct<Space>(verlet, n, handed.p, handed.x_search, kernels::StoredLoads<Space>{handed.p.f, handed.p.t});
+  EXPECT_EQ(by_gathering.next_move2, by_handed.next_move2);
+  expect_same_bits(gathering.p.f, handed.p.f, "force kept for the next step");
+  expect_same_bits(gathering.p.t, handed.p.t, "torque kept for the next step");
+  expect_same_bits(gathering.p.v, handed.p.v, "velocity");
+  expect_same_bits(gathering.p.w, handed.p.w, "angular velocity");
+  expect_same_bits(gathering.p.x_old, handed.p.x_old, "predicted position");
+  expect_same_bits(gathering.p.q_next, handed.p.q_next, "predicted orientation");
 }
 #endif
 

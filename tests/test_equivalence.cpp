@@ -234,8 +234,8 @@ TEST_P(Equivalence, HostBackendsReproduceTheReferenceToTheBit) {
                                  {DampingModel::none, true, true, true},
                                  {DampingModel::viscoelastic, false, false, false},
                                  {DampingModel::none, false, false, false}};
-  // The cake in its walls with every effect set, and without walls (where the corrector gathers the
-  // contacts' loads itself, kernels/gather.hpp) with the full model.
+  // The cake in its walls with every effect set, and without walls (where the scalar corrector gathers
+  // the contacts' loads itself, kernels/gather.hpp) with the full model.
   std::vector<std::pair<Effects, std::vector<Wall>>> runs;
   for (const Effects& effects : effect_sets) runs.emplace_back(effects, cake.walls);
   runs.emplace_back(effect_sets[0], std::vector<Wall>{});
