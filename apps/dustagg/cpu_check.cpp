@@ -3,7 +3,8 @@
 // illegal instruction with no word of why (a login node newer than the compute nodes, say). The check
 // runs before the program's other constructors and is compiled for the baseline itself (the target
 // attribute); it calls only the C library, since a helper of this file would be compiled for the build's
-// target. The features it asks for are those the compiler was told it may use (its predefined macros).
+// target. The features it asks for are those the compiler was told it may use (its predefined macros),
+// from SSSE3 to AVX-512; rarer extensions that -march=native may also enable are not asked for.
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <cstdio>
 #include <cstring>
