@@ -120,17 +120,15 @@ TEST(CorrectorInLanes, GatheringItsLoadsGivesTheBitsOfTheContactsSums) {
       if (pairs[c].first == k || pairs[c].second == k) mine.emplace_back(pairs[c].first == k ? pairs[c].second : pairs[c].first, c);
     std::sort(mine.begin(), mine.end());
     slots.count(k) = static_cast<int>(mine.size());
+    Vec3 force_sum_N = Vec3::Zero(), torque_sum_Nm = Vec3::Zero();
     for (std::size_t s = 0; s < mine.size(); ++s) {
       const auto [partner, c] = mine[s];
       slots.slot(k, s) = c, slots.partner(k, s) = pairs[c].first == k ? partner : -1 - partner;
       // The force acts on the first particle as stored and on the second reversed; each has its torque.
-      const Vec3 force = kernels::row(loads.force, c) * (pairs[c].first == k ? 1.0 : -1.0);
-      const Vec3 torque = pairs[c].first == k ? kernels::row(loads.torque_i, c) : kernels::row(loads.torque_j, c);
-      for (int d = 0; d < 3; ++d) {
-        if (s == 0) handed.p.f(k, d) = 0.0, handed.p.t(k, d) = 0.0;
-        handed.p.f(k, d) += force[d], handed.p.t(k, d) += torque[d];
-      }
+      force_sum_N += kernels::row(loads.force, c) * (pairs[c].first == k ? 1.0 : -1.0);
+      torque_sum_Nm += pairs[c].first == k ? kernels::row(loads.torque_i, c) : kernels::row(loads.torque_j, c);
     }
+    kernels::set_row(handed.p.f, k, force_sum_N), kernels::set_row(handed.p.t, k, torque_sum_Nm);
   }
   const kernels::Corrected by_gathering = kernels::correct<Space>(verlet, n, gathering.p, gathering.x_search,
                                                                  kernels::GatheredLoads<Space>(slots, loads, gathering.p));
