@@ -1,16 +1,12 @@
 // Step 3b of physics.md §5.1 and §2.4: the contact list. Every contact's geometry at the new positions;
 // broken contacts book their losses and are dropped, the survivors keep their order and history; the new
-// touching pairs of the neighbour search are appended in (i, j) order; and each particle's slots list its
-// contacts in partner order, so that the gather adds contributions in the reference engine's order.
+// touching pairs of the neighbour search are appended in (i, j) order (each particle's slots of them:
+// contact_slots.hpp).
 #pragma once
 
-#include <fmt/format.h>
-#include <stdexcept>
-
 #include "contact_arrays.hpp"
-#include "diagnostics.hpp"
+#include "contact_slots.hpp"
 #include "energy_channels.hpp"
-#include "host_copies.hpp"
 #include "lane_batch.hpp"
 #include "neighbour_search.hpp"
 #include "views.hpp"
@@ -32,27 +28,16 @@ struct ContactGeometry {
   // takes is measured here, and a measurement raises it by an atomic max only where it exceeds it (after
   // the first steps, almost never), so a step neither waits for it nor launches a kernel for it.
   ViewOf<Space, double> peak_compression;
+  // Where the last update put each contact among the survivors (-1: it broke), for the slots.
+  ViewOf<Space, int*> kept_as;
   // The rows uncleared, as ContactArrays's: a contact is measured before its geometry is read.
   explicit ContactGeometry(int capacity = 0)
       : normal(uncleared<decltype(normal)>("contact_normal", capacity)),
         distance(uncleared<decltype(distance)>("contact_distance", capacity)),
         radius(uncleared<decltype(radius)>("contact_radius", capacity)),
         broken("broken_contacts"),
-        peak_compression("peak_compression") {}
-};
-
-// Per particle its contacts, sorted by partner original id; beside each slot its partner's stored index,
-// encoded -1 - index where the particle is the contact's second: the gather reads its role there, the
-// neighbour search its known partners.
-template <class Space>
-struct ContactSlots {
-  ViewOf<Space, int**> slot, partner;
-  ViewOf<Space, int*> count;
-  // The slots uncleared (views.hpp): a particle's slots from its count on are never read.
-  explicit ContactSlots(int n = 0)
-      : slot(uncleared<decltype(slot)>("slot", n, slots_per_particle)),
-        partner(uncleared<decltype(partner)>("slot_partner", n, slots_per_particle)),
-        count("slot_count", n) {}
+        peak_compression("peak_compression"),
+        kept_as(uncleared<decltype(kept_as)>("contact_kept_as", capacity)) {}
 };
 
 struct PairPhysics {
@@ -205,17 +190,21 @@ void book_made_contacts(double making_J, int begin, int end, const ViewOf<Space,
   ledger.book(/*replaces_elastic=*/false);
 }
 
-// The contacts of `from` that do not break, in order, into `to`; returns how many.
+// The contacts of `from` that do not break, in order, into `to`, and where each went into g.kept_as;
+// returns how many.
 template <class Space, class Fx>
 int keep_survivors(const PairPhysics& s, int n_contacts, const ContactArrays<Space, Fx>& from, const ContactArrays<Space, Fx>& to,
                    const ContactGeometry<Space>& g) {
   const ContactLaw law = s.law;
   const double r = s.radius_m;
+  const auto kept_as = g.kept_as;
   int kept = 0;
   Kokkos::parallel_scan(
       "dustagg::keep_contacts", Kokkos::RangePolicy<Space>(0, n_contacts),
       KOKKOS_LAMBDA(const int c, int& position, const bool final) {
-        if (jkr_contact_breaks(law, 2.0 * r - g.distance(c))) return;
+        const bool breaks = jkr_contact_breaks(law, 2.0 * r - g.distance(c));
+        if (final) kept_as(c) = breaks ? -1 : position;
+        if (breaks) return;
         if (final) from.copy_to(c, to, position);
         ++position;
       },
@@ -257,46 +246,6 @@ void append_new_contacts(const PairPhysics& s, int n, int base, const ParticleVi
           a.is_new(c) = initial ? 0 : 1;
           a.store_history(c, new_contact_history(quat(q, i), quat(q, j), normal));
           if (Fx::damping_history) a.damping_old(c) = 0.0;
-        }
-      });
-}
-
-// Every particle's slots from the first n_contacts contacts, sorted by partner original id. More
-// contacts on a particle than `max_contacts` is a capacity error naming the lowest such particle, as
-// the reference engine does.
-template <class Space, class Fx>
-void rebuild_slots(int n, int n_contacts, int max_contacts, const ContactArrays<Space, Fx>& a, const ContactSlots<Space>& slots,
-                   const ViewOf<Space, int*>& id, std::int64_t step) {
-  const auto slot = slots.slot, slot_partner = slots.partner;
-  const auto slot_count = slots.count;
-  Kokkos::deep_copy(slot_count, 0);
-  Kokkos::parallel_for(
-      "dustagg::slots", Kokkos::RangePolicy<Space>(0, n_contacts), KOKKOS_LAMBDA(const int c) {
-        const int si = Kokkos::atomic_fetch_add(&slot_count(a.ci(c)), 1);
-        if (si < slots_per_particle) slot(a.ci(c), si) = c;
-        const int sj = Kokkos::atomic_fetch_add(&slot_count(a.cj(c)), 1);
-        if (sj < slots_per_particle) slot(a.cj(c), sj) = c;
-      });
-  if (largest_value<Space, int>(n, slot_count) > max_contacts) {
-    auto counts = host_copy(slot_count);
-    auto ids = host_copy(id);
-    int first = n;
-    for (int k = 0; k < n; ++k)
-      if (counts(k) > max_contacts) first = std::min(first, ids(k));
-    throw std::runtime_error(
-        fmt::format("contact capacity exceeded: particle {} has more than {} contacts at step {}", first, max_contacts, step));
-  }
-  Kokkos::parallel_for(
-      "dustagg::sort_slots", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
-        const auto partner = [&](int c) { return id(a.ci(c) == k ? a.cj(c) : a.ci(c)); };  // original id
-        for (int u = 1; u < slot_count(k); ++u)
-          for (int v = u; v > 0 && partner(slot(k, v - 1)) > partner(slot(k, v)); --v) {
-            const int tmp = slot(k, v);
-            slot(k, v) = slot(k, v - 1), slot(k, v - 1) = tmp;
-          }
-        for (int u = 0; u < slot_count(k); ++u) {
-          const int c = slot(k, u);
-          slot_partner(k, u) = a.ci(c) == k ? a.cj(c) : -1 - a.ci(c);
         }
       });
 }

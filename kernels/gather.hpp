@@ -1,6 +1,6 @@
 // The gather: each particle sums its contacts' forces and torques in partner order (deterministic,
 // no atomics), as the reference engine does. A slot's partner is >= 0 where the particle is the
-// contact's first (contact_update.hpp's rebuild_slots).
+// contact's first (contact_slots.hpp).
 #pragma once
 
 #include "contact_forces.hpp"

@@ -284,16 +284,17 @@ class KokkosEngine final : public Engine {
   // Per particle: 9 rows of 3 doubles (x, v, omega, force, torque and their old copies, x at the last
   // search), the orientation and the next step's, the free candidates' gap (walls add their contacts);
   // ints: contact slots with their partners, new touching partners, skin candidates and those not in
-  // contact, 7 counters, indices, the group and the fast-mover flag, and the cell buckets (2 per
-  // particle, start and fill).
+  // contact, 7 counters, indices, the group, the fast-mover flag and the slots' changed flag, and the
+  // cell buckets (2 per particle, start and fill).
   static std::size_t particle_bytes() {
-    return sizeof(double) * (9 * 3 + 2 * 4 + 1) + sizeof(int) * (3 * slots_per_particle + 2 * Search::candidates_per_particle + 8 + 2 * 2) +
+    return sizeof(double) * (9 * 3 + 2 * 4 + 1) + sizeof(int) * (3 * slots_per_particle + 2 * Search::candidates_per_particle + 9 + 2 * 2) +
            locality_sort_bytes();
   }
   // Per contact: the history, double-buffered for the survivors' copy, plus the force results (force and
-  // the two torques) for the gather and this evaluation's normal, distance and contact radius.
+  // the two torques) for the gather, this evaluation's normal, distance and contact radius, and where the
+  // last update kept it.
   static std::size_t contact_bytes() {
-    return 2 * kernels::ContactArrays<Space, Fx>::bytes_per_contact() + sizeof(double) * (9 + 3 + 1 + 1) +
+    return 2 * kernels::ContactArrays<Space, Fx>::bytes_per_contact() + sizeof(double) * (9 + 3 + 1 + 1) + sizeof(int) +
            3 * sizeof(int);  // and the locality sort's: the contact order, the partners' ids, its sort's order
   }
   // And with n_walls walls: the contact bits, the list of particles near the walls, the wall contacts and their spare.
@@ -431,7 +432,7 @@ class KokkosEngine final : public Engine {
     const double contact_m = 2.0 * monomer_.radius_m;
     search_.renew(n_, p_, contact_m, skin_m(), fast_mover_m_s(), step_count_);
     measure_contacts();
-    return search_.filter(n_, p_.x, contact_m, slots_.partner, slots_.count, geometry_.broken, step_count_);
+    return search_.filter(n_, p_.x, contact_m, slots_, geometry_.broken, step_count_);
   }
 
   // ---- locality ------------------------------------------------------------------------------------
@@ -468,18 +469,26 @@ class KokkosEngine final : public Engine {
 
   // broken: how many contacts this step's geometry (find_touching_pairs) stretched beyond breaking.
   void update_contacts(int broken) {
-    if (broken == 0) {
-      if (append_new_contacts(/*initial=*/false) > 0) rebuild_slots();  // unchanged contacts keep their slots
-      return;
+    if (broken > 0) {
+      kernels::book_broken_contacts<Space, Fx>(pair_physics(), n_contacts_, p_, cur_, geometry_, ledger_);
+      // Survivors keep their order and history; their geometry is measured again before the forces.
+      const int kept = kernels::keep_survivors<Space, Fx>(pair_physics(), n_contacts_, cur_, next_, geometry_);
+      std::swap(cur_, next_);
+      n_contacts_ = kept;
+      geometry_valid_ = false;
+      kernels::drop_broken_slots<Space>(n_, geometry_.kept_as, slots_);
+      search_.some_slots_changed = true;
     }
-    kernels::book_broken_contacts<Space, Fx>(pair_physics(), n_contacts_, p_, cur_, geometry_, ledger_);
-    // Survivors keep their order and history; their geometry is measured again before the forces.
-    const int kept = kernels::keep_survivors<Space, Fx>(pair_physics(), n_contacts_, cur_, next_, geometry_);
-    std::swap(cur_, next_);
-    n_contacts_ = kept;
-    geometry_valid_ = false;
-    append_new_contacts(/*initial=*/false);
-    rebuild_slots();
+    const int base = n_contacts_, added = append_new_contacts(/*initial=*/false);
+    if (added == 0) return;
+    // One thread inserts the new contacts into the slots (insert_new_slots); many more than a step of
+    // impacts makes (a few) rebuild them in parallel.
+    constexpr int inserted_at_most = 64;
+    const bool inserted = added <= inserted_at_most && kernels::insert_new_slots<Space, Fx>(base, base + added, max_contacts(), cur_, slots_, p_.id) == 0;
+    if (inserted)
+      search_.some_slots_changed = true;
+    else
+      rebuild_slots();
   }
 
   void measure_contacts() {
@@ -501,9 +510,9 @@ class KokkosEngine final : public Engine {
 
   void rebuild_slots() {
     search_.free_valid = false;
-    kernels::rebuild_slots<Space, Fx>(n_, n_contacts_, std::min(config_.max_contacts_per_particle, slots_per_particle), cur_,
-                                      slots_, p_.id, step_count_);
+    kernels::rebuild_slots<Space, Fx>(n_, n_contacts_, max_contacts(), cur_, slots_, p_.id, step_count_);
   }
+  int max_contacts() const { return std::min(config_.max_contacts_per_particle, slots_per_particle); }
 
   // ---- 4: forces -----------------------------------------------------------------------------------
   // gather: sum the contacts' loads into f and t here (false: the corrector does, kernels::GatheredLoads).

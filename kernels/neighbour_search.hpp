@@ -10,6 +10,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "contact_slots.hpp"
 #include "counting_sort.hpp"
 #include "fast_movers.hpp"
 #include "integration.hpp"
@@ -94,7 +95,9 @@ struct NeighbourSearch {
   // positions (about 1e154 with none): the look for new touching pairs skips a particle whose gap the
   // moves since the search cannot have closed.
   ViewOf<Space, double*> free_gap;
-  bool free_valid = false;  // free_candidates and free_gap agree with the candidates and the contact slots
+  // free_candidates and free_gap agree with the candidates and the contact slots (free_valid), but for
+  // the particles flagged in ContactSlots::changed where some_slots_changed.
+  bool free_valid = false, some_slots_changed = false;
   // This step's new touching pairs: their number per particle (then its prefix sum) and partners.
   ViewOf<Space, int*> new_pair_count;
   ViewOf<Space, int**> new_partners;
@@ -253,16 +256,16 @@ struct NeighbourSearch {
 
   // The touching pairs (d < 2r) among the candidates that are not contacts yet, per particle in candidate
   // order, into new_pair_count and new_partners; a step in which nothing touches anew (most steps) ends
-  // here. A contact's partner needs no distance check. slot_partner and slot_count: the contact slots.
+  // here. A contact's partner needs no distance check.
   // device_count: a count an earlier pass of the step left on the device (the broken contacts), read in
   // the same wait as the new pairs (one wait a step for both on a GPU) and returned.
   // A particle's free pairs are looked at only where its gap is less than twice the largest move since
   // the search positions (largest_move2): a pair at distance s there is at least s minus the two moves
   // apart now, so a larger gap cannot have closed. The margin of 1e-9 of the contact distance covers
   // the roundings of the distances (1e-16 of them); the pairs found are those of the full look.
-  int filter(int n, const ViewOf<Space, double* [3]>& x, double touch_m, const ViewOf<Space, int**>& slot_partner,
-             const ViewOf<Space, int*>& slot_count, const ViewOf<Space, int>& device_count, std::int64_t step) {
-    if (!free_valid) list_free(n, touch_m, slot_partner, slot_count);
+  int filter(int n, const ViewOf<Space, double* [3]>& x, double touch_m, const ContactSlots<Space>& slots,
+             const ViewOf<Space, int>& device_count, std::int64_t step) {
+    if (!free_valid || some_slots_changed) list_free(n, touch_m, slots, /*changed_only=*/free_valid);
     const double touch2 = touch_m * touch_m;
     const double closable_m = 2.0 * std::sqrt(largest_move2) + 1e-9 * touch_m;  // NaN: every particle is looked at
     const auto free_in = free_candidates;
@@ -297,18 +300,22 @@ struct NeighbourSearch {
   }
 
   // Each particle's candidates that are not its contacts (a contact is known when i's slots hold j as a
-  // second particle), in candidate order, and their gap (free_gap, touch_m: 2r). Listed anew after the
-  // candidates or the contacts changed.
-  void list_free(int n, double touch_m, const ViewOf<Space, int**>& slot_partner, const ViewOf<Space, int*>& slot_count) {
+  // second particle), in candidate order, and their gap (free_gap, touch_m: 2r): of every particle after
+  // the candidates or the storage order changed, else (changed_only) of those whose slots changed.
+  void list_free(int n, double touch_m, const ContactSlots<Space>& slots, bool changed_only) {
     const auto all = candidates;
     const auto all_count = candidate_count;
     const auto free_in = free_candidates;
     const auto free_n = free_count;
     const auto gap = free_gap;
     const auto at = x_at_search;
+    const auto slot_partner = slots.partner;
+    const auto slot_count = slots.count, changed = slots.changed;
     const double none2 = std::numeric_limits<double>::max();  // no free candidate: a gap nothing closes
     Kokkos::parallel_for(
         "dustagg::free_candidates", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
+          if (changed_only && changed(i) == 0) return;
+          changed(i) = 0;
           int kept = 0;
           double nearest2 = none2;
           for (int c = 0; c < all_count(i) && c < candidates_per_particle; ++c) {
@@ -324,6 +331,7 @@ struct NeighbourSearch {
           gap(i) = kokkos_math::sqrt(nearest2) - touch_m;
         });
     free_valid = true;
+    some_slots_changed = false;
   }
 
   // The candidates follow their particles when the storage is permuted (row k from row from(k), to the

@@ -35,7 +35,8 @@ gtest_discover_tests(dustagg_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 # The physics headers compiled as Kokkos kernels, and every Kokkos backend against the reference.
 add_executable(dustagg_kokkos_tests test_physics_in_kokkos.cpp host_flavour.cpp test_equivalence.cpp test_stability_kokkos.cpp
-                                   test_neighbour_search.cpp test_counting_sort.cpp test_device_residency.cpp test_corrector_in_lanes.cpp)
+                                   test_neighbour_search.cpp test_counting_sort.cpp test_device_residency.cpp test_corrector_in_lanes.cpp
+                                   test_contact_slots.cpp)
 target_link_libraries(dustagg_kokkos_tests PRIVATE dustagg_kernels dustagg_kokkos dustagg_reference dustagg_test_scenes GTest::gtest)
 gtest_discover_tests(dustagg_kokkos_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 # The long versions of the hard cases (1e5 steps at rest, the whole 256-monomer impact): minutes.

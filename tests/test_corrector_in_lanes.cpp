@@ -101,7 +101,7 @@ TEST(CorrectorInLanes, GatheringItsLoadsGivesTheBitsOfTheContactsSums) {
   const Particles gathering = particles(n, -1), handed = particles(n, -1);
   // Contacts of each particle with the next one and with the one three on (up to four a particle), their
   // loads at random; the slots list each particle's contacts in partner order, a partner >= 0 where the
-  // particle is the contact's first (contact_update.hpp's rebuild_slots).
+  // particle is the contact's first (contact_slots.hpp).
   std::vector<std::pair<int, int>> pairs;
   for (int i = 0; i < n; ++i)
     for (const int step : {1, 3})

@@ -1,0 +1,129 @@
+// Per particle its contacts, in partner order, so that the gather adds contributions in the reference
+// engine's order: rebuilt from the whole contact list after a storage reorder or a restore, and updated
+// in place after a step's contact changes (a handful of particles' slots change; a rebuild reads every
+// contact and sorts every particle's slots again).
+#pragma once
+
+#include <fmt/format.h>
+#include <algorithm>
+#include <cstdint>
+#include <stdexcept>
+
+#include "contact_arrays.hpp"
+#include "counting_sort.hpp"
+#include "diagnostics.hpp"
+#include "host_copies.hpp"
+#include "views.hpp"
+
+namespace dustagg::kernels {
+
+// Per particle its contacts, sorted by partner original id; beside each slot its partner's stored index,
+// encoded -1 - index where the particle is the contact's second: the gather reads its role there, the
+// neighbour search its known partners. `changed` flags the particles whose slots an update in place
+// changed since their free candidates were last listed (NeighbourSearch::list_free lists theirs anew).
+template <class Space>
+struct ContactSlots {
+  ViewOf<Space, int**> slot, partner;
+  ViewOf<Space, int*> count, changed;
+  // The slots uncleared (views.hpp): a particle's slots from its count on are never read.
+  explicit ContactSlots(int n = 0)
+      : slot(uncleared<decltype(slot)>("slot", n, slots_per_particle)),
+        partner(uncleared<decltype(partner)>("slot_partner", n, slots_per_particle)),
+        count("slot_count", n),
+        changed("slots_changed", n) {}
+};
+
+// Contact c of particle k's partner, as a slot stores it.
+template <class Arrays>
+KOKKOS_INLINE_FUNCTION int slot_partner_of(const Arrays& a, int k, int c) {
+  return a.ci(c) == k ? a.cj(c) : -1 - a.ci(c);
+}
+
+// Particle k's slots from `first_unordered` on inserted in partner original id (id) order among those
+// before, which are in order; then every slot's partner.
+template <class Arrays, class Slots, class Ids>
+KOKKOS_INLINE_FUNCTION void order_slots(const Arrays& a, const Slots& s, const Ids& id, int k, int first_unordered) {
+  const auto partner_id = [&](int c) { return id(a.ci(c) == k ? a.cj(c) : a.ci(c)); };
+  const auto slot = [&](int u) -> int& { return s.slot(k, u); };
+  const auto by_partner = [&](int c, int d) { return partner_id(c) < partner_id(d); };
+  for (int u = first_unordered; u < s.count(k); ++u) insert_in_order(slot, 0, u, s.slot(k, u), by_partner);
+  for (int u = 0; u < s.count(k); ++u) s.partner(k, u) = slot_partner_of(a, k, s.slot(k, u));
+}
+
+// Every particle's slots from the first n_contacts contacts. More contacts on a particle than
+// `max_contacts` is a capacity error naming the lowest such particle, as the reference engine does.
+template <class Space, class Fx>
+void rebuild_slots(int n, int n_contacts, int max_contacts, const ContactArrays<Space, Fx>& a, const ContactSlots<Space>& slots,
+                   const ViewOf<Space, int*>& id, std::int64_t step) {
+  const auto slot = slots.slot;
+  const auto slot_count = slots.count;
+  Kokkos::deep_copy(slot_count, 0);
+  Kokkos::parallel_for(
+      "dustagg::slots", Kokkos::RangePolicy<Space>(0, n_contacts), KOKKOS_LAMBDA(const int c) {
+        const int si = Kokkos::atomic_fetch_add(&slot_count(a.ci(c)), 1);
+        if (si < slots_per_particle) slot(a.ci(c), si) = c;
+        const int sj = Kokkos::atomic_fetch_add(&slot_count(a.cj(c)), 1);
+        if (sj < slots_per_particle) slot(a.cj(c), sj) = c;
+      });
+  if (largest_value<Space, int>(n, slot_count) > max_contacts) {
+    auto counts = host_copy(slot_count);
+    auto ids = host_copy(id);
+    int first = n;
+    for (int k = 0; k < n; ++k)
+      if (counts(k) > max_contacts) first = std::min(first, ids(k));
+    throw std::runtime_error(
+        fmt::format("contact capacity exceeded: particle {} has more than {} contacts at step {}", first, max_contacts, step));
+  }
+  Kokkos::parallel_for(
+      "dustagg::sort_slots", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) { order_slots(a, slots, id, k, 1); });
+}
+
+// The slots after the contacts that broke were dropped from the list (kept_as: each old contact's index
+// among the survivors, -1 where it broke): the survivors keep their order, renumbered; a particle that
+// lost one is flagged changed.
+template <class Space>
+void drop_broken_slots(int n, const ViewOf<Space, int*>& kept_as, const ContactSlots<Space>& slots) {
+  const auto slot = slots.slot, partner = slots.partner;
+  const auto count = slots.count, changed = slots.changed;
+  Kokkos::parallel_for(
+      "dustagg::drop_broken_slots", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
+        int kept = 0;
+        for (int u = 0; u < count(k); ++u) {
+          const int c = kept_as(slot(k, u));
+          if (c < 0) continue;
+          slot(k, kept) = c, partner(k, kept) = partner(k, u);
+          ++kept;
+        }
+        if (kept < count(k)) changed(k) = 1;
+        count(k) = kept;
+      });
+}
+
+// Contacts [begin, end) inserted into the slots of both their particles, which are flagged changed, by
+// one thread (two new contacts may share a particle; a step makes a handful). Returns 0, or 1 where a
+// particle would get more than max_contacts: the caller then rebuilds the slots, and the rebuild reports.
+template <class Space, class Fx>
+int insert_new_slots(int begin, int end, int max_contacts, const ContactArrays<Space, Fx>& a, const ContactSlots<Space>& slots,
+                     const ViewOf<Space, int*>& id) {
+  int overfull = 0;
+  Kokkos::parallel_reduce(
+      "dustagg::insert_new_slots", Kokkos::RangePolicy<Space>(0, 1),
+      KOKKOS_LAMBDA(const int, int& too_many) {
+        for (int c = begin; c < end; ++c)
+          for (int side = 0; side < 2; ++side) {
+            const int k = side == 0 ? a.ci(c) : a.cj(c), u = slots.count(k);
+            if (u >= max_contacts) {
+              too_many = 1;
+              return;
+            }
+            slots.slot(k, u) = c;
+            slots.count(k) = u + 1;
+            order_slots(a, slots, id, k, u);
+            slots.changed(k) = 1;
+          }
+      },
+      overfull);
+  return overfull;
+}
+
+}  // namespace dustagg::kernels

@@ -1,0 +1,157 @@
+// The contact slots (kernels/contact_slots.hpp): rebuilt from a contact list, and updated in place after
+// contacts broke and formed, each particle's slots list its contacts in partner original id order with
+// the partner's stored index (-1 - index where the particle is the contact's second): the order the
+// gather adds them in, which the reference engine's bits depend on. The expected slots are sorted here
+// from the list itself.
+#include "kokkos_compat.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "contact_slots.hpp"
+#include "effect_set.hpp"
+
+namespace dustagg {
+namespace {
+
+using Space = Kokkos::DefaultHostExecutionSpace;
+using Arrays = kernels::ContactArrays<Space, FullViscoelastic>;
+using Pair = std::pair<int, int>;  // stored indices, the lower original id first
+
+constexpr int max_contacts = kernels::slots_per_particle;
+
+struct Sample {
+  std::vector<int> id;  // original id of each stored index
+  kernels::ViewOf<Space, int*> id_view;
+};
+
+// n particles whose original ids are a shuffle of 0 .. n - 1, so that id order is not storage order.
+Sample sample(int n, std::mt19937_64& rng) {
+  Sample s;
+  s.id.resize(n);
+  std::iota(s.id.begin(), s.id.end(), 0);
+  std::shuffle(s.id.begin(), s.id.end(), rng);
+  s.id_view = kernels::ViewOf<Space, int*>("id", n);
+  for (int k = 0; k < n; ++k) s.id_view(k) = s.id[k];
+  return s;
+}
+
+// `count` new pairs not in `taken` (which they join), none giving a particle more than `limit` contacts.
+std::vector<Pair> new_pairs(const Sample& s, int count, int limit, std::set<Pair>& taken, std::vector<int>& per_particle,
+                            std::mt19937_64& rng) {
+  const int n = static_cast<int>(s.id.size());
+  std::uniform_int_distribution<int> any(0, n - 1);
+  std::vector<Pair> out;
+  while (static_cast<int>(out.size()) < count) {
+    int i = any(rng), j = any(rng);
+    if (i == j || per_particle[i] >= limit || per_particle[j] >= limit) continue;
+    if (s.id[i] > s.id[j]) std::swap(i, j);
+    if (!taken.insert({i, j}).second) continue;
+    ++per_particle[i], ++per_particle[j];
+    out.push_back({i, j});
+  }
+  return out;
+}
+
+Arrays arrays_of(const std::vector<Pair>& pairs, int capacity) {
+  Arrays a(capacity);
+  for (std::size_t c = 0; c < pairs.size(); ++c) a.ci(c) = pairs[c].first, a.cj(c) = pairs[c].second;
+  return a;
+}
+
+// Particle k's slots as they must be: (contact, partner as stored) in partner original id order.
+std::vector<Pair> expected_slots(const std::vector<Pair>& pairs, const Sample& s, int k) {
+  std::vector<std::pair<int, Pair>> mine;  // (partner id, (contact, stored partner))
+  for (std::size_t c = 0; c < pairs.size(); ++c) {
+    const auto [i, j] = pairs[c];
+    if (i == k) mine.push_back({s.id[j], {static_cast<int>(c), j}});
+    if (j == k) mine.push_back({s.id[i], {static_cast<int>(c), -1 - i}});
+  }
+  std::sort(mine.begin(), mine.end());
+  std::vector<Pair> out;
+  for (const auto& m : mine) out.push_back(m.second);
+  return out;
+}
+
+void expect_slots(const kernels::ContactSlots<Space>& slots, const std::vector<Pair>& pairs, const Sample& s, const char* what) {
+  for (int k = 0; k < static_cast<int>(s.id.size()); ++k) {
+    const std::vector<Pair> want = expected_slots(pairs, s, k);
+    ASSERT_EQ(slots.count(k), static_cast<int>(want.size())) << what << ": particle " << k;
+    for (int u = 0; u < slots.count(k); ++u) {
+      EXPECT_EQ(slots.slot(k, u), want[u].first) << what << ": particle " << k << ", slot " << u;
+      EXPECT_EQ(slots.partner(k, u), want[u].second) << what << ": particle " << k << ", slot " << u;
+    }
+  }
+}
+
+TEST(ContactSlots, UpdatedInPlaceAfterBreaksAndNewContactsTheyAreTheSlotsOfTheNewList) {
+  std::mt19937_64 rng(7);
+  const int n = 60, capacity = n * max_contacts / 2;
+  const Sample s = sample(n, rng);
+  for (int round = 0; round < 5; ++round) {
+    std::set<Pair> taken;
+    std::vector<int> per_particle(n, 0);
+    // Up to 8 contacts a particle, so that new ones find room; some particles get several new ones.
+    const std::vector<Pair> before = new_pairs(s, 150, 8, taken, per_particle, rng);
+    kernels::ContactSlots<Space> slots(n);
+    Arrays a = arrays_of(before, capacity);
+    kernels::rebuild_slots<Space, FullViscoelastic>(n, static_cast<int>(before.size()), max_contacts, a, slots, s.id_view, 0);
+    expect_slots(slots, before, s, "rebuilt");
+    for (int k = 0; k < n; ++k) slots.changed(k) = 0;
+
+    // A fifth break (survivors keep their order); then 12 new contacts are appended.
+    kernels::ViewOf<Space, int*> kept_as("kept_as", capacity);
+    std::vector<Pair> after;
+    std::set<int> touched;
+    std::bernoulli_distribution breaks(0.2);
+    for (std::size_t c = 0; c < before.size(); ++c) {
+      if (breaks(rng)) {
+        kept_as(c) = -1;
+        touched.insert(before[c].first), touched.insert(before[c].second);
+        taken.erase(before[c]), --per_particle[before[c].first], --per_particle[before[c].second];
+      } else {
+        kept_as(c) = static_cast<int>(after.size());
+        after.push_back(before[c]);
+      }
+    }
+    kernels::drop_broken_slots<Space>(n, kept_as, slots);
+    const int base = static_cast<int>(after.size());
+    for (const Pair& p : new_pairs(s, 12, max_contacts, taken, per_particle, rng)) {
+      after.push_back(p);
+      touched.insert(p.first), touched.insert(p.second);
+    }
+    a = arrays_of(after, capacity);
+    const int overfull = kernels::insert_new_slots<Space, FullViscoelastic>(base, static_cast<int>(after.size()), max_contacts, a, slots, s.id_view);
+    ASSERT_EQ(overfull, 0);
+    expect_slots(slots, after, s, "updated in place");
+    // Exactly the particles that lost or gained a contact are flagged, for their free candidates.
+    for (int k = 0; k < n; ++k) EXPECT_EQ(slots.changed(k), touched.count(k) ? 1 : 0) << "particle " << k;
+  }
+}
+
+TEST(ContactSlots, AContactBeyondAParticlesCapacityIsNotInsertedButReported) {
+  std::mt19937_64 rng(3);
+  const int n = 8, limit = 3;
+  const Sample s = sample(n, rng);
+  // Particle 0 has `limit` contacts; a new one with it exceeds the limit.
+  std::vector<Pair> pairs;
+  const auto pair_of = [&](int i, int j) { return s.id[i] < s.id[j] ? Pair{i, j} : Pair{j, i}; };
+  for (int j = 1; j <= limit; ++j) pairs.push_back(pair_of(0, j));
+  kernels::ContactSlots<Space> slots(n);
+  Arrays a = arrays_of(pairs, 16);
+  kernels::rebuild_slots<Space, FullViscoelastic>(n, limit, limit, a, slots, s.id_view, 0);
+  pairs.push_back(pair_of(0, limit + 1));
+  a = arrays_of(pairs, 16);
+  const int overfull = kernels::insert_new_slots<Space, FullViscoelastic>(limit, limit + 1, limit, a, slots, s.id_view);
+  EXPECT_EQ(overfull, 1);
+  EXPECT_EQ(slots.count(0), limit);
+}
+
+}  // namespace
+}  // namespace dustagg
