@@ -1,7 +1,7 @@
 // Per particle its contacts, in partner order, so that the gather adds contributions in the reference
-// engine's order: rebuilt from the whole contact list after a storage reorder or a restore, and updated
-// in place after a step's contact changes (a handful of particles' slots change; a rebuild reads every
-// contact and sorts every particle's slots again).
+// engine's order: rebuilt from the whole contact list after a storage reorder, a restore or a removal,
+// and updated in place after a step's contact changes (a handful of particles' slots change; a rebuild
+// reads every contact and sorts every particle's slots again).
 #pragma once
 
 #include <fmt/format.h>
@@ -19,8 +19,9 @@ namespace dustagg::kernels {
 
 // Per particle its contacts, sorted by partner original id; beside each slot its partner's stored index,
 // encoded -1 - index where the particle is the contact's second: the gather reads its role there, the
-// neighbour search its known partners. `changed` flags the particles whose slots an update in place
-// changed since their free candidates were last listed (NeighbourSearch::list_free lists theirs anew).
+// neighbour search its known partners. `changed` (non-zero) flags the particles whose slots an update in
+// place changed since their free candidates were last listed (NeighbourSearch::list_free lists theirs
+// anew).
 template <class Space>
 struct ContactSlots {
   ViewOf<Space, int**> slot, partner;
@@ -99,31 +100,37 @@ void drop_broken_slots(int n, const ViewOf<Space, int*>& kept_as, const ContactS
       });
 }
 
-// Contacts [begin, end) inserted into the slots of both their particles, which are flagged changed, by
-// one thread (two new contacts may share a particle; a step makes a handful). Returns 0, or 1 where a
-// particle would get more than max_contacts: the caller then rebuilds the slots, and the rebuild reports.
+// Contacts [begin, end) inserted into the slots of both their particles, which are flagged changed:
+// appended by atomics, then each such particle's slots put in order by the one thread that claims it
+// (the flag goes to 2), so that the work and the launches follow the new contacts, not the particles.
+// Returns how many would give a particle more than max_contacts: the caller then rebuilds the slots,
+// and the rebuild reports.
 template <class Space, class Fx>
 int insert_new_slots(int begin, int end, int max_contacts, const ContactArrays<Space, Fx>& a, const ContactSlots<Space>& slots,
                      const ViewOf<Space, int*>& id) {
   int overfull = 0;
   Kokkos::parallel_reduce(
-      "dustagg::insert_new_slots", Kokkos::RangePolicy<Space>(0, 1),
-      KOKKOS_LAMBDA(const int, int& too_many) {
-        for (int c = begin; c < end; ++c)
-          for (int side = 0; side < 2; ++side) {
-            const int k = side == 0 ? a.ci(c) : a.cj(c), u = slots.count(k);
-            if (u >= max_contacts) {
-              too_many = 1;
-              return;
-            }
+      "dustagg::append_new_slots", Kokkos::RangePolicy<Space>(begin, end),
+      KOKKOS_LAMBDA(const int c, int& too_many) {
+        for (int side = 0; side < 2; ++side) {
+          const int k = side == 0 ? a.ci(c) : a.cj(c), u = Kokkos::atomic_fetch_add(&slots.count(k), 1);
+          if (u < max_contacts)
             slots.slot(k, u) = c;
-            slots.count(k) = u + 1;
-            order_slots(a, slots, id, k, u);
-            slots.changed(k) = 1;
-          }
+          else
+            ++too_many;
+          slots.changed(k) = 1;
+        }
       },
       overfull);
-  return overfull;
+  if (overfull > 0) return overfull;
+  Kokkos::parallel_for(
+      "dustagg::order_new_slots", Kokkos::RangePolicy<Space>(begin, end), KOKKOS_LAMBDA(const int c) {
+        for (int side = 0; side < 2; ++side) {
+          const int k = side == 0 ? a.ci(c) : a.cj(c);
+          if (Kokkos::atomic_exchange(&slots.changed(k), 2) != 2) order_slots(a, slots, id, k, 1);
+        }
+      });
+  return 0;
 }
 
 }  // namespace dustagg::kernels

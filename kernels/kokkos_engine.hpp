@@ -481,14 +481,11 @@ class KokkosEngine final : public Engine {
     }
     const int base = n_contacts_, added = append_new_contacts(/*initial=*/false);
     if (added == 0) return;
-    // One thread inserts the new contacts into the slots (insert_new_slots); many more than a step of
-    // impacts makes (a few) rebuild them in parallel.
-    constexpr int inserted_at_most = 64;
-    const bool inserted = added <= inserted_at_most && kernels::insert_new_slots<Space, Fx>(base, base + added, max_contacts(), cur_, slots_, p_.id) == 0;
-    if (inserted)
-      search_.some_slots_changed = true;
-    else
-      rebuild_slots();
+    if (kernels::insert_new_slots<Space, Fx>(base, base + added, max_contacts(), cur_, slots_, p_.id) > 0) {
+      rebuild_slots();  // a particle has more contacts than it may: the rebuild names it
+      return;
+    }
+    search_.some_slots_changed = true;
   }
 
   void measure_contacts() {

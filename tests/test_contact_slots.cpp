@@ -5,12 +5,15 @@
 // from the list itself.
 #include "kokkos_compat.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <numeric>
 #include <random>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -131,11 +134,11 @@ TEST(ContactSlots, UpdatedInPlaceAfterBreaksAndNewContactsTheyAreTheSlotsOfTheNe
     ASSERT_EQ(overfull, 0);
     expect_slots(slots, after, s, "updated in place");
     // Exactly the particles that lost or gained a contact are flagged, for their free candidates.
-    for (int k = 0; k < n; ++k) EXPECT_EQ(slots.changed(k), touched.count(k) ? 1 : 0) << "particle " << k;
+    for (int k = 0; k < n; ++k) EXPECT_EQ(slots.changed(k) != 0, touched.count(k) == 1) << "particle " << k;
   }
 }
 
-TEST(ContactSlots, AContactBeyondAParticlesCapacityIsNotInsertedButReported) {
+TEST(ContactSlots, AContactBeyondAParticlesCapacityIsReportedAndTheRebuildNamesTheParticle) {
   std::mt19937_64 rng(3);
   const int n = 8, limit = 3;
   const Sample s = sample(n, rng);
@@ -150,7 +153,13 @@ TEST(ContactSlots, AContactBeyondAParticlesCapacityIsNotInsertedButReported) {
   a = arrays_of(pairs, 16);
   const int overfull = kernels::insert_new_slots<Space, FullViscoelastic>(limit, limit + 1, limit, a, slots, s.id_view);
   EXPECT_EQ(overfull, 1);
-  EXPECT_EQ(slots.count(0), limit);
+  try {
+    kernels::rebuild_slots<Space, FullViscoelastic>(n, limit + 1, limit, a, slots, s.id_view, 42);
+    ADD_FAILURE() << "the rebuild accepted a particle with more than " << limit << " contacts";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(fmt::format("particle {} has more than {} contacts at step 42", s.id[0], limit)), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
