@@ -100,9 +100,9 @@ void drop_broken_slots(int n, const ViewOf<Space, int*>& kept_as, const ContactS
       });
 }
 
-// Contacts [begin, end) inserted into the slots of both their particles, which are flagged changed:
-// appended by atomics, then each such particle's slots put in order by the one thread that claims it
-// (the flag goes to 2), so that the work and the launches follow the new contacts, not the particles.
+// Contacts [begin, end) inserted into the slots of both their particles: appended by atomics, then each
+// such particle's slots put in order by the one thread that claims it by flagging it changed (2; a
+// particle that only lost contacts has 1), so that the work follows the new contacts, not the particles.
 // Returns how many would give a particle more than max_contacts: the caller then rebuilds the slots,
 // and the rebuild reports.
 template <class Space, class Fx>
@@ -118,7 +118,6 @@ int insert_new_slots(int begin, int end, int max_contacts, const ContactArrays<S
             slots.slot(k, u) = c;
           else
             ++too_many;
-          slots.changed(k) = 1;
         }
       },
       overfull);
