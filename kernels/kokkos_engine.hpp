@@ -284,10 +284,10 @@ class KokkosEngine final : public Engine {
   // Per particle: 9 rows of 3 doubles (x, v, omega, force, torque and their old copies, x at the last
   // search), the orientation and the next step's, the free candidates' gap (walls add their contacts);
   // ints: contact slots with their partners, new touching partners, skin candidates and those not in
-  // contact, 7 counters, indices, the group, the fast-mover flag and the slots' changed flag, and the
-  // cell buckets (2 per particle, start and fill).
+  // contact, 7 counters, indices, the group, the fast-mover flag, the slots' changed flag and whether a
+  // mover is among the free candidates, and the cell buckets (2 per particle, start and fill).
   static std::size_t particle_bytes() {
-    return sizeof(double) * (9 * 3 + 2 * 4 + 1) + sizeof(int) * (3 * slots_per_particle + 2 * Search::candidates_per_particle + 9 + 2 * 2) +
+    return sizeof(double) * (9 * 3 + 2 * 4 + 1) + sizeof(int) * (3 * slots_per_particle + 2 * Search::candidates_per_particle + 10 + 2 * 2) +
            locality_sort_bytes();
   }
   // Per contact: the history, double-buffered for the survivors' copy, plus the force results (force and
@@ -432,7 +432,7 @@ class KokkosEngine final : public Engine {
     const double contact_m = 2.0 * monomer_.radius_m;
     search_.renew(n_, p_, contact_m, skin_m(), fast_mover_m_s(), step_count_);
     measure_contacts();
-    return search_.filter(n_, p_.x, contact_m, slots_, geometry_.broken, step_count_);
+    return search_.filter(n_, p_, contact_m, slots_, geometry_.broken, step_count_);
   }
 
   // ---- locality ------------------------------------------------------------------------------------

@@ -95,6 +95,9 @@ struct NeighbourSearch {
   // positions (about 1e154 with none): the look for new touching pairs skips a particle whose gap the
   // moves since the search cannot have closed.
   ViewOf<Space, double*> free_gap;
+  // Per particle: whether it or one of its free candidates is a mover (listed with them), so that its
+  // gap may have closed by a mover's move, not only by two slow ones' (filter).
+  ViewOf<Space, int*> free_near_mover;
   // free_candidates and free_gap agree with the candidates and the contact slots (free_valid), but for
   // the particles flagged in ContactSlots::changed where some_slots_changed.
   bool free_valid = false, some_slots_changed = false;
@@ -106,6 +109,9 @@ struct NeighbourSearch {
   // the largest squared move since (measured by the predictor).
   ViewOf<Space, double* [3]> x_at_search;
   double largest_move2 = 0.0;
+  // The largest squared move since the search positions of the particles that are not movers, as far as
+  // this step knows it: the movers' test measures it, else the largest move of all bounds it.
+  double slow_move2 = 0.0;
   FastMovers<Space> movers;  // fast at the last search everywhere, or joined since (fast_movers.hpp)
   std::int64_t searches_around_movers = 0;  // how many searches were around the movers alone
   // Changes whenever x_at_search or the storage order does (a search, a permutation, forget()): what
@@ -127,9 +133,11 @@ struct NeighbourSearch {
   // alone passes half the skin (below that, no two particles can have moved a skin together).
   void renew(int n, const ParticleViews<Space>& p, double contact_m, double skin_m, double fast_m_s, std::int64_t step) {
     const double reach_m = contact_m + skin_m, half2 = 0.25 * skin_m * skin_m, far2 = 0.0625 * skin_m * skin_m;
+    slow_move2 = largest_move2;
     if (searched() && largest_move2 == largest_move2) {  // not NaN
       if (largest_move2 < half2) return;
       const TopMoves top = movers.top_moves(n, p.x, x_at_search, p.id, far2);
+      slow_move2 = top.slow1;  // still a bound after a search around the movers: the slow keep their positions
       if (top.candidates_hold(skin_m, movers.gap_m)) return;
       if (movers.count > 0 && movers.count + top.far_slow <= FastMovers<Space>::max_movers) {
         search_around_movers(n, p, reach_m, contact_m, far2, step);
@@ -173,7 +181,7 @@ struct NeighbourSearch {
         Kokkos::Max<int>(most));
     check_capacity(most, step);
     movers.classify(n, p, reach_m, contact_m, fast_m_s);
-    largest_move2 = 0.0;
+    largest_move2 = slow_move2 = 0.0;
     free_valid = false;
     ++version;
   }
@@ -259,15 +267,21 @@ struct NeighbourSearch {
   // here. A contact's partner needs no distance check.
   // device_count: a count an earlier pass of the step left on the device (the broken contacts), read in
   // the same wait as the new pairs (one wait a step for both on a GPU) and returned.
-  // A particle's free pairs are looked at only where its gap is less than twice the largest move since
-  // the search positions (largest_move2): a pair at distance s there is at least s minus the two moves
-  // apart now, so a larger gap cannot have closed. The margin of 1e-9 of the contact distance covers
-  // the roundings of the distances (1e-16 of them); the pairs found are those of the full look.
-  int filter(int n, const ViewOf<Space, double* [3]>& x, double touch_m, const ContactSlots<Space>& slots,
+  // A particle's free pairs are looked at only where its gap is less than the most two particles can
+  // have moved together since the search positions: a pair at distance s there is at least s minus the
+  // two moves apart now, so a larger gap cannot have closed. That is twice the largest move of all
+  // (largest_move2) where the particle or one of its free candidates is a mover, else twice the
+  // largest move of the others (slow_move2): a projectile in flight then makes only its neighbours look.
+  // The margin of 1e-9 of the contact distance covers the roundings of the distances (1e-16 of them);
+  // the pairs found are those of the full look.
+  int filter(int n, const ParticleViews<Space>& p, double touch_m, const ContactSlots<Space>& slots,
              const ViewOf<Space, int>& device_count, std::int64_t step) {
-    if (!free_valid || some_slots_changed) list_free(n, touch_m, slots, /*changed_only=*/free_valid);
-    const double touch2 = touch_m * touch_m;
-    const double closable_m = 2.0 * std::sqrt(largest_move2) + 1e-9 * touch_m;  // NaN: every particle is looked at
+    if (!free_valid || some_slots_changed) list_free(n, touch_m, p.id, slots, /*changed_only=*/free_valid);
+    const auto x = p.x;
+    const double touch2 = touch_m * touch_m, margin_m = 1e-9 * touch_m;
+    // NaN: every particle is looked at.
+    const double closable_m = 2.0 * std::sqrt(largest_move2) + margin_m, slow_closable_m = 2.0 * std::sqrt(slow_move2) + margin_m;
+    const auto near_mover = free_near_mover;
     const auto free_in = free_candidates;
     const auto free_n = free_count;
     const auto gap = free_gap;
@@ -279,7 +293,7 @@ struct NeighbourSearch {
         KOKKOS_LAMBDA(const int i, int& found_total, int& overfull_particles, int& carried_count) {
           if (i == 0) carried_count += device_count();
           int found = 0;
-          const int looked_at = gap(i) >= closable_m ? 0 : free_n(i);
+          const int looked_at = gap(i) >= (near_mover(i) ? closable_m : slow_closable_m) ? 0 : free_n(i);
           for (int c = 0; c < looked_at; ++c) {
             const int j = free_in(i, c);
             const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
@@ -300,14 +314,17 @@ struct NeighbourSearch {
   }
 
   // Each particle's candidates that are not its contacts (a contact is known when i's slots hold j as a
-  // second particle), in candidate order, and their gap (free_gap, touch_m: 2r): of every particle after
-  // the candidates or the storage order changed, else (changed_only) of those whose slots changed.
-  void list_free(int n, double touch_m, const ContactSlots<Space>& slots, bool changed_only) {
+  // second particle), in candidate order, their gap (free_gap, touch_m: 2r) and whether a mover is among
+  // them or the particle: of every particle after the candidates, the movers or the storage order
+  // changed, else (changed_only) of those whose slots changed.
+  void list_free(int n, double touch_m, const ViewOf<Space, int*>& id, const ContactSlots<Space>& slots, bool changed_only) {
     const auto all = candidates;
     const auto all_count = candidate_count;
     const auto free_in = free_candidates;
     const auto free_n = free_count;
     const auto gap = free_gap;
+    const auto near_mover = free_near_mover;
+    const auto is_mover = movers.is_mover;
     const auto at = x_at_search;
     const auto slot_partner = slots.partner;
     const auto slot_count = slots.count, changed = slots.changed;
@@ -318,17 +335,20 @@ struct NeighbourSearch {
           changed(i) = 0;
           int kept = 0;
           double nearest2 = none2;
+          bool mover_near = is_mover(id(i)) != 0;
           for (int c = 0; c < all_count(i) && c < candidates_per_particle; ++c) {
             const int j = all(i, c);
             bool known = false;
             for (int s = 0; s < slot_count(i); ++s) known = known || slot_partner(i, s) == j;
             if (known) continue;
             free_in(i, kept++) = j;
+            mover_near = mover_near || is_mover(id(j)) != 0;
             const double d2 = (row(at, i) - row(at, j)).squaredNorm();
             if (!(d2 >= nearest2)) nearest2 = d2;  // a NaN distance gives a NaN gap: looked at every step
           }
           free_n(i) = kept;
           gap(i) = kokkos_math::sqrt(nearest2) - touch_m;
+          near_mover(i) = mover_near;
         });
     free_valid = true;
     some_slots_changed = false;
@@ -369,6 +389,7 @@ struct NeighbourSearch {
     free_candidates = uncleared<ViewOf<Space, int**>>("free_candidates", n, candidates_per_particle);
     free_count = ViewOf<Space, int*>("free_candidate_count", n);
     free_gap = ViewOf<Space, double*>("free_candidate_gap", n);
+    free_near_mover = ViewOf<Space, int*>("free_candidate_near_mover", n);
     x_at_search = ViewOf<Space, double* [3]>("x_at_search", n);
     hash = make_cell_hash(bucket_count);
   }
