@@ -477,15 +477,13 @@ class KokkosEngine final : public Engine {
       n_contacts_ = kept;
       geometry_valid_ = false;
       kernels::drop_broken_slots<Space>(n_, geometry_.kept_as, slots_);
-      search_.some_slots_changed = true;
     }
     const int base = n_contacts_, added = append_new_contacts(/*initial=*/false);
-    if (added == 0) return;
-    if (kernels::insert_new_slots<Space, Fx>(base, base + added, max_contacts(), cur_, slots_, p_.id) > 0) {
+    if (added > 0 && kernels::insert_new_slots<Space, Fx>(base, base + added, max_contacts(), cur_, slots_, p_.id) > 0) {
       rebuild_slots();  // a particle has more contacts than it may: the rebuild names it
       return;
     }
-    search_.some_slots_changed = true;
+    if (broken > 0 || added > 0) search_.some_slots_changed = true;
   }
 
   void measure_contacts() {

@@ -279,8 +279,10 @@ struct NeighbourSearch {
     if (!free_valid || some_slots_changed) list_free(n, touch_m, p.id, slots, /*changed_only=*/free_valid);
     const auto x = p.x;
     const double touch2 = touch_m * touch_m, margin_m = 1e-9 * touch_m;
-    // NaN: every particle is looked at.
+    // NaN: every particle is looked at. Where the movers' test has not told the slow move apart (most
+    // steps of a static run), the two bounds are one and no particle's flag is read.
     const double closable_m = 2.0 * std::sqrt(largest_move2) + margin_m, slow_closable_m = 2.0 * std::sqrt(slow_move2) + margin_m;
+    const bool kinds_differ = slow_move2 < largest_move2;
     const auto near_mover = free_near_mover;
     const auto free_in = free_candidates;
     const auto free_n = free_count;
@@ -293,7 +295,7 @@ struct NeighbourSearch {
         KOKKOS_LAMBDA(const int i, int& found_total, int& overfull_particles, int& carried_count) {
           if (i == 0) carried_count += device_count();
           int found = 0;
-          const int looked_at = gap(i) >= (near_mover(i) ? closable_m : slow_closable_m) ? 0 : free_n(i);
+          const int looked_at = gap(i) >= (kinds_differ && !near_mover(i) ? slow_closable_m : closable_m) ? 0 : free_n(i);
           for (int c = 0; c < looked_at; ++c) {
             const int j = free_in(i, c);
             const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);
