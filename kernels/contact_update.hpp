@@ -73,13 +73,21 @@ KOKKOS_INLINE_FUNCTION void raise_peak(const Peak& peak, double most) {
 }
 
 #if defined(DUSTAGG_HOST_LANES)
+// How many contacts ahead the geometry pass prefetches partner positions: 32 measured best on a 5e4
+// BAM2 aggregate (whole process 0.94 of none with 16, 16 and 64 a little slower than 32); on a static
+// 5e4 RBD cake, with the gather's prefetch, 0.87 of none.
+inline constexpr int geometry_prefetch_distance = 32;
+
 // measure() for a batch of contacts in lanes (the contact-radius solve stops lane by lane where the
 // scalar one stops); returns how many of them are stretched beyond breaking, and raises `most` to the
 // largest compression of the others.
 template <class Rows, class Arrays, class Geometry>
-__attribute__((flatten)) int measure_in_lanes(const Rows& x, const Arrays& a, int c0, const Geometry& g, const ContactLaw& law,
-                                              double r, double& most) {
+__attribute__((flatten)) int measure_in_lanes(const Rows& x, const Arrays& a, int c0, int n_contacts, const Geometry& g,
+                                              const ContactLaw& law, double r, double& most) {
   const LaneBatch batch{c0};
+  // Partner j's position a few batches ahead: i walks through storage in order, j jumps about.
+  for (int c = c0 + geometry_prefetch_distance; c < c0 + geometry_prefetch_distance + lane_count && c < n_contacts; ++c)
+    kokkos_compat::prefetch(&x(a.cj(c), 0));
   const Vector3<Lanes> separation = batch.vector(x, [&](int c) { return a.ci(c); }) - batch.vector(x, [&](int c) { return a.cj(c); });
   const Lanes d = math::sqrt(squared_norm(separation));
   const Vector3<Lanes> unit = separation / d;
@@ -111,7 +119,7 @@ void measure_contacts_in_lanes(const PairPhysics& s, int n_contacts, const ViewO
         const int c0 = b * lane_count;
         double most = 0.0;  // the peak is never below 0
         if (c0 + lane_count <= n_contacts) {
-          count += measure_in_lanes(x, a, c0, g, law, r, most);
+          count += measure_in_lanes(x, a, c0, n_contacts, g, law, r, most);
         } else {
           for (int c = c0; c < n_contacts; ++c) count_breaking(law, measure(x, a.ci(c), a.cj(c), c, g, law, r), count, most);
         }
