@@ -3,7 +3,8 @@
 # sds rolling, marshall twisting) on the same samples, the same steps and the same core, interleaved
 # over a few rounds: BAM2 5e4, PCA 5e4, an RBD cake of 5e4 on 70 x 70 um (static, no walls), and the
 # same cake in its walls (LAMMPS: fix wall/gran with the same model). Prints each program's throughput
-# in particle-steps/s (the median of the rounds, from each program's own loop timer) and the ratio.
+# in particle-steps/s (the median of the rounds, from each program's own loop timer) and the median and
+# range of the rounds' ratios.
 #
 #   bench/peer_lammps.sh build/apps/dustagg/dustagg [STEPS=600] [ROUNDS=3] [CORE=0]
 #
@@ -108,9 +109,15 @@ for round in $(seq "$rounds"); do
   done
 done
 median() { tr ' ' '\n' | grep . | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
-printf "%-20s %16s %16s %8s   (particle-steps/s, median of %d rounds, %d steps, core %s)\n" sample dustagg LAMMPS ratio "$rounds" "$steps" "$core"
+# The ratio of each round's two runs, taken minutes apart at most: the VM's speed drifts by more than that
+# between rounds, and a ratio of the two medians would mix runs of different hours.
+round_ratios() { paste -d' ' <(echo "$1" | tr ' ' '\n' | grep .) <(echo "$2" | tr ' ' '\n' | grep .) | awk '{ printf "%.6g ", $1 / $2 }'; }
+printf "%-20s %12s %12s %8s %14s   (particle-steps/s, medians of %d rounds, %d steps, core %s)\n" \
+  sample dustagg LAMMPS ratio "(min-max)" "$rounds" "$steps" "$core"
 for entry in "${samples[@]}"; do
   IFS='|' read -r name generator walls <<< "$entry"
   a=$(echo "${ours[$name]}" | median); b=$(echo "${theirs[$name]}" | median)
-  printf "%-20s %16.4g %16.4g %8.2f\n" "$name" "$a" "$b" "$(awk -v a="$a" -v b="$b" 'BEGIN { print a / b }')"
+  ratios=$(round_ratios "${ours[$name]}" "${theirs[$name]}")
+  range=$(echo "$ratios" | tr ' ' '\n' | grep . | sort -g | awk 'NR == 1 { lo = $1 } { hi = $1 } END { printf "%.2f-%.2f", lo, hi }')
+  printf "%-20s %12.4g %12.4g %8.2f %14s\n" "$name" "$a" "$b" "$(echo "$ratios" | median)" "($range)"
 done
