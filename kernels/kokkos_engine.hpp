@@ -153,6 +153,7 @@ class KokkosEngine final : public Engine {
     s.ledgers = ledger_.read();
     const int n_walls = walls_.count;
     auto wc = kernels::host_copy(walls_.contacts);
+    auto wall_bits = kernels::host_copy(walls_.in_contact);  // a row holds a contact only where its bit is set
     s.wall_contacts.assign(static_cast<std::size_t>(n_) * n_walls, WallContact());
     auto f = kernels::host_copy(p_.f);
     auto t = kernels::host_copy(p_.t);
@@ -163,7 +164,8 @@ class KokkosEngine final : public Engine {
     for (int k = 0; k < n_; ++k) {
       s.force_N[id(k)] = Vec3(f(k, 0), f(k, 1), f(k, 2));
       s.torque_Nm[id(k)] = Vec3(t(k, 0), t(k, 1), t(k, 2));
-      for (int w = 0; w < n_walls; ++w) s.wall_contacts[static_cast<std::size_t>(id(k)) * n_walls + w] = wc(k * n_walls + w);
+      for (int w = 0; w < n_walls; ++w)
+        if ((wall_bits(k) >> w) & 1) s.wall_contacts[static_cast<std::size_t>(id(k)) * n_walls + w] = wc(k * n_walls + w);
     }
     const auto in_use = [&](const auto& rows) { return kernels::host_copy_rows(rows, n_contacts_); };
     auto ci = in_use(cur_.ci), cj = in_use(cur_.cj);
@@ -342,8 +344,8 @@ class KokkosEngine final : public Engine {
     slots_ = kernels::ContactSlots<Space>(n);
     const int n_walls = static_cast<int>(config_.walls.size());
     walls_.count = n_walls;
-    walls_.contacts = View<WallContact*>("wall_contacts", static_cast<std::size_t>(n) * n_walls);
-    walls_.spare = View<WallContact*>("wall_contacts", static_cast<std::size_t>(n) * n_walls);
+    walls_.contacts = kernels::uncleared<View<WallContact*>>("wall_contacts", static_cast<std::size_t>(n) * n_walls);
+    walls_.spare = kernels::uncleared<View<WallContact*>>("wall_contacts", static_cast<std::size_t>(n) * n_walls);
     walls_.in_contact = View<int*>("wall_in_contact", n_walls > 0 ? n : 0);
   }
 

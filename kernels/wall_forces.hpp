@@ -15,9 +15,12 @@ namespace dustagg::kernels {
 template <class Space>
 struct WallViews {
   ViewOf<Space, Wall*> walls;
-  ViewOf<Space, WallContact*> contacts;  // [stored particle * count + wall]
-  ViewOf<Space, WallContact*> spare;     // the locality sort's target, swapped with contacts
-  ViewOf<Space, int*> in_contact;        // per stored particle: bit k set while it is in contact with wall k
+  // [stored particle * count + wall]; a row holds a contact only where its bit in in_contact is set, and
+  // is never read otherwise (a cake has few monomers at its walls: the rows are neither cleared when
+  // allocated nor moved by the locality sort where they hold none).
+  ViewOf<Space, WallContact*> contacts;
+  ViewOf<Space, WallContact*> spare;  // the locality sort's target, swapped with contacts
+  ViewOf<Space, int*> in_contact;     // per stored particle: bit k set while it is in contact with wall k
   int count = 0;
   // The particles the walls can act on until the next search (list_particles_near_walls), made for the
   // search's version near_for.
@@ -41,16 +44,20 @@ void refresh_wall_bits(int n, const WallViews<Space>& walls) {
       });
 }
 
-// The wall contacts and bits of particle row from(k) of `source` become those of row k of `to`, for k < n.
+// The wall contacts and bits of particle row from(k) of `source` become those of row k of `to`, for k < n
+// (the contacts only where they are in contact).
 template <class Space>
 void gather_wall_rows(int n, const WallViews<Space>& to, const WallViews<Space>& source, const ViewOf<Space, int*>& from) {
   if (to.count == 0) return;
   const auto moved = to.contacts;
   const auto old = source.contacts;
+  const auto bits = source.in_contact;
   const int count = to.count;
   Kokkos::parallel_for(
       "dustagg::gather_wall_rows", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
-        for (int u = 0; u < count; ++u) moved(k * count + u) = old(from(k) * count + u);
+        const int contacts = bits(from(k));
+        for (int u = 0; u < count; ++u)
+          if ((contacts >> u) & 1) moved(k * count + u) = old(from(k) * count + u);
       });
   gather_rows<Space>(to.in_contact, source.in_contact, from, n);
 }
@@ -137,6 +144,7 @@ void wall_forces(const WallPhysics& s, const ParticleViews<Space>& p, const Wall
         for (int u = 0; u < count; ++u) {
           if (!((acting >> u) & 1)) continue;
           WallContact& c = wc(k * count + u);
+          if (!((contacts >> u) & 1)) c = WallContact();  // the row holds no contact: a new one may start
           const WallStepResult res = wall_contact_step(s.law, Fx::damping, TangentialSwitches{Fx::rolling, Fx::sliding, Fx::twisting},
                                                        s.radius_m, s.inertia_kg_m2, s.dt_s, wall(u), motion, first_evaluation, c);
           now_in_contact |= c.active << u;

@@ -38,7 +38,10 @@ add_executable(dustagg_kokkos_tests test_physics_in_kokkos.cpp host_flavour.cpp 
                                    test_neighbour_search.cpp test_counting_sort.cpp test_device_residency.cpp test_corrector_in_lanes.cpp
                                    test_contact_slots.cpp)
 target_link_libraries(dustagg_kokkos_tests PRIVATE dustagg_kernels dustagg_kokkos dustagg_reference dustagg_test_scenes GTest::gtest)
-gtest_discover_tests(dustagg_kokkos_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+# The engines allocate storage uncleared where a kernel writes a row before any reads it (kernels/views.hpp);
+# glibc then fills each allocation with a byte pattern instead of leaving zeros, so that a pass reading
+# a row nobody wrote fails here rather than passing on fresh, zeroed pages.
+gtest_discover_tests(dustagg_kokkos_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT MALLOC_PERTURB_=165)
 # The long versions of the hard cases (1e5 steps at rest, the whole 256-monomer impact): minutes.
 add_test(NAME stability.long COMMAND dustagg_kokkos_tests --gtest_filter=StabilityKokkos.*)
 set_tests_properties(stability.long PROPERTIES ENVIRONMENT DUSTAGG_LONG_STABILITY=1 LABELS slow)
