@@ -9,10 +9,6 @@
 
 namespace dustagg::kernels {
 
-// How many particles ahead the gather prefetches: 4 and 8 measured alike on a 5e4 BAM2 aggregate
-// (whole process 0.975 of no prefetch).
-inline constexpr int gather_prefetch_distance = 4;
-
 // Particle k's sums, written into f's and t's rows (the next step reads them as F_old, tau_old) and
 // returned; the scalar corrector can take it as its loads (integration.hpp) where no pass adds to them
 // after the gather (no walls), saving the pass and the reread of the sums. (The corrector in lanes would
@@ -29,7 +25,6 @@ struct GatheredLoads {
         torque_i(loads.torque_i), torque_j(loads.torque_j), f(p.f), t(p.t) {}
 
   KOKKOS_INLINE_FUNCTION void operator()(const int k, Vec3& force_N, Vec3& torque_Nm) const {
-    prefetch_second_roles(k + gather_prefetch_distance);
     force_N = Vec3::Zero(), torque_Nm = Vec3::Zero();
     for (int s = 0; s < slot_count(k); ++s) {
       const int c = slot(k, s);
@@ -37,15 +32,6 @@ struct GatheredLoads {
       else force_N -= row(contact_force, c), torque_Nm += row(torque_j, c);
     }
     set_row(f, k, force_N), set_row(t, k, torque_Nm);
-  }
-
-  // Particle k's loads as a contact's second particle, a few particles ahead: contacts are stored by
-  // first particle, so those loads lie with its partners' and jump about in storage, while its loads as
-  // the first come in order (a no-op on GPUs; the slots have a row per particle).
-  KOKKOS_INLINE_FUNCTION void prefetch_second_roles(const int k) const {
-    if (k >= static_cast<int>(slot_count.extent(0))) return;
-    for (int s = 0; s < slot_count(k); ++s)
-      if (slot_partner(k, s) < 0) kokkos_compat::prefetch(&contact_force(slot(k, s), 0)), kokkos_compat::prefetch(&torque_j(slot(k, s), 0));
   }
 };
 
