@@ -73,9 +73,9 @@ KOKKOS_INLINE_FUNCTION void raise_peak(const Peak& peak, double most) {
 }
 
 #if defined(DUSTAGG_HOST_LANES)
-// How many contacts ahead the geometry pass prefetches partner positions: 32 measured best on a 5e4
-// BAM2 aggregate (whole process 0.94 of none with 16, 16 and 64 a little slower than 32); on a static
-// 5e4 RBD cake, with the gather's prefetch, 0.87 of none.
+// How many contacts ahead the geometry pass prefetches partner positions: on a 5e4 BAM2 aggregate the
+// whole process took 0.94 of its time without at 16, and 32 was a little faster than 16 and than 64; on
+// a static 5e4 RBD cake 0.93 (docs/kernels.md).
 inline constexpr int geometry_prefetch_distance = 32;
 
 // measure() for a batch of contacts in lanes (the contact-radius solve stops lane by lane where the
