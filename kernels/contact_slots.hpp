@@ -79,20 +79,33 @@ void rebuild_slots(int n, int n_contacts, int max_contacts, const ContactArrays<
       "dustagg::sort_slots", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) { order_slots(a, slots, id, k, 1); });
 }
 
-// The slots after the contacts that broke were dropped from the list (kept_as: each old contact's index
-// among the survivors, -1 where it broke): the survivors keep their order, renumbered; a particle that
-// lost one is flagged changed.
+// How many of the first `count` entries of the ascending `sorted` are below `value`.
+template <class Sorted>
+KOKKOS_INLINE_FUNCTION int count_below(const Sorted& sorted, int count, int value) {
+  int low = 0, high = count;
+  while (low < high) {
+    const int middle = (low + high) / 2;
+    if (sorted(middle) < value) low = middle + 1;
+    else high = middle;
+  }
+  return low;
+}
+
+// The slots after the contacts that broke were dropped from the list, which kept the survivors' order
+// (broken: the first n_broken old indices that broke, ascending): a survivor's new index is its old one
+// less the broken before it, found in that short list rather than read for every contact; a particle
+// that lost one is flagged changed.
 template <class Space>
-void drop_broken_slots(int n, const ViewOf<Space, int*>& kept_as, const ContactSlots<Space>& slots) {
+void drop_broken_slots(int n, int n_broken, const ViewOf<Space, int*>& broken, const ContactSlots<Space>& slots) {
   const auto slot = slots.slot, partner = slots.partner;
   const auto count = slots.count, changed = slots.changed;
   Kokkos::parallel_for(
       "dustagg::drop_broken_slots", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
         int kept = 0;
         for (int u = 0; u < count(k); ++u) {
-          const int c = kept_as(slot(k, u));
-          if (c < 0) continue;
-          slot(k, kept) = c, partner(k, kept) = partner(k, u);
+          const int c = slot(k, u), before = count_below(broken, n_broken, c);
+          if (before < n_broken && broken(before) == c) continue;
+          slot(k, kept) = c - before, partner(k, kept) = partner(k, u);
           ++kept;
         }
         if (kept < count(k)) changed(k) = 1;

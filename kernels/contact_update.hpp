@@ -20,6 +20,10 @@ template <class Space>
 struct ContactGeometry {
   ViewOf<Space, double* [3]> normal;
   ViewOf<Space, double*> distance, radius;
+  // The survivors' rows after contacts broke (keep_survivors), swapped in: their geometry is this
+  // step's, as measured, and need not be measured again.
+  ViewOf<Space, double* [3]> spare_normal;
+  ViewOf<Space, double*> spare_distance, spare_radius;
   // How many contacts the last measurement found stretched beyond breaking: left on the device, read
   // with the step's new touching pairs in one wait (NeighbourSearch::filter).
   ViewOf<Space, int> broken;
@@ -28,16 +32,24 @@ struct ContactGeometry {
   // takes is measured here, and a measurement raises it by an atomic max only where it exceeds it (after
   // the first steps, almost never), so a step neither waits for it nor launches a kernel for it.
   ViewOf<Space, double> peak_compression;
-  // Where the last update put each contact among the survivors (-1: it broke), for the slots.
-  ViewOf<Space, int*> kept_as;
+  // The contacts that broke at the last update, in order (their indices before it): the losses are
+  // booked and the slots renumbered from them, not from a pass over every contact.
+  ViewOf<Space, int*> broken_in_order;
   // The rows uncleared, as ContactArrays's: a contact is measured before its geometry is read.
   explicit ContactGeometry(int capacity = 0)
       : normal(uncleared<decltype(normal)>("contact_normal", capacity)),
         distance(uncleared<decltype(distance)>("contact_distance", capacity)),
         radius(uncleared<decltype(radius)>("contact_radius", capacity)),
+        spare_normal(uncleared<decltype(normal)>("contact_normal", capacity)),
+        spare_distance(uncleared<decltype(distance)>("contact_distance", capacity)),
+        spare_radius(uncleared<decltype(radius)>("contact_radius", capacity)),
         broken("broken_contacts"),
         peak_compression("peak_compression"),
-        kept_as(uncleared<decltype(kept_as)>("contact_kept_as", capacity)) {}
+        broken_in_order(uncleared<decltype(broken_in_order)>("contacts_broken_in_order", capacity)) {}
+
+  void swap_in_spare() {
+    std::swap(normal, spare_normal), std::swap(distance, spare_distance), std::swap(radius, spare_radius);
+  }
 };
 
 struct PairPhysics {
@@ -152,10 +164,10 @@ void measure_contacts(const PairPhysics& s, int n_contacts, const ViewOf<Space, 
       Kokkos::Sum<int, typename Space::memory_space>(g.broken));
 }
 
-// The losses of the contacts that break at this geometry (physics.md §2.4, contact_interaction.hpp),
-// booked into the ledger.
+// The losses of the contacts that break at this geometry (physics.md §2.4, contact_interaction.hpp), the
+// first `n_broken` of g.broken_in_order (keep_survivors lists them), booked into the ledger in contact order.
 template <class Space, class Fx>
-void book_broken_contacts(const PairPhysics& s, int n_contacts, const ParticleViews<Space>& p, const ContactArrays<Space, Fx>& a,
+void book_broken_contacts(const PairPhysics& s, int n_broken, const ParticleViews<Space>& p, const ContactArrays<Space, Fx>& a,
                           const ContactGeometry<Space>& g, const DeviceLedger<Space>& ledger) {
   const ContactLaw law = s.law;
   const double r = s.radius_m, inertia = s.inertia_kg_m2, dt = s.dt_s;
@@ -163,11 +175,11 @@ void book_broken_contacts(const PairPhysics& s, int n_contacts, const ParticleVi
   const auto q = p.q;
   const auto w = p.w, t_old = p.t_old;
   const double potential_at_break = contact_breaking_J(law);
+  const auto broken = g.broken_in_order;
   ledger.sum(
-      "dustagg::broken_contacts", 0, n_contacts, p.group, KOKKOS_LAMBDA(const int c, const EnergySum<Space>& sum) {
-        const int i = a.ci(c), j = a.cj(c);
+      "dustagg::broken_contacts", 0, n_broken, p.group, KOKKOS_LAMBDA(const int listed, const EnergySum<Space>& sum) {
+        const int c = broken(listed), i = a.ci(c), j = a.cj(c);
         const double compression = 2.0 * r - g.distance(c);  // as measured by measure_contacts
-        if (!jkr_contact_breaks(law, compression)) return;
         const double damping_work_J = Fx::damping_history ? broken_damping_work_J(a.damping_old(c), compression, a.delta_old(c)) : 0.0;
         SpringEnergies springs;
         if (Fx::pointers || Fx::twisting) {
@@ -198,22 +210,27 @@ void book_made_contacts(double making_J, int begin, int end, const ViewOf<Space,
   ledger.book(/*replaces_elastic=*/false);
 }
 
-// The contacts of `from` that do not break, in order, into `to`, and where each went into g.kept_as;
-// returns how many.
+// The contacts of `from` that do not break, in order, into `to`, with their geometry into g's spare rows
+// (swap_in_spare), and those that break, in order, into g.broken_in_order; returns how many are kept.
 template <class Space, class Fx>
 int keep_survivors(const PairPhysics& s, int n_contacts, const ContactArrays<Space, Fx>& from, const ContactArrays<Space, Fx>& to,
                    const ContactGeometry<Space>& g) {
   const ContactLaw law = s.law;
   const double r = s.radius_m;
-  const auto kept_as = g.kept_as;
   int kept = 0;
   Kokkos::parallel_scan(
       "dustagg::keep_contacts", Kokkos::RangePolicy<Space>(0, n_contacts),
       KOKKOS_LAMBDA(const int c, int& position, const bool final) {
         const bool breaks = jkr_contact_breaks(law, 2.0 * r - g.distance(c));
-        if (final) kept_as(c) = breaks ? -1 : position;
-        if (breaks) return;
-        if (final) from.copy_to(c, to, position);
+        if (breaks) {
+          if (final) g.broken_in_order(c - position) = c;
+          return;
+        }
+        if (final) {
+          from.copy_to(c, to, position);
+          for (int d = 0; d < 3; ++d) g.spare_normal(position, d) = g.normal(c, d);
+          g.spare_distance(position) = g.distance(c), g.spare_radius(position) = g.radius(c);
+        }
         ++position;
       },
       kept);

@@ -293,10 +293,10 @@ class KokkosEngine final : public Engine {
            locality_sort_bytes();
   }
   // Per contact: the history, double-buffered for the survivors' copy, plus the force results (force and
-  // the two torques) for the gather, this evaluation's normal, distance and contact radius, and where the
-  // last update kept it.
+  // the two torques) for the gather, this evaluation's normal, distance and contact radius (also
+  // double-buffered), and the list of those the last update found broken.
   static std::size_t contact_bytes() {
-    return 2 * kernels::ContactArrays<Space, Fx>::bytes_per_contact() + sizeof(double) * (9 + 3 + 1 + 1) + sizeof(int) +
+    return 2 * kernels::ContactArrays<Space, Fx>::bytes_per_contact() + sizeof(double) * (9 + 2 * (3 + 1 + 1)) + sizeof(int) +
            3 * sizeof(int);  // and the locality sort's: the contact order, the partners' ids, its sort's order
   }
   // And with n_walls walls: the contact bits, the list of particles near the walls, the wall contacts and their spare.
@@ -472,13 +472,13 @@ class KokkosEngine final : public Engine {
   // broken: how many contacts this step's geometry (find_touching_pairs) stretched beyond breaking.
   void update_contacts(int broken) {
     if (broken > 0) {
-      kernels::book_broken_contacts<Space, Fx>(pair_physics(), n_contacts_, p_, cur_, geometry_, ledger_);
-      // Survivors keep their order and history; their geometry is measured again before the forces.
+      // Survivors keep their order, history and this step's geometry; the broken book their losses.
       const int kept = kernels::keep_survivors<Space, Fx>(pair_physics(), n_contacts_, cur_, next_, geometry_);
+      kernels::book_broken_contacts<Space, Fx>(pair_physics(), n_contacts_ - kept, p_, cur_, geometry_, ledger_);
       std::swap(cur_, next_);
+      geometry_.swap_in_spare();
+      kernels::drop_broken_slots<Space>(n_, n_contacts_ - kept, geometry_.broken_in_order, slots_);
       n_contacts_ = kept;
-      geometry_valid_ = false;
-      kernels::drop_broken_slots<Space>(n_, geometry_.kept_as, slots_);
     }
     const int base = n_contacts_, added = append_new_contacts(/*initial=*/false);
     if (added > 0 && kernels::insert_new_slots<Space, Fx>(base, base + added, max_contacts(), cur_, slots_, p_.id) > 0) {

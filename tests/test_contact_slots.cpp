@@ -108,22 +108,23 @@ TEST(ContactSlots, UpdatedInPlaceAfterBreaksAndNewContactsTheyAreTheSlotsOfTheNe
     expect_slots(slots, before, s, "rebuilt");
     for (int k = 0; k < n; ++k) slots.changed(k) = 0;
 
-    // A fifth break (survivors keep their order); then 12 new contacts are appended.
-    kernels::ViewOf<Space, int*> kept_as("kept_as", capacity);
+    // A fifth break (survivors keep their order, the broken are listed in order); then 12 new contacts
+    // are appended.
+    kernels::ViewOf<Space, int*> broken_in_order("broken_in_order", capacity);
+    int n_broken = 0;
     std::vector<Pair> after;
     std::set<int> touched;
     std::bernoulli_distribution breaks(0.2);
     for (std::size_t c = 0; c < before.size(); ++c) {
       if (breaks(rng)) {
-        kept_as(c) = -1;
+        broken_in_order(n_broken++) = static_cast<int>(c);
         touched.insert(before[c].first), touched.insert(before[c].second);
         taken.erase(before[c]), --per_particle[before[c].first], --per_particle[before[c].second];
       } else {
-        kept_as(c) = static_cast<int>(after.size());
         after.push_back(before[c]);
       }
     }
-    kernels::drop_broken_slots<Space>(n, kept_as, slots);
+    kernels::drop_broken_slots<Space>(n, n_broken, broken_in_order, slots);
     const int base = static_cast<int>(after.size());
     for (const Pair& p : new_pairs(s, 12, max_contacts, taken, per_particle, rng)) {
       after.push_back(p);
