@@ -267,13 +267,15 @@ struct NeighbourSearch {
   // here. A contact's partner needs no distance check.
   // device_count: a count an earlier pass of the step left on the device (the broken contacts), read in
   // the same wait as the new pairs (one wait a step for both on a GPU) and returned.
-  // A particle's free pairs are looked at only where its gap is less than the most two particles can
-  // have moved together since the search positions: a pair at distance s there is at least s minus the
-  // two moves apart now, so a larger gap cannot have closed. That is twice the largest move of all
-  // (largest_move2) where the particle or one of its free candidates is a mover, else twice the
-  // largest move of the others (slow_move2): a projectile in flight then makes only its neighbours look.
-  // The margin of 1e-9 of the contact distance covers the roundings of the distances (1e-16 of them);
-  // the pairs found are those of the full look.
+  // A particle's free pairs are looked at only where its gap is less than the most the particle and a
+  // partner can have moved together since their search positions: a pair at distance s there is at
+  // least s minus the two moves apart now, so a larger gap cannot have closed. The partner's move is
+  // bounded by the largest of all (largest_move2) where the particle or one of its free candidates is a
+  // mover, else by the largest of the others (slow_move2): a projectile in flight then makes only its
+  // neighbours look. The particle's own move is first bounded the same way (no read), and measured only
+  // where that bound does not settle it: most of a cake barely moves while a few of its monomers set the
+  // largest move. The margin of 1e-9 of the contact distance covers the roundings of the distances
+  // (1e-16 of them); the pairs found are those of the full look.
   int filter(int n, const ParticleViews<Space>& p, double touch_m, const ContactSlots<Space>& slots,
              const ViewOf<Space, int>& device_count, std::int64_t step) {
     if (!free_valid || some_slots_changed) list_free(n, touch_m, p.id, slots, /*changed_only=*/free_valid);
@@ -281,8 +283,9 @@ struct NeighbourSearch {
     const double touch2 = touch_m * touch_m, margin_m = 1e-9 * touch_m;
     // NaN: every particle is looked at. Where the movers' test has not told the slow move apart (most
     // steps of a static run), the two bounds are one and no particle's flag is read.
-    const double closable_m = 2.0 * std::sqrt(largest_move2) + margin_m, slow_closable_m = 2.0 * std::sqrt(slow_move2) + margin_m;
+    const double largest_m = std::sqrt(largest_move2), slow_m = std::sqrt(slow_move2);
     const bool kinds_differ = slow_move2 < largest_move2;
+    const auto at = x_at_search;
     const auto near_mover = free_near_mover;
     const auto free_in = free_candidates;
     const auto free_n = free_count;
@@ -295,7 +298,13 @@ struct NeighbourSearch {
         KOKKOS_LAMBDA(const int i, int& found_total, int& overfull_particles, int& carried_count) {
           if (i == 0) carried_count += device_count();
           int found = 0;
-          const int looked_at = gap(i) >= (kinds_differ && !near_mover(i) ? slow_closable_m : closable_m) ? 0 : free_n(i);
+          const double partner_m = kinds_differ && !near_mover(i) ? slow_m : largest_m;
+          bool look = !(gap(i) >= 2.0 * partner_m + margin_m);
+          if (look) {
+            const double mx = x(i, 0) - at(i, 0), my = x(i, 1) - at(i, 1), mz = x(i, 2) - at(i, 2);
+            look = !(gap(i) >= kokkos_math::sqrt(mx * mx + my * my + mz * mz) + partner_m + margin_m);
+          }
+          const int looked_at = look ? free_n(i) : 0;
           for (int c = 0; c < looked_at; ++c) {
             const int j = free_in(i, c);
             const double ddx = x(i, 0) - x(j, 0), ddy = x(i, 1) - x(j, 1), ddz = x(i, 2) - x(j, 2);

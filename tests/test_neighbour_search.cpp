@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "contact_slots.hpp"
 #include "neighbour_search.hpp"
 
 namespace dustagg {
@@ -197,6 +198,53 @@ TEST(NeighbourSearch, ASearchAroundTheMoversFindsTheirPairsAtTheSearchPositions)
   auto hat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.x_at_search);
   for (int k = 0; k < n; ++k)
     for (int d = 0; d < 3; ++d) ASSERT_EQ(hat(n - 1 - k, d), at_search[k][d]) << "particle " << k;
+}
+
+// The look for new touching pairs after the particles moved since the search: every pair that touches
+// now, and no other, however far each particle moved within the largest move. Each moves by 0.6 to 1 of
+// the largest move, in a random direction, so that some pairs that touch now were more than one largest
+// move apart at the search: only the two moves together closed them, and a look bounded by the largest
+// move alone (not the particle's own move plus its partner's) misses them.
+TEST(NeighbourSearch, TheNewTouchingPairsAreThoseThatTouchNowWhateverEachMoved) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-4.0, 4.0), fraction(0.6, 1.0);
+  std::normal_distribution<double> direction(0.0, 1.0);
+  const int n = 600;
+  const double touch = 0.8, skin = 0.2, largest_move = 0.5 * skin;  // two moves together at most a skin
+  std::vector<Vec3> x(n), now(n);
+  for (Vec3& p : x) p = Vec3(u(rng), u(rng), u(rng));
+  const std::vector<int> group(n, 0);
+  const kernels::ParticleViews<Space> p = particle_views(x, group);
+  kernels::NeighbourSearch<Space> search;
+  search.search(n, p, touch + skin, touch, std::numeric_limits<double>::infinity(), 0);
+  double most2 = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const Vec3 d(direction(rng), direction(rng), direction(rng));
+    now[k] = x[k] + fraction(rng) * largest_move * d.normalized();
+    most2 = std::max(most2, (now[k] - x[k]).squaredNorm());
+  }
+  auto hx = Kokkos::create_mirror_view(p.x);
+  for (int k = 0; k < n; ++k)
+    for (int d = 0; d < 3; ++d) hx(n - 1 - k, d) = now[k][d];  // stored in reverse order
+  Kokkos::deep_copy(p.x, hx);
+  search.largest_move2 = search.slow_move2 = most2;  // as the predictor measures them
+  const kernels::ContactSlots<Space> no_contacts(n);
+  const kernels::ViewOf<Space, int> broken("broken");
+  search.filter(n, p, touch, no_contacts, broken, 1);
+
+  auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.new_pair_count);
+  auto partners = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.new_partners);
+  Pairs found;
+  for (int k = 0; k < n; ++k)
+    for (int f = 0; f < count(k); ++f) {
+      const int a = n - 1 - k, b = n - 1 - partners(k, f);  // original indices
+      found.emplace(std::min(a, b), std::max(a, b));
+    }
+  const Pairs expected = brute_force(now, group, touch);
+  EXPECT_EQ(found, expected);
+  int closed_by_both = 0;
+  for (const auto& [a, b] : expected) closed_by_both += (x[a] - x[b]).norm() - touch > std::sqrt(most2);
+  EXPECT_GT(closed_by_both, 0);
 }
 
 }  // namespace
