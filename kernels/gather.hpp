@@ -3,6 +3,8 @@
 // contact's first (contact_slots.hpp).
 #pragma once
 
+#include <type_traits>
+
 #include "contact_forces.hpp"
 #include "contact_update.hpp"
 #include "views.hpp"
@@ -33,15 +35,50 @@ struct GatheredLoads {
     }
     set_row(f, k, force_N), set_row(t, k, torque_Nm);
   }
+
+  // Particle k's sums into f's and t's rows alone: the gather as a pass.
+  KOKKOS_INLINE_FUNCTION void operator()(const int k) const {
+    Vec3 force_N, torque_Nm;
+    (*this)(k, force_N, torque_Nm);
+  }
+
+  // Asks for particle k's loads as a contact's second particle (no-op on GPUs). Contacts are stored by
+  // first particle, so those loads lie with its partners' and jump about in storage (on BAM2 70 % of the
+  // gather's time waits for them), while its loads as the first come in order.
+  KOKKOS_INLINE_FUNCTION void ask_for_second_roles(const int k) const {
+    for (int s = 0; s < slot_count(k); ++s)
+      if (slot_partner(k, s) < 0) {
+        const int c = slot(k, s);
+        kokkos_compat::prefetch(&contact_force(c, 0)), kokkos_compat::prefetch(&torque_j(c, 0));
+      }
+  }
 };
+
+// Whether the gather asks for the second roles' loads a few particles ahead: on host backends (a GPU
+// hides the waits with other warps) where particles have four slots or more on average. BAM2 5e4 (six):
+// the gather 0.58-0.60 -> 0.49-0.54 of the force kernel's time; with two (PCA, a cake) the look ahead
+// costs more than the waits it saves (PCA 5e4: 0.54-0.57 -> 0.60-0.62, even looking only at particles
+// with three slots or more).
+template <class Space>
+bool gather_looks_ahead(int n, int n_contacts) {
+  return std::is_same<typename Space::memory_space, Kokkos::HostSpace>::value && n_contacts >= 2 * n;
+}
+// How far: 4 and 8 measured alike on BAM2 5e4.
+inline constexpr int gather_look_ahead_particles = 4;
 
 // The gather as a pass of its own.
 template <class Space>
-void gather(int n, const GatheredLoads<Space>& loads) {
+void gather(int n, const GatheredLoads<Space>& loads, bool look_ahead) {
+  const Kokkos::RangePolicy<Space> particles(0, n);
+  if (!look_ahead) {
+    Kokkos::parallel_for("dustagg::gather", particles, loads);
+    return;
+  }
+  const int ahead = gather_look_ahead_particles;
   Kokkos::parallel_for(
-      "dustagg::gather", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
-        Vec3 force_N, torque_Nm;
-        loads(k, force_N, torque_Nm);
+      "dustagg::gather", particles, KOKKOS_LAMBDA(const int k) {
+        if (k + ahead < n) loads.ask_for_second_roles(k + ahead);  // the last few have none ahead
+        loads(k);
       });
 }
 

@@ -72,9 +72,13 @@ inline std::string allocation_failure_reason(const std::exception& e) {
 // A hint that the cache line at `address` will be read soon: contact kernels read their partners'
 // rows in an order the hardware prefetcher cannot follow. Host compilers only; a no-op on GPUs, which
 // hide the latency with other warps instead.
+// On x86-64 it is the instruction itself: g++ 12 drops a __builtin_prefetch in a loop of its own inside
+// a kernel's loop (the gather's look ahead compiled to nothing), and an asm statement it must keep.
 KOKKOS_INLINE_FUNCTION void prefetch(const void* address) {
 #if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__)
   (void)address;
+#elif defined(__x86_64__) && defined(__GNUC__)
+  asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(address)));
 #else
   __builtin_prefetch(address);
 #endif

@@ -521,7 +521,8 @@ class KokkosEngine final : public Engine {
                                             config_.dt_s, monomer_.inertia_kg_m2, first_evaluation, atomics, n_contacts_};
     // The energy channels are summed in the kernel (one pass, no per-contact energy terms stored).
     kernels::contact_forces<Space, Fx>(k, ledger_);
-    if (!atomics && gather) kernels::gather<Space>(n_, kernels::GatheredLoads<Space>(slots_, loads_, p_));
+    if (!atomics && gather)
+      kernels::gather<Space>(n_, kernels::GatheredLoads<Space>(slots_, loads_, p_), kernels::gather_looks_ahead<Space>(n_, n_contacts_));
     if (walls_.near_for != search_.version)
       kernels::list_particles_near_walls<Space>(n_, walls_, search_.x_at_search, search_.version, monomer_.radius_m, skin_m());
     kernels::wall_forces<Space, Fx>({wall_law_, monomer_.radius_m, monomer_.inertia_kg_m2, config_.dt_s}, p_, walls_,
