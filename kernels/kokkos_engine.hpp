@@ -474,10 +474,11 @@ class KokkosEngine final : public Engine {
     if (broken > 0) {
       // Survivors keep their order, history and this step's geometry; the broken book their losses.
       const int kept = kernels::keep_survivors<Space, Fx>(pair_physics(), n_contacts_, cur_, next_, geometry_);
-      kernels::book_broken_contacts<Space, Fx>(pair_physics(), n_contacts_ - kept, p_, cur_, geometry_, ledger_);
+      const int n_broken = n_contacts_ - kept;
+      kernels::book_broken_contacts<Space, Fx>(pair_physics(), n_broken, p_, cur_, geometry_, ledger_);
       std::swap(cur_, next_);
       geometry_.swap_in_spare();
-      kernels::drop_broken_slots<Space>(n_, n_contacts_ - kept, geometry_.broken_in_order, slots_);
+      kernels::drop_broken_slots<Space>(n_, n_broken, geometry_.broken_in_order, slots_);
       n_contacts_ = kept;
     }
     const int base = n_contacts_, added = append_new_contacts(/*initial=*/false);

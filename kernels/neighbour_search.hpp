@@ -300,10 +300,7 @@ struct NeighbourSearch {
           int found = 0;
           const double partner_m = kinds_differ && !near_mover(i) ? slow_m : largest_m;
           bool look = !(gap(i) >= 2.0 * partner_m + margin_m);
-          if (look) {
-            const double mx = x(i, 0) - at(i, 0), my = x(i, 1) - at(i, 1), mz = x(i, 2) - at(i, 2);
-            look = !(gap(i) >= kokkos_math::sqrt(mx * mx + my * my + mz * mz) + partner_m + margin_m);
-          }
+          if (look) look = !(gap(i) >= kokkos_math::sqrt((row(x, i) - row(at, i)).squaredNorm()) + partner_m + margin_m);
           const int looked_at = look ? free_n(i) : 0;
           for (int c = 0; c < looked_at; ++c) {
             const int j = free_in(i, c);
