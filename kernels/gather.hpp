@@ -63,7 +63,8 @@ template <class Space>
 bool gather_looks_ahead(int n, int n_contacts) {
   return std::is_same<typename Space::memory_space, Kokkos::HostSpace>::value && n_contacts >= 2 * n;
 }
-// How far: 4 and 8 measured alike on BAM2 5e4.
+// How far: four particles, about 24 slots on BAM2. (The 4-against-8 comparison of ccb3d53 was made while
+// the prefetch compiled to nothing; other distances are not measured since it became an instruction.)
 inline constexpr int gather_look_ahead_particles = 4;
 
 // The gather as a pass of its own.
