@@ -438,13 +438,17 @@ class KokkosEngine final : public Engine {
   }
 
   // ---- locality ------------------------------------------------------------------------------------
+  // Rows move only where the order changes: in a resting sample almost no sort moves anything, and
+  // then the sort costs two reductions instead of moving every row and rebuilding the slots.
   void sort_for_locality() {
-    locality_.order_particles(n_, p_.x, p_.id, 2.0 * monomer_.radius_m);
-    reorder_particles();
-    locality_.order_contacts(n_, n_contacts_, capacity_, cur_.ci, cur_.cj, p_.id);
-    cur_.permute(next_, locality_.contact_from, n_contacts_);  // into the survivors' buffer, scratch between steps
+    const bool particles_move = locality_.order_particles(n_, p_.x, p_.id, 2.0 * monomer_.radius_m);
+    if (particles_move) reorder_particles();
+    const bool contacts_move = locality_.order_contacts(n_, n_contacts_, capacity_, cur_.ci, cur_.cj, p_.id);
+    if (contacts_move) cur_.permute(next_, locality_.contact_from, n_contacts_);  // into the survivors' buffer, scratch between steps
+    if (!particles_move && !contacts_move) return;
     geometry_valid_ = false;
     rebuild_slots();
+    if (!particles_move) return;
     search_.permute(n_, locality_.from, locality_.to, spare_lists_, spare_ints_);
     if (search_.searched()) kernels::permute_rows<Space>(search_.x_at_search, spare_rows3_, locality_.from, n_);
   }

@@ -44,8 +44,10 @@ struct LocalitySort {
   // The order along the Morton curve of the cells of width `width_m`, ties by original id: it depends on
   // the keys and ids alone, not on the order the particles came in (a resumed run, whose engine starts
   // in the original order, then stores everything as the uninterrupted one does, and so sums its
-  // energies in the same order).
-  void order_particles(int n, const ViewOf<Space, double* [3]>& x, const ViewOf<Space, int*>& id, double width_m) {
+  // energies in the same order). Returns false, with from and to left as they were, where the particles
+  // stand in that order already: a resting sample's particles keep their cells, and most of its sorts
+  // would move nothing.
+  bool order_particles(int n, const ViewOf<Space, double* [3]>& x, const ViewOf<Space, int*>& id, double width_m) {
     const double width = width_m;
     std::int64_t lo[3];
     for (int a = 0; a < 3; ++a) {  // the lowest cell along each axis: the curve starts there
@@ -73,6 +75,10 @@ struct LocalitySort {
           if (key > largest) largest = key;
         },
         Kokkos::Max<std::uint64_t>(largest_key));
+    const auto before = KOKKOS_LAMBDA(const int a, const int b) {
+      return key_of(a) < key_of(b) || (key_of(a) == key_of(b) && id(a) < id(b));
+    };
+    if (in_order<Space>(n, before)) return false;
     // n bins over the keys' range (a monotone map, so bins follow the keys), then by key and id.
     const double bins_per_key = n / (static_cast<double>(largest_key) + 1.0);
     const int last_bin = n - 1;
@@ -80,9 +86,7 @@ struct LocalitySort {
       const int b = static_cast<int>(static_cast<double>(key_of(k)) * bins_per_key);
       return b < last_bin ? b : last_bin;
     });
-    particle_sort.order_within_bins(n, KOKKOS_LAMBDA(const int a, const int b) {
-      return key_of(a) < key_of(b) || (key_of(a) == key_of(b) && id(a) < id(b));
-    });
+    particle_sort.order_within_bins(n, before);
     ensure_extent(from, "particle_order", n), ensure_extent(to, "particle_inverse", n);
     const auto order_from = from, order_to = to;
     const auto sorted = particle_sort.order;  // new position -> old position
@@ -91,18 +95,25 @@ struct LocalitySort {
           order_from(k) = static_cast<int>(sorted(k));
           order_to(static_cast<int>(sorted(k))) = k;
         });
+    return true;
   }
 
   // The contacts (first particle ci, second cj, both stored indices) by their first particle, ties by the
-  // partner's original id; capacity: the contact arrays' extent.
-  void order_contacts(int n, int n_contacts, int capacity, const ViewOf<Space, int*>& ci, const ViewOf<Space, int*>& cj,
+  // partner's original id; capacity: the contact arrays' extent. Returns false, with contact_from left as
+  // it was, where the contacts stand in that order already (no contact was made since the last sort and
+  // no particle moved).
+  bool order_contacts(int n, int n_contacts, int capacity, const ViewOf<Space, int*>& ci, const ViewOf<Space, int*>& cj,
                       const ViewOf<Space, int*>& id) {
     ensure_extent(contact_from, "contact_order", capacity);
-    if (n_contacts == 0) return;
+    if (n_contacts == 0) return false;
     ensure_extent(partner_id, "contact_partner_id", capacity);
     const auto partner = partner_id;
     Kokkos::parallel_for(
         "dustagg::partner_ids", Kokkos::RangePolicy<Space>(0, n_contacts), KOKKOS_LAMBDA(const int c) { partner(c) = id(cj(c)); });
+    if (in_order<Space>(n_contacts, KOKKOS_LAMBDA(const int a, const int b) {
+          return ci(a) < ci(b) || (ci(a) == ci(b) && partner(a) < partner(b));
+        }))
+      return false;
     // One bin per first particle, then by the partner's id.
     contact_sort.sort(n_contacts, capacity, n, KOKKOS_LAMBDA(const int c) { return ci(c); });
     contact_sort.order_within_bins(n, KOKKOS_LAMBDA(const int a, const int b) { return partner(a) < partner(b); });
@@ -111,6 +122,7 @@ struct LocalitySort {
     Kokkos::parallel_for(
         "dustagg::contact_order", Kokkos::RangePolicy<Space>(0, n_contacts),
         KOKKOS_LAMBDA(const int c) { order(c) = static_cast<int>(sorted(c)); });
+    return true;
   }
 };
 

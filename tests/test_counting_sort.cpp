@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <numeric>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -72,23 +73,40 @@ TEST(CountingSort, OrdersByKeyThenIdWhateverTheInputOrderAndKeepsItsBuffers) {
 
 // The locality sort: particles along the Morton curve of their cells, ties (particles in one cell) by
 // original id; contacts by their first particle, ties by the partner's original id.
+// n particles at random in a cube of 6 (cells of 1 hold about two), ids a random permutation.
+struct Scattered {
+  std::vector<double> x;  // x, y, z of each
+  std::vector<int> ids;
+};
+Scattered scattered(int n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 6.0);
+  Scattered out{std::vector<double>(3 * n), std::vector<int>(n)};
+  for (double& c : out.x) c = u(rng);
+  std::iota(out.ids.begin(), out.ids.end(), 0);
+  std::shuffle(out.ids.begin(), out.ids.end(), rng);
+  return out;
+}
+
+kernels::ViewOf<Space, double* [3]> positions_of(const std::vector<double>& x) {
+  const int n = static_cast<int>(x.size() / 3);
+  kernels::ViewOf<Space, double* [3]> view("x", n);
+  auto host = Kokkos::create_mirror_view(view);
+  for (int k = 0; k < n; ++k)
+    for (int d = 0; d < 3; ++d) host(k, d) = x[3 * k + d];
+  Kokkos::deep_copy(view, host);
+  return view;
+}
+
 TEST(CountingSort, TheLocalitySortOrdersParticlesByCellThenIdAndContactsByFirstParticleThenPartner) {
   const int n = 400;
   std::mt19937_64 rng(9);
-  std::uniform_real_distribution<double> u(0.0, 6.0);
-  std::vector<double> x(3 * n);
-  for (double& c : x) c = u(rng);
-  std::vector<int> ids(n);
-  std::iota(ids.begin(), ids.end(), 0);
-  std::shuffle(ids.begin(), ids.end(), rng);
-  kernels::ViewOf<Space, double* [3]> positions("x", n);
-  auto hx = Kokkos::create_mirror_view(positions);
-  for (int k = 0; k < n; ++k)
-    for (int d = 0; d < 3; ++d) hx(k, d) = x[3 * k + d];
-  Kokkos::deep_copy(positions, hx);
+  const Scattered sample = scattered(n, 9);
+  const std::vector<double>& x = sample.x;
+  const std::vector<int>& ids = sample.ids;
   const auto id = device_copy(ids, "id");
   kernels::LocalitySort<Space> locality;
-  locality.order_particles(n, positions, id, 1.0);  // cells of 1: about two particles each
+  ASSERT_TRUE(locality.order_particles(n, positions_of(x), id, 1.0));  // cells of 1: about two particles each
   // The expected order from the definition: Morton key of the cell (all cells are at 0..5, so the
   // lowest cell is 0), then original id.
   const auto key = [&](int k) {
@@ -103,9 +121,14 @@ TEST(CountingSort, TheLocalitySortOrdersParticlesByCellThenIdAndContactsByFirstP
   auto to = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), locality.to);
   for (int k = 0; k < n; ++k) ASSERT_EQ(to(expected[k]), k);
 
+  // Distinct pairs of two particles, as contacts are: the order of the contacts is then unique.
   std::vector<int> ci(900), cj(900);
   std::uniform_int_distribution<int> particle(0, n - 1);
-  for (std::size_t c = 0; c < ci.size(); ++c) ci[c] = particle(rng), cj[c] = particle(rng);
+  std::set<std::pair<int, int>> made;
+  for (std::size_t c = 0; c < ci.size(); ++c) {
+    do ci[c] = particle(rng), cj[c] = particle(rng);
+    while (ci[c] == cj[c] || !made.insert({ci[c], cj[c]}).second);
+  }
   const int n_contacts = 800;  // of a capacity of 900
   std::vector<int> contacts(n_contacts);
   std::iota(contacts.begin(), contacts.end(), 0);
@@ -113,6 +136,67 @@ TEST(CountingSort, TheLocalitySortOrdersParticlesByCellThenIdAndContactsByFirstP
             [&](int a, int b) { return ci[a] < ci[b] || (ci[a] == ci[b] && ids[cj[a]] < ids[cj[b]]); });
   locality.order_contacts(n, n_contacts, 900, device_copy(ci, "ci"), device_copy(cj, "cj"), id);
   EXPECT_EQ(first(locality.contact_from, n_contacts), contacts);
+}
+
+// A sort of rows that stand in order already reports that nothing moves and leaves its orders as they
+// were (the engine then moves no row); one pair out of order, by cell or only by id, and it sorts.
+TEST(CountingSort, TheLocalitySortSaysWhenNoRowWouldMove) {
+  const int n = 400;
+  const Scattered sample = scattered(n, 11);
+  const std::vector<double>& x = sample.x;
+  const std::vector<int>& ids = sample.ids;
+  kernels::LocalitySort<Space> locality;
+  ASSERT_TRUE(locality.order_particles(n, positions_of(x), device_copy(ids, "id"), 1.0));
+  const std::vector<int> from = first(locality.from, n);
+  // The rows as that sort stores them.
+  std::vector<double> stored_x(3 * n);
+  std::vector<int> stored_ids(n);
+  for (int k = 0; k < n; ++k) {
+    stored_ids[k] = ids[from[k]];
+    for (int d = 0; d < 3; ++d) stored_x[3 * k + d] = x[3 * from[k] + d];
+  }
+  EXPECT_FALSE(locality.order_particles(n, positions_of(stored_x), device_copy(stored_ids, "id"), 1.0));
+  EXPECT_EQ(first(locality.from, n), from) << "a sort that moves nothing rewrote the order";
+
+  const auto cell = [&](int k, int d) { return static_cast<int>(stored_x[3 * k + d]); };
+  const auto same_cell = [&](int k) { return cell(k, 0) == cell(k + 1, 0) && cell(k, 1) == cell(k + 1, 1) && cell(k, 2) == cell(k + 1, 2); };
+  for (const bool tie : {true, false}) {  // rows k and k + 1 exchanged: of one cell (ordered by id alone), of two
+    int k = 0;
+    while (k + 1 < n && same_cell(k) != tie) ++k;
+    ASSERT_LT(k + 1, n);
+    std::vector<double> swapped_x = stored_x;
+    std::vector<int> swapped_ids = stored_ids;
+    std::swap(swapped_ids[k], swapped_ids[k + 1]);
+    for (int d = 0; d < 3; ++d) std::swap(swapped_x[3 * k + d], swapped_x[3 * (k + 1) + d]);
+    std::vector<int> expected(n);
+    std::iota(expected.begin(), expected.end(), 0);
+    std::swap(expected[k], expected[k + 1]);
+    EXPECT_TRUE(locality.order_particles(n, positions_of(swapped_x), device_copy(swapped_ids, "id"), 1.0)) << "tie " << tie;
+    EXPECT_EQ(first(locality.from, n), expected) << "tie " << tie;
+  }
+
+  // Contacts by first particle, ties by the partner's id: in order, then one appended out of order.
+  const auto stored_id = device_copy(stored_ids, "id");
+  std::vector<int> ci, cj;
+  for (int i = 0; i + 3 < n; i += 2)
+    for (int j = i + 1; j <= i + 3; ++j) ci.push_back(i), cj.push_back(j);
+  std::vector<int> order(ci.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return ci[a] < ci[b] || (ci[a] == ci[b] && stored_ids[cj[a]] < stored_ids[cj[b]]); });
+  std::vector<int> sorted_ci, sorted_cj;
+  for (const int c : order) sorted_ci.push_back(ci[c]), sorted_cj.push_back(cj[c]);
+  const int n_contacts = static_cast<int>(sorted_ci.size());
+  sorted_ci.push_back(0), sorted_cj.push_back(n - 1);  // a contact made since: first particle 0, at the end
+  const int capacity = n_contacts + 1;
+  EXPECT_FALSE(locality.order_contacts(n, n_contacts, capacity, device_copy(sorted_ci, "ci"), device_copy(sorted_cj, "cj"), stored_id));
+  ASSERT_TRUE(locality.order_contacts(n, n_contacts + 1, capacity, device_copy(sorted_ci, "ci"), device_copy(sorted_cj, "cj"), stored_id));
+  std::vector<int> expected(n_contacts + 1);
+  std::iota(expected.begin(), expected.end(), 0);
+  std::stable_sort(expected.begin(), expected.end(), [&](int a, int b) {
+    return sorted_ci[a] < sorted_ci[b] || (sorted_ci[a] == sorted_ci[b] && stored_ids[sorted_cj[a]] < stored_ids[sorted_cj[b]]);
+  });
+  EXPECT_EQ(first(locality.contact_from, n_contacts + 1), expected);
 }
 
 }  // namespace
