@@ -72,6 +72,18 @@ KOKKOS_INLINE_FUNCTION void keep_evaluation(const Arrays& a, int c, const Vec3& 
   if (Fx::damping_history) a.damping_old(c) = damping_N;
 }
 
+#if defined(DUSTAGG_HOST_LANES)
+// The same for a batch of contacts in lanes.
+template <class Fx, class Arrays>
+void keep_evaluation(const Arrays& a, const LaneBatch& b, const Vector3<Lanes>& normal, const Lanes& compression, const Lanes& damping_N) {
+  set_row(a.normal_old, b, normal);
+  set_values(a.delta_old, b, compression);
+  for (int c = b.c0; c < b.c0 + lane_count; ++c)
+    if (a.is_new(c)) a.is_new(c) = 0;
+  if constexpr (Fx::damping_history) set_values(a.damping_old, b, damping_N);
+}
+#endif
+
 template <class Space, class Fx>
 KOKKOS_INLINE_FUNCTION void contact_force(const ForceKernel<Space, Fx>& k, int c, const EnergySum<Space>& sum) {
   prefetch_partner(k, c);
@@ -121,46 +133,39 @@ template <class Space, class Fx>
 __attribute__((flatten)) bool contact_forces_in_lanes(const ForceKernel<Space, Fx>& k, int c0, const EnergySum<Space>& sum) {
   const ContactArrays<Space, Fx>& a = k.a;
   const LaneBatch batch{c0};
-  const auto contact = [](int c) { return c; };
   const auto first = [&](int c) { return a.ci(c); };
   const auto second = [&](int c) { return a.cj(c); };
   const TangentialSwitches fx{Fx::rolling, Fx::sliding, Fx::twisting};
   for (int l = 0; l < lane_count; ++l) prefetch_partner(k, c0 + l);
-  const Vector3<Lanes> normal = batch.vector(k.g.normal, contact);
-  const Lanes distance = batch.lanes([&](int c) { return k.g.distance(c); });
+  const Vector3<Lanes> normal = row(k.g.normal, batch);
+  const Lanes distance = values(k.g.distance, batch);
   TangentialInteractionOf<Lanes> tan;
   Lanes twist(0.0);
   if constexpr (Fx::pointers || Fx::twisting) {
     SpringStretch<Lanes> stretch{Vector3<Lanes>::Zero(), Vector3<Lanes>::Zero()};
     if constexpr (Fx::pointers) {
-      stretch = spring_stretch(k.law, fx, k.r, rotate(batch.quaternion(k.q, first), batch.vector(a.b1, contact)),
-                               rotate(batch.quaternion(k.q, second), batch.vector(a.b2, contact)), normal);
+      stretch = spring_stretch(k.law, fx, k.r, rotate(batch.quaternion(k.q, first), row(a.b1, batch)),
+                               rotate(batch.quaternion(k.q, second), row(a.b2, batch)), normal);
       if (any(slips(k.law, stretch))) return false;
     }
-    if constexpr (Fx::twisting) twist = batch.lanes([&](int c) { return a.twist(c); });
+    if constexpr (Fx::twisting) twist = values(a.twist, batch);
     const SpinStateOf<Lanes> spin{batch.vector(k.w, first), batch.vector(k.w, second), batch.vector(k.t_old, first),
                                   batch.vector(k.t_old, second)};
-    add_spring_forces(k.law, fx, k.r, k.inertia, k.dt, spin, batch.vector(a.normal_old, contact), normal, distance, false, stretch,
+    add_spring_forces(k.law, fx, k.r, k.inertia, k.dt, spin, row(a.normal_old, batch), normal, distance, false, stretch,
                       twist, tan);
   }
   const Lanes compression = 2.0 * k.r - distance;
-  const Lanes damping_old = Fx::damping_history ? batch.lanes([&](int c) { return a.damping_old(c); }) : Lanes(0.0);
+  const Lanes damping_old = Fx::damping_history ? values(a.damping_old, batch) : Lanes(0.0);
   const LaneMask is_new = batch.lanes([&](int c) { return a.is_new(c); }) != 0.0;
   const NormalInteractionOf<Lanes> nrm =
-      normal_interaction_at(k.law, Fx::damping, k.dt, batch.lanes([&](int c) { return k.g.radius(c); }), compression,
-                            batch.lanes([&](int c) { return a.delta_old(c); }), is_new, damping_old);
+      normal_interaction_at(k.law, Fx::damping, k.dt, values(k.g.radius, batch), compression, values(a.delta_old, batch), is_new,
+                            damping_old);
   const Vector3<Lanes> force = nrm.force_N * normal + tan.force_i;
-  for (int l = 0; l < lane_count; ++l) {
-    const int c = c0 + l;
-    for (int d = 0; d < 3; ++d)
-      k.loads.force(c, d) = force[d][l], k.loads.torque_i(c, d) = tan.torque_i[d][l], k.loads.torque_j(c, d) = tan.torque_j[d][l];
-    if constexpr (Fx::twisting) a.twist(c) = twist[l];
-    if constexpr (Fx::pointers || Fx::twisting) {
-      a.springs_old(c, 0) = tan.elastic.rolling_J[l], a.springs_old(c, 1) = tan.elastic.sliding_J[l];
-      a.springs_old(c, 2) = tan.elastic.twisting_J[l];
-    }
-    keep_evaluation<Fx>(a, c, Vec3(normal[0][l], normal[1][l], normal[2][l]), compression[l], nrm.damping_N[l]);
-  }
+  set_row(k.loads.force, batch, force), set_row(k.loads.torque_i, batch, tan.torque_i), set_row(k.loads.torque_j, batch, tan.torque_j);
+  if constexpr (Fx::twisting) set_values(a.twist, batch, twist);
+  if constexpr (Fx::pointers || Fx::twisting)
+    set_row(a.springs_old, batch, Vector3<Lanes>(tan.elastic.rolling_J, tan.elastic.sliding_J, tan.elastic.twisting_J));
+  keep_evaluation<Fx>(a, batch, normal, compression, nrm.damping_N);
   sum.add_in_order(
       lane_count, [&](int l) { return a.ci(c0 + l); },
       [&](int l) {

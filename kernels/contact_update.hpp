@@ -105,13 +105,9 @@ __attribute__((flatten)) int measure_in_lanes(const Rows& x, const Arrays& a, in
   const Vector3<Lanes> unit = separation / d;
   const Lanes compression = 2.0 * r - d;
   const Lanes contact_radius = jkr_contact_radius(law, compression);
+  set_row(g.normal, batch, unit), set_values(g.distance, batch, d), set_values(g.radius, batch, contact_radius);
   int broken = 0;
-  for (int l = 0; l < lane_count; ++l) {
-    const int c = c0 + l;
-    for (int k = 0; k < 3; ++k) g.normal(c, k) = unit[k][l];
-    g.distance(c) = d[l], g.radius(c) = contact_radius[l];
-    count_breaking(law, compression[l], broken, most);
-  }
+  for (int l = 0; l < lane_count; ++l) count_breaking(law, compression[l], broken, most);
   return broken;
 }
 #endif

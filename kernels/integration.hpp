@@ -41,6 +41,11 @@ struct StoredLoads {
   KOKKOS_INLINE_FUNCTION void operator()(const int k, Vec3& force_N, Vec3& torque_Nm) const {
     force_N = row(f, k), torque_Nm = row(t, k);
   }
+#if defined(DUSTAGG_HOST_LANES)
+  void operator()(const LaneBatch& b, Vector3<Lanes>& force_N, Vector3<Lanes>& torque_Nm) const {
+    force_N = row(f, b), torque_Nm = row(t, b);
+  }
+#endif
 };
 
 // The largest squared move, in particle order: a NaN stays the largest unless a later move replaces it,
@@ -97,11 +102,9 @@ struct Correction {
 #if defined(DUSTAGG_HOST_LANES)
   // Everything inlined (flatten), as in the contact kernels: the lanes then stay in registers.
   __attribute__((flatten)) Lanes operator()(const LaneBatch& b, int& lowest) const {
-    Vec3 force_N[lane_count], torque_Nm[lane_count];
-    for (int l = 0; l < lane_count; ++l) loads(b.c0 + l, force_N[l], torque_Nm[l]);
-    // Read into lanes as rows are (a lane written one at a time would go through memory).
-    const auto rows = [&](const Vec3* sums) { return [=](int k, int d) { return sums[k - b.c0][d]; }; };
-    return corrected(b, row(rows(force_N), b), row(rows(torque_Nm), b), lowest);
+    Vector3<Lanes> force_N, torque_Nm;
+    loads(b, force_N, torque_Nm);
+    return corrected(b, force_N, torque_Nm, lowest);
   }
 #endif
 
@@ -164,7 +167,10 @@ template <class Space, class Loads>
 Corrected correct(const VerletFactors& s, int n, const ParticleViews<Space>& p, const ViewOf<Space, double* [3]>& x_search,
                   const Loads& loads) {
   const Correction<Space, Loads> particle = correction_of(s, p, x_search, loads);
-  if (particles_in_lanes<Space>()) return correct_in_lanes(n, particle);
+  // The corrector in lanes takes the loads as stored (the gather's pass): gathering its four particles one
+  // after the other before the lanes start is slower than the pass (bench/README.md).
+  if constexpr (std::is_same<Loads, StoredLoads<Space>>::value)
+    if (particles_in_lanes<Space>()) return correct_in_lanes(n, particle);
   Corrected out{n, 0.0};
   Kokkos::parallel_reduce(
       "dustagg::correct", Kokkos::RangePolicy<Space>(0, n),

@@ -4,7 +4,7 @@
 // a build with two would never run them in the equivalence suite: here they run with whatever the build
 // has, on Kokkos's host space. And the corrector that gathers its loads itself (gather.hpp's
 // GatheredLoads: the scalar corrector's where there are no walls, as on a GPU) gives the bits of a
-// corrector handed the sums computed here, contact by contact, whichever corrector the build has.
+// corrector handed the sums computed here, contact by contact (in lanes where the build has four).
 #include "kokkos_compat.hpp"
 
 #include <gtest/gtest.h>
@@ -66,6 +66,45 @@ void expect_same_bits(const View& a, const View& b, const char* what) {
       const double x = a(k, d), y = b(k, d);
       EXPECT_TRUE(x == y || (std::isnan(x) && std::isnan(y))) << what << " of particle " << k << ": " << x << " against " << y;
     }
+}
+
+// A batch of consecutive rows (lane_batch.hpp: with AVX whole registers and shuffles) comes into lanes
+// element for element, and goes back into exactly its rows, at a batch that starts off any alignment.
+TEST(CorrectorInLanes, ConsecutiveRowsComeIntoLanesAndGoBackElementForElement) {
+  const int n = 3 * lane_count, c0 = lane_count + 1;
+  Rows3 vectors("vectors", n), stored_vectors("stored_vectors", n);
+  Rows4 quaternions("quaternions", n), stored_quaternions("stored_quaternions", n);
+  kernels::ViewOf<Space, double*> values("values", n), stored_values("stored_values", n);
+  for (int k = 0; k < n; ++k) {  // every element a value of its own, the stored rows a pattern to keep
+    values(k) = 100.0 * k, stored_values(k) = -1.0;
+    for (int d = 0; d < 4; ++d) {
+      if (d < 3) vectors(k, d) = 100.0 * k + d, stored_vectors(k, d) = -1.0;
+      quaternions(k, d) = 100.0 * k + 10.0 + d, stored_quaternions(k, d) = -1.0;
+    }
+  }
+  const kernels::LaneBatch batch{c0};
+  const Vector3<Lanes> vector = kernels::row(vectors, batch);
+  const Eigen::Quaternion<Lanes> quaternion = kernels::quat(quaternions, batch);
+  const Lanes value = kernels::values(values, batch);
+  for (int l = 0; l < lane_count; ++l) {
+    const int k = c0 + l;
+    EXPECT_EQ(double(value[l]), values(k)) << "lane " << l;
+    for (int d = 0; d < 3; ++d) EXPECT_EQ(double(vector[d][l]), vectors(k, d)) << "lane " << l << ", component " << d;
+    const double q[4] = {quaternion.w()[l], quaternion.x()[l], quaternion.y()[l], quaternion.z()[l]};
+    for (int d = 0; d < 4; ++d) EXPECT_EQ(q[d], quaternions(k, d)) << "lane " << l << ", component " << d;
+  }
+  kernels::set_row(stored_vectors, batch, vector), kernels::set_quat(stored_quaternions, batch, quaternion);
+  kernels::set_values(stored_values, batch, value);
+  for (int k = 0; k < n; ++k) {
+    const bool in_batch = k >= c0 && k < c0 + lane_count;
+    EXPECT_EQ(stored_values(k), in_batch ? values(k) : -1.0) << "row " << k;
+    for (int d = 0; d < 4; ++d) {
+      if (d < 3) {
+        EXPECT_EQ(stored_vectors(k, d), in_batch ? vectors(k, d) : -1.0) << "row " << k << ", component " << d;
+      }
+      EXPECT_EQ(stored_quaternions(k, d), in_batch ? quaternions(k, d) : -1.0) << "row " << k << ", component " << d;
+    }
+  }
 }
 
 TEST(CorrectorInLanes, GivesEveryParticleTheScalarCorrectorsBits) {
