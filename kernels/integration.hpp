@@ -3,6 +3,8 @@
 // are core/physics/verlet.hpp's.
 #pragma once
 
+#include <type_traits>
+
 #include "lane_batch.hpp"
 #include "views.hpp"
 
