@@ -3,8 +3,6 @@
 // contact's first (contact_slots.hpp).
 #pragma once
 
-#include <type_traits>
-
 #include "contact_forces.hpp"
 #include "contact_update.hpp"
 #include "views.hpp"
@@ -61,7 +59,7 @@ struct GatheredLoads {
 // with three slots or more).
 template <class Space>
 bool gather_looks_ahead(int n, int n_contacts) {
-  return std::is_same<typename Space::memory_space, Kokkos::HostSpace>::value && n_contacts >= 2 * n;
+  return on_host<Space>() && n_contacts >= 2 * n;
 }
 // How far: four particles, about 24 slots on BAM2. (The 4-against-8 comparison of ccb3d53 was made while
 // the prefetch compiled to nothing; other distances are not measured since it became an instruction.)

@@ -147,7 +147,7 @@ void set_quat(const Rows& q, const LaneBatch& b, const Eigen::Quaternion<Lanes>&
 template <class Space>
 constexpr bool contacts_in_lanes() {
 #if defined(DUSTAGG_HOST_LANES)
-  return std::is_same<typename Space::memory_space, Kokkos::HostSpace>::value;
+  return on_host<Space>();
 #else
   return false;
 #endif

@@ -4,6 +4,7 @@
 #include "kokkos_compat.hpp"
 
 #include <string>
+#include <type_traits>
 
 #include "physics/portability.hpp"
 
@@ -15,6 +16,12 @@ inline constexpr int slots_per_particle = 12;
 // A view in the memory of execution space Space.
 template <class Space, class T>
 using ViewOf = Kokkos::View<T, typename Space::memory_space>;
+
+// Whether Space works in host memory (Serial, OpenMP): where the host kernels' choices apply.
+template <class Space>
+constexpr bool on_host() {
+  return std::is_same<typename Space::memory_space, Kokkos::HostSpace>::value;
+}
 
 // The particles' rows in storage order (the locality sort permutes them; id maps back).
 template <class Space>
