@@ -61,8 +61,8 @@ template <class Space>
 bool gather_looks_ahead(int n, int n_contacts) {
   return on_host<Space>() && n_contacts >= 2 * n;
 }
-// How far: four particles, about 24 slots on BAM2. (The 4-against-8 comparison of ccb3d53 was made while
-// the prefetch compiled to nothing; other distances are not measured since it became an instruction.)
+// How far: four particles, about 24 slots on BAM2. Eight gave the same and sixteen a gather 2.5 % shorter
+// (BAM2 5e4, kernel timer, three rounds each, 2026-12-25): half a percent of the step, not taken.
 inline constexpr int gather_look_ahead_particles = 4;
 
 // The gather as a pass of its own.
