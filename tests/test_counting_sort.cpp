@@ -71,8 +71,6 @@ TEST(CountingSort, OrdersByKeyThenIdWhateverTheInputOrderAndKeepsItsBuffers) {
   EXPECT_EQ(sort.order.data(), kept) << "a sort of the same size allocated anew";
 }
 
-// The locality sort: particles along the Morton curve of their cells, ties (particles in one cell) by
-// original id; contacts by their first particle, ties by the partner's original id.
 // n particles at random in a cube of 6 (cells of 1 hold about two), ids a random permutation.
 struct Scattered {
   std::vector<double> x;  // x, y, z of each
@@ -98,6 +96,17 @@ kernels::ViewOf<Space, double* [3]> positions_of(const std::vector<double>& x) {
   return view;
 }
 
+// The first `count` contacts (first particles ci, second cj) in the locality sort's order: by first
+// particle, ties by the partner's original id.
+std::vector<int> contacts_in_order(const std::vector<int>& ci, const std::vector<int>& cj, const std::vector<int>& ids, int count) {
+  std::vector<int> order(count);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return ci[a] < ci[b] || (ci[a] == ci[b] && ids[cj[a]] < ids[cj[b]]); });
+  return order;
+}
+
+// The locality sort: particles along the Morton curve of their cells, ties (particles in one cell) by
+// original id; contacts by their first particle, ties by the partner's original id.
 TEST(CountingSort, TheLocalitySortOrdersParticlesByCellThenIdAndContactsByFirstParticleThenPartner) {
   const int n = 400;
   std::mt19937_64 rng(9);
@@ -130,12 +139,8 @@ TEST(CountingSort, TheLocalitySortOrdersParticlesByCellThenIdAndContactsByFirstP
     while (ci[c] == cj[c] || !made.insert({ci[c], cj[c]}).second);
   }
   const int n_contacts = 800;  // of a capacity of 900
-  std::vector<int> contacts(n_contacts);
-  std::iota(contacts.begin(), contacts.end(), 0);
-  std::sort(contacts.begin(), contacts.end(),
-            [&](int a, int b) { return ci[a] < ci[b] || (ci[a] == ci[b] && ids[cj[a]] < ids[cj[b]]); });
   locality.order_contacts(n, n_contacts, 900, device_copy(ci, "ci"), device_copy(cj, "cj"), id);
-  EXPECT_EQ(first(locality.contact_from, n_contacts), contacts);
+  EXPECT_EQ(first(locality.contact_from, n_contacts), contacts_in_order(ci, cj, ids, n_contacts));
 }
 
 // A sort of rows that stand in order already reports that nothing moves and leaves its orders as they
@@ -180,23 +185,14 @@ TEST(CountingSort, TheLocalitySortSaysWhenNoRowWouldMove) {
   std::vector<int> ci, cj;
   for (int i = 0; i + 3 < n; i += 2)
     for (int j = i + 1; j <= i + 3; ++j) ci.push_back(i), cj.push_back(j);
-  std::vector<int> order(ci.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return ci[a] < ci[b] || (ci[a] == ci[b] && stored_ids[cj[a]] < stored_ids[cj[b]]); });
   std::vector<int> sorted_ci, sorted_cj;
-  for (const int c : order) sorted_ci.push_back(ci[c]), sorted_cj.push_back(cj[c]);
+  for (const int c : contacts_in_order(ci, cj, stored_ids, static_cast<int>(ci.size()))) sorted_ci.push_back(ci[c]), sorted_cj.push_back(cj[c]);
   const int n_contacts = static_cast<int>(sorted_ci.size());
   sorted_ci.push_back(0), sorted_cj.push_back(n - 1);  // a contact made since: first particle 0, at the end
   const int capacity = n_contacts + 1;
   EXPECT_FALSE(locality.order_contacts(n, n_contacts, capacity, device_copy(sorted_ci, "ci"), device_copy(sorted_cj, "cj"), stored_id));
   ASSERT_TRUE(locality.order_contacts(n, n_contacts + 1, capacity, device_copy(sorted_ci, "ci"), device_copy(sorted_cj, "cj"), stored_id));
-  std::vector<int> expected(n_contacts + 1);
-  std::iota(expected.begin(), expected.end(), 0);
-  std::stable_sort(expected.begin(), expected.end(), [&](int a, int b) {
-    return sorted_ci[a] < sorted_ci[b] || (sorted_ci[a] == sorted_ci[b] && stored_ids[sorted_cj[a]] < stored_ids[sorted_cj[b]]);
-  });
-  EXPECT_EQ(first(locality.contact_from, n_contacts + 1), expected);
+  EXPECT_EQ(first(locality.contact_from, n_contacts + 1), contacts_in_order(sorted_ci, sorted_cj, stored_ids, n_contacts + 1));
 }
 
 }  // namespace
