@@ -106,8 +106,8 @@ Lanes values(const Values& v, const LaneBatch& b) {
   return Lanes(&v(b.c0), std::experimental::element_aligned);
 }
 template <class Values>
-void set_values(const Values& v, const LaneBatch& b, const Lanes& values) {
-  values.copy_to(&v(b.c0), std::experimental::element_aligned);
+void set_values(const Values& v, const LaneBatch& b, const Lanes& batch_values) {
+  batch_values.copy_to(&v(b.c0), std::experimental::element_aligned);
 }
 
 // views.hpp's row access for a batch of consecutive particles (or contacts), so that one formula serves
