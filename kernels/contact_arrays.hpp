@@ -1,6 +1,6 @@
 // The pair contacts' history (physics.md §3.1), structure of arrays: what survives from one step to the
-// next, double-buffered so that the survivors of a step are copied in order. History of an effect the
-// set Fx lacks is allocated empty and never touched.
+// next (the engine keeps a second set as the locality sort's spare rows). History of an effect the set
+// Fx lacks is allocated empty and never touched.
 #pragma once
 
 #include "views.hpp"

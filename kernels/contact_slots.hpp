@@ -91,26 +91,46 @@ KOKKOS_INLINE_FUNCTION int count_below(const Sorted& sorted, int count, int valu
   return low;
 }
 
-// The slots after the contacts that broke were dropped from the list, which kept the survivors' order
-// (broken: the first n_broken old indices that broke, ascending): a survivor's new index is its old one
-// less the broken before it, found in that short list rather than read for every contact; a particle
-// that lost one is flagged changed.
-template <class Space>
-void drop_broken_slots(int n, int n_broken, const ViewOf<Space, int*>& broken, const ContactSlots<Space>& slots) {
+// Whether `value` is among the first `count` entries of the ascending `sorted`.
+template <class Sorted>
+KOKKOS_INLINE_FUNCTION bool is_listed(const Sorted& sorted, int count, int value) {
+  const int below = count_below(sorted, count, value);
+  return below < count && sorted(below) == value;
+}
+
+// The slots of the contacts that break dropped (broken: the first n_broken contact indices, ascending),
+// before the list closes up (close_up_contacts): each particle that lost one is compacted by the one
+// thread that claims it by flagging it changed (1). No particle is flagged before: the step's look for
+// new pairs listed the flagged ones' free candidates again, which clears their flags.
+template <class Space, class Fx>
+void drop_broken_slots(int n_broken, const ViewOf<Space, int*>& broken, const ContactArrays<Space, Fx>& a, const ContactSlots<Space>& slots) {
   const auto slot = slots.slot, partner = slots.partner;
   const auto count = slots.count, changed = slots.changed;
   Kokkos::parallel_for(
-      "dustagg::drop_broken_slots", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) {
-        int kept = 0;
-        for (int u = 0; u < count(k); ++u) {
-          const int c = slot(k, u), before = count_below(broken, n_broken, c);
-          if (before < n_broken && broken(before) == c) continue;
-          slot(k, kept) = c - before, partner(k, kept) = partner(k, u);
-          ++kept;
+      "dustagg::drop_broken_slots", Kokkos::RangePolicy<Space>(0, n_broken), KOKKOS_LAMBDA(const int listed) {
+        for (int side = 0; side < 2; ++side) {
+          const int k = side == 0 ? a.ci(broken(listed)) : a.cj(broken(listed));
+          if (Kokkos::atomic_exchange(&changed(k), 1) != 0) continue;  // another of its broken contacts drops them
+          int kept = 0;
+          for (int u = 0; u < count(k); ++u) {
+            if (is_listed(broken, n_broken, slot(k, u))) continue;
+            slot(k, kept) = slot(k, u), partner(k, kept) = partner(k, u);
+            ++kept;
+          }
+          count(k) = kept;
         }
-        if (kept < count(k)) changed(k) = 1;
-        count(k) = kept;
       });
+}
+
+// Contact c, whose rows have just moved to index c, takes that index in its two particles' slots, each
+// found by its partner there (their order, by partner id, stays). Only c's own two slots are written.
+template <class Arrays, class Slots>
+KOKKOS_INLINE_FUNCTION void renumber_slots(const Arrays& a, const Slots& s, int c) {
+  for (int side = 0; side < 2; ++side) {
+    const int k = side == 0 ? a.ci(c) : a.cj(c), partner = slot_partner_of(a, k, c);
+    for (int u = 0; u < s.count(k); ++u)
+      if (s.partner(k, u) == partner) s.slot(k, u) = c;
+  }
 }
 
 // Contacts [begin, end) inserted into the slots of both their particles: appended by atomics, then each

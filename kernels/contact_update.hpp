@@ -1,7 +1,7 @@
 // Step 3b of physics.md §5.1 and §2.4: the contact list. Every contact's geometry at the new positions;
-// broken contacts book their losses and are dropped, the survivors keep their order and history; the new
-// touching pairs of the neighbour search are appended in (i, j) order (each particle's slots of them:
-// contact_slots.hpp).
+// broken contacts book their losses and leave the list, which closes up, the survivors keeping their
+// history; the new touching pairs of the neighbour search are appended in (i, j) order (each particle's
+// slots of them: contact_slots.hpp).
 #pragma once
 
 #include "contact_arrays.hpp"
@@ -20,10 +20,6 @@ template <class Space>
 struct ContactGeometry {
   ViewOf<Space, double* [3]> normal;
   ViewOf<Space, double*> distance, radius;
-  // The survivors' rows after contacts broke (keep_survivors), swapped in: their geometry is this
-  // step's, as measured, and need not be measured again.
-  ViewOf<Space, double* [3]> spare_normal;
-  ViewOf<Space, double*> spare_distance, spare_radius;
   // How many contacts the last measurement found stretched beyond breaking: left on the device, read
   // with the step's new touching pairs in one wait (NeighbourSearch::filter).
   ViewOf<Space, int> broken;
@@ -40,16 +36,9 @@ struct ContactGeometry {
       : normal(uncleared<decltype(normal)>("contact_normal", capacity)),
         distance(uncleared<decltype(distance)>("contact_distance", capacity)),
         radius(uncleared<decltype(radius)>("contact_radius", capacity)),
-        spare_normal(uncleared<decltype(normal)>("contact_normal", capacity)),
-        spare_distance(uncleared<decltype(distance)>("contact_distance", capacity)),
-        spare_radius(uncleared<decltype(radius)>("contact_radius", capacity)),
         broken("broken_contacts"),
         peak_compression("peak_compression"),
         broken_in_order(uncleared<decltype(broken_in_order)>("contacts_broken_in_order", capacity)) {}
-
-  void swap_in_spare() {
-    std::swap(normal, spare_normal), std::swap(distance, spare_distance), std::swap(radius, spare_radius);
-  }
 };
 
 struct PairPhysics {
@@ -161,7 +150,7 @@ void measure_contacts(const PairPhysics& s, int n_contacts, const ViewOf<Space, 
 }
 
 // The losses of the contacts that break at this geometry (physics.md §2.4, contact_interaction.hpp), the
-// first `n_broken` of g.broken_in_order (keep_survivors lists them), booked into the ledger in contact order.
+// first `n_broken` of g.broken_in_order (list_broken_contacts), booked into the ledger in contact order.
 template <class Space, class Fx>
 void book_broken_contacts(const PairPhysics& s, int n_broken, const ParticleViews<Space>& p, const ContactArrays<Space, Fx>& a,
                           const ContactGeometry<Space>& g, const DeviceLedger<Space>& ledger) {
@@ -206,30 +195,51 @@ void book_made_contacts(double making_J, int begin, int end, const ViewOf<Space,
   ledger.book(/*replaces_elastic=*/false);
 }
 
-// The contacts of `from` that do not break, in order, into `to`, with their geometry into g's spare rows
-// (swap_in_spare), and those that break, in order, into g.broken_in_order; returns how many are kept.
-template <class Space, class Fx>
-int keep_survivors(const PairPhysics& s, int n_contacts, const ContactArrays<Space, Fx>& from, const ContactArrays<Space, Fx>& to,
-                   const ContactGeometry<Space>& g) {
+// The contacts stretched beyond breaking at this geometry, in order, into g.broken_in_order; returns
+// how many.
+template <class Space>
+int list_broken_contacts(const PairPhysics& s, int n_contacts, const ContactGeometry<Space>& g) {
   const ContactLaw law = s.law;
   const double r = s.radius_m;
-  int kept = 0;
+  int listed = 0;
   Kokkos::parallel_scan(
-      "dustagg::keep_contacts", Kokkos::RangePolicy<Space>(0, n_contacts),
+      "dustagg::list_broken_contacts", Kokkos::RangePolicy<Space>(0, n_contacts),
       KOKKOS_LAMBDA(const int c, int& position, const bool final) {
-        const bool breaks = jkr_contact_breaks(law, 2.0 * r - g.distance(c));
-        if (breaks) {
-          if (final) g.broken_in_order(c - position) = c;
-          return;
-        }
-        if (final) {
-          from.copy_to(c, to, position);
-          for (int d = 0; d < 3; ++d) g.spare_normal(position, d) = g.normal(c, d);
-          g.spare_distance(position) = g.distance(c), g.spare_radius(position) = g.radius(c);
-        }
+        if (!jkr_contact_breaks(law, 2.0 * r - g.distance(c))) return;
+        if (final) g.broken_in_order(position) = c;
         ++position;
       },
-      kept);
+      listed);
+  return listed;
+}
+
+// The broken contacts (the first n_broken of g.broken_in_order) leave the list, which closes up: the
+// survivors from kept = n_contacts - n_broken on move, in order, into the broken ones' places below kept,
+// with their history, this step's geometry and their index in their particles' slots; no other contact
+// moves. A step breaks a handful of a cake's thousands of contacts, and copying every survivor to keep
+// their order cost as much as a third of the geometry pass; the order serves locality only (the gather
+// adds by slot, in partner order), and the locality sort restores it. The slots must have dropped the
+// broken ones first (drop_broken_slots). Returns kept.
+template <class Space, class Fx>
+int close_up_contacts(int n_contacts, int n_broken, const ContactArrays<Space, Fx>& a, const ContactGeometry<Space>& g,
+                      const ContactSlots<Space>& slots) {
+  const int kept = n_contacts - n_broken;
+  const auto broken = g.broken_in_order;
+  // The survivors past kept are as many as the broken places below it, and those places are all
+  // below kept: the moves read only rows past kept and write only rows below it.
+  Kokkos::parallel_scan(
+      "dustagg::close_up_contacts", Kokkos::RangePolicy<Space>(kept, n_contacts),
+      KOKKOS_LAMBDA(const int c, int& moved, const bool final) {
+        if (is_listed(broken, n_broken, c)) return;
+        if (final) {
+          const int place = broken(moved);
+          a.copy_to(c, a, place);
+          for (int d = 0; d < 3; ++d) g.normal(place, d) = g.normal(c, d);
+          g.distance(place) = g.distance(c), g.radius(place) = g.radius(c);
+          renumber_slots(a, slots, place);
+        }
+        ++moved;
+      });
   return kept;
 }
 

@@ -5,7 +5,7 @@
 //                         next predictor's move (so that a step waits twice for the device, not four times)
 //   neighbour_search.hpp  3a: hashed cell grid, skin candidates, the new touching pairs
 //   fast_movers.hpp       3a: when the skin candidates must be searched again
-//   contact_update.hpp    3b: contact geometry, broken contacts, survivors, new contacts, slots
+//   contact_update.hpp    3b: contact geometry, broken contacts, the list closed up, new contacts, slots
 //   contact_forces.hpp    4: forces and torques per contact, energy channels
 //   gather.hpp            4: per-particle sums in partner order
 //   wall_forces.hpp       4: monomer-wall contacts of the particles listed near the walls
@@ -292,11 +292,11 @@ class KokkosEngine final : public Engine {
     return sizeof(double) * (9 * 3 + 2 * 4 + 1) + sizeof(int) * (3 * slots_per_particle + 2 * Search::candidates_per_particle + 10 + 2 * 2) +
            locality_sort_bytes();
   }
-  // Per contact: the history, double-buffered for the survivors' copy, plus the force results (force and
-  // the two torques) for the gather, this evaluation's normal, distance and contact radius (also
-  // double-buffered), and the list of those the last update found broken.
+  // Per contact: the history, double-buffered for the locality sort's permutation, plus the force results
+  // (force and the two torques) for the gather, this evaluation's normal, distance and contact radius, and
+  // the list of those the last update found broken.
   static std::size_t contact_bytes() {
-    return 2 * kernels::ContactArrays<Space, Fx>::bytes_per_contact() + sizeof(double) * (9 + 2 * (3 + 1 + 1)) + sizeof(int) +
+    return 2 * kernels::ContactArrays<Space, Fx>::bytes_per_contact() + sizeof(double) * (9 + 3 + 1 + 1) + sizeof(int) +
            3 * sizeof(int);  // and the locality sort's: the contact order, the partners' ids, its sort's order
   }
   // And with n_walls walls: the contact bits, the list of particles near the walls, the wall contacts and their spare.
@@ -444,7 +444,7 @@ class KokkosEngine final : public Engine {
     const bool particles_move = locality_.order_particles(n_, p_.x, p_.id, 2.0 * monomer_.radius_m);
     if (particles_move) reorder_particles();
     const bool contacts_move = locality_.order_contacts(n_, n_contacts_, capacity_, cur_.ci, cur_.cj, p_.id);
-    if (contacts_move) cur_.permute(next_, locality_.contact_from, n_contacts_);  // into the survivors' buffer, scratch between steps
+    if (contacts_move) cur_.permute(next_, locality_.contact_from, n_contacts_);  // through the spare buffer
     if (!particles_move && !contacts_move) return;
     geometry_valid_ = false;
     rebuild_slots();
@@ -476,14 +476,11 @@ class KokkosEngine final : public Engine {
   // broken: how many contacts this step's geometry (find_touching_pairs) stretched beyond breaking.
   void update_contacts(int broken) {
     if (broken > 0) {
-      // Survivors keep their order, history and this step's geometry; the broken book their losses.
-      const int kept = kernels::keep_survivors<Space, Fx>(pair_physics(), n_contacts_, cur_, next_, geometry_);
-      const int n_broken = n_contacts_ - kept;
+      // The broken book their losses and leave; survivors keep their history and this step's geometry.
+      const int n_broken = kernels::list_broken_contacts<Space>(pair_physics(), n_contacts_, geometry_);
       kernels::book_broken_contacts<Space, Fx>(pair_physics(), n_broken, p_, cur_, geometry_, ledger_);
-      std::swap(cur_, next_);
-      geometry_.swap_in_spare();
-      kernels::drop_broken_slots<Space>(n_, n_broken, geometry_.broken_in_order, slots_);
-      n_contacts_ = kept;
+      kernels::drop_broken_slots<Space, Fx>(n_broken, geometry_.broken_in_order, cur_, slots_);
+      n_contacts_ = kernels::close_up_contacts<Space, Fx>(n_contacts_, n_broken, cur_, geometry_, slots_);
     }
     const int base = n_contacts_, added = append_new_contacts(/*initial=*/false);
     if (added > 0 && kernels::insert_new_slots<Space, Fx>(base, base + added, max_contacts(), cur_, slots_, p_.id) > 0) {
@@ -542,7 +539,7 @@ class KokkosEngine final : public Engine {
   int n_, capacity_;
   kernels::ParticleViews<Space> p_;
   kernels::WallViews<Space> walls_;
-  kernels::ContactArrays<Space, Fx> cur_, next_;  // next_: the survivors' copy, and the sort's scratch
+  kernels::ContactArrays<Space, Fx> cur_, next_;  // next_: the permutations' spare rows
   kernels::ContactGeometry<Space> geometry_;
   bool geometry_valid_ = false;  // geometry_ holds the current positions' values
   kernels::ContactLoads<Space> loads_;

@@ -1,5 +1,5 @@
 // The contact slots (kernels/contact_slots.hpp): rebuilt from a contact list, and updated in place after
-// contacts broke and formed, each particle's slots list its contacts in partner original id order with
+// contacts broke (and the list closed up, contact_update.hpp) and formed, each particle's slots list its contacts in partner original id order with
 // the partner's stored index (-1 - index where the particle is the contact's second): the order the
 // gather adds them in, which the reference engine's bits depend on. The expected slots are sorted here
 // from the list itself.
@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "contact_slots.hpp"
+#include "contact_update.hpp"
 #include "effect_set.hpp"
 
 namespace dustagg {
@@ -93,6 +94,19 @@ void expect_slots(const kernels::ContactSlots<Space>& slots, const std::vector<P
   }
 }
 
+// The list after the contacts at `broken` (ascending) left it and it closed up: the survivors from
+// kept = size - broken on take the broken places below kept, in order; nothing else moves.
+std::vector<Pair> closed_up(const std::vector<Pair>& pairs, const std::vector<int>& broken) {
+  const std::size_t kept = pairs.size() - broken.size();
+  std::vector<Pair> out(pairs.begin(), pairs.begin() + kept);
+  std::size_t place = 0;
+  for (std::size_t c = kept; c < pairs.size(); ++c) {
+    if (std::binary_search(broken.begin(), broken.end(), static_cast<int>(c))) continue;
+    out[broken[place++]] = pairs[c];
+  }
+  return out;
+}
+
 TEST(ContactSlots, UpdatedInPlaceAfterBreaksAndNewContactsTheyAreTheSlotsOfTheNewList) {
   std::mt19937_64 rng(7);
   const int n = 60, capacity = n * max_contacts / 2;
@@ -108,29 +122,45 @@ TEST(ContactSlots, UpdatedInPlaceAfterBreaksAndNewContactsTheyAreTheSlotsOfTheNe
     expect_slots(slots, before, s, "rebuilt");
     for (int k = 0; k < n; ++k) slots.changed(k) = 0;
 
-    // A fifth break (survivors keep their order, the broken are listed in order); then 12 new contacts
+    // A fifth break (listed in order), and the last contact in the last round, which then leaves no
+    // survivor to move; each contact's geometry rows hold its index, to be followed. Then 12 new contacts
     // are appended.
-    kernels::ViewOf<Space, int*> broken_in_order("broken_in_order", capacity);
-    int n_broken = 0;
-    std::vector<Pair> after;
+    kernels::ContactGeometry<Space> g(capacity);
+    std::vector<int> broken;
     std::set<int> touched;
     std::bernoulli_distribution breaks(0.2);
     for (std::size_t c = 0; c < before.size(); ++c) {
-      if (breaks(rng)) {
-        broken_in_order(n_broken++) = static_cast<int>(c);
+      g.distance(c) = g.radius(c) = g.normal(c, 0) = g.normal(c, 1) = g.normal(c, 2) = static_cast<double>(c);
+      a.delta_old(c) = static_cast<double>(c);
+      if (breaks(rng) || (round == 4 && c + 1 == before.size())) {
+        g.broken_in_order(static_cast<int>(broken.size())) = static_cast<int>(c);
+        broken.push_back(static_cast<int>(c));
         touched.insert(before[c].first), touched.insert(before[c].second);
         taken.erase(before[c]), --per_particle[before[c].first], --per_particle[before[c].second];
-      } else {
-        after.push_back(before[c]);
       }
     }
-    kernels::drop_broken_slots<Space>(n, n_broken, broken_in_order, slots);
-    const int base = static_cast<int>(after.size());
+    const int n_broken = static_cast<int>(broken.size());
+    kernels::drop_broken_slots<Space, FullViscoelastic>(n_broken, g.broken_in_order, a, slots);
+    const int base = kernels::close_up_contacts<Space, FullViscoelastic>(static_cast<int>(before.size()), n_broken, a, g, slots);
+    std::vector<Pair> after = closed_up(before, broken);
+    ASSERT_EQ(base, static_cast<int>(after.size()));
+    // Each contact's rows, history and geometry alike, came with it.
+    std::vector<int> came_from(after.size());
+    for (std::size_t c = 0; c < after.size(); ++c)
+      came_from[c] = static_cast<int>(std::find(before.begin(), before.end(), after[c]) - before.begin());
+    for (int c = 0; c < base; ++c) {
+      ASSERT_EQ(Pair(a.ci(c), a.cj(c)), after[c]) << "contact " << c;
+      const double from = came_from[c];
+      EXPECT_EQ(a.delta_old(c), from) << "contact " << c;
+      EXPECT_EQ(g.distance(c), from) << "contact " << c;
+      EXPECT_EQ(g.radius(c), from) << "contact " << c;
+      for (int d = 0; d < 3; ++d) EXPECT_EQ(g.normal(c, d), from) << "contact " << c;
+    }
     for (const Pair& p : new_pairs(s, 12, max_contacts, taken, per_particle, rng)) {
+      a.ci(static_cast<int>(after.size())) = p.first, a.cj(static_cast<int>(after.size())) = p.second;
       after.push_back(p);
       touched.insert(p.first), touched.insert(p.second);
     }
-    a = arrays_of(after, capacity);
     const int overfull = kernels::insert_new_slots<Space, FullViscoelastic>(base, static_cast<int>(after.size()), max_contacts, a, slots, s.id_view);
     ASSERT_EQ(overfull, 0);
     expect_slots(slots, after, s, "updated in place");
