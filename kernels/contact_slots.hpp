@@ -20,8 +20,8 @@ namespace dustagg::kernels {
 // Per particle its contacts, sorted by partner original id; beside each slot its partner's stored index,
 // encoded -1 - index where the particle is the contact's second: the gather reads its role there, the
 // neighbour search its known partners. `changed` (non-zero) flags the particles whose slots an update in
-// place changed since their free candidates were last listed (NeighbourSearch::list_free lists theirs
-// anew).
+// place changed, or whose candidates a search around the movers changed, since their free candidates were
+// last listed (NeighbourSearch::list_free lists theirs anew).
 template <class Space>
 struct ContactSlots {
   ViewOf<Space, int**> slot, partner;

@@ -432,7 +432,7 @@ class KokkosEngine final : public Engine {
   // wait.
   int find_touching_pairs() {
     const double contact_m = 2.0 * monomer_.radius_m;
-    search_.renew(n_, p_, contact_m, skin_m(), fast_mover_m_s(), step_count_);
+    search_.renew(n_, p_, contact_m, skin_m(), fast_mover_m_s(), slots_, step_count_);
     measure_contacts();
     return search_.filter(n_, p_, contact_m, slots_, geometry_.broken, step_count_);
   }
@@ -487,7 +487,7 @@ class KokkosEngine final : public Engine {
       rebuild_slots();  // a particle has more contacts than it may: the rebuild names it
       return;
     }
-    if (broken > 0 || added > 0) search_.some_slots_changed = true;
+    if (broken > 0 || added > 0) search_.some_flagged = true;
   }
 
   void measure_contacts() {

@@ -99,8 +99,8 @@ struct NeighbourSearch {
   // gap may have closed by a mover's move, not only by two slow ones' (filter).
   ViewOf<Space, int*> free_near_mover;
   // free_candidates and free_gap agree with the candidates and the contact slots (free_valid), but for
-  // the particles flagged in ContactSlots::changed where some_slots_changed.
-  bool free_valid = false, some_slots_changed = false;
+  // the particles flagged in ContactSlots::changed where some_flagged.
+  bool free_valid = false, some_flagged = false;
   // This step's new touching pairs: their number per particle (then its prefix sum) and partners.
   ViewOf<Space, int*> new_pair_count;
   ViewOf<Space, int**> new_partners;
@@ -131,7 +131,9 @@ struct NeighbourSearch {
   // may then move three quarters of the skin, not half, before the next search (it halves the searches
   // of an erosion run, docs/kernels.md). The moves of each kind are looked at only when the largest
   // alone passes half the skin (below that, no two particles can have moved a skin together).
-  void renew(int n, const ParticleViews<Space>& p, double contact_m, double skin_m, double fast_m_s, std::int64_t step) {
+  // A search around the movers flags in slots.changed the particles whose candidates it changed.
+  void renew(int n, const ParticleViews<Space>& p, double contact_m, double skin_m, double fast_m_s, const ContactSlots<Space>& slots,
+             std::int64_t step) {
     const double reach_m = contact_m + skin_m, half2 = 0.25 * skin_m * skin_m, far2 = 0.0625 * skin_m * skin_m;
     slow_move2 = largest_move2;
     if (searched() && largest_move2 == largest_move2) {  // not NaN
@@ -140,7 +142,7 @@ struct NeighbourSearch {
       slow_move2 = top.slow1;  // still a bound after a search around the movers: the slow keep their positions
       if (top.candidates_hold(skin_m, movers.gap_m)) return;
       if (movers.count > 0 && movers.count + top.far_slow <= FastMovers<Space>::max_movers) {
-        search_around_movers(n, p, reach_m, contact_m, far2, step);
+        search_around_movers(n, p, reach_m, contact_m, far2, slots.changed, step);
         return;
       }
     }
@@ -192,8 +194,11 @@ struct NeighbourSearch {
   // then can have come within 2r only if the two moved the skin together since, which the test of the
   // moves (each particle's from its own x_at_search) rules out. So the movers' search positions become
   // their present ones, every pair with a mover is dropped and found anew against the grid of the search
-  // positions, and the pairs of two others stay as the last search found them.
-  void search_around_movers(int n, const ParticleViews<Space>& p, double reach_m, double contact_m, double far2, std::int64_t step) {
+  // positions, and the pairs of two others stay as the last search found them. Only the particles whose
+  // candidates change, the movers and those with a mover among them, are flagged in `changed` for their
+  // free candidates (a few hundred of a cake, which listing every particle's again cost a third of a step).
+  void search_around_movers(int n, const ParticleViews<Space>& p, double reach_m, double contact_m, double far2,
+                            const ViewOf<Space, int*>& changed, std::int64_t step) {
     const auto x = p.x, at = x_at_search;
     const auto id = p.id, group = p.group;
     if (movers.add_far_movers(n, x, at, id, far2) > FastMovers<Space>::max_movers)
@@ -214,6 +219,7 @@ struct NeighbourSearch {
           if (!flag(id(i)))
             for (int c = 0; c < found_count(i); ++c)
               if (!flag(id(found_in(i, c)))) found_in(i, kept++) = found_in(i, c);
+          if (flag(id(i)) || kept < found_count(i)) changed(i) = 1;
           found_count(i) = kept;
         });
     const double reach2 = reach_m * reach_m;
@@ -227,6 +233,7 @@ struct NeighbourSearch {
             const int lower = id(k) < id(j) ? k : j, higher = lower == k ? j : k;
             const int u = Kokkos::atomic_fetch_add(&found_count(lower), 1);
             if (u < candidates_per_particle) found_in(lower, u) = higher;
+            Kokkos::atomic_exchange(&changed(lower), 1);
           });
         });
     int most = 0;
@@ -241,7 +248,7 @@ struct NeighbourSearch {
         },
         Kokkos::Max<int>(most));
     check_capacity(most, step);
-    free_valid = false;
+    some_flagged = true;
     ++version;
     ++searches_around_movers;
   }
@@ -278,7 +285,7 @@ struct NeighbourSearch {
   // (1e-16 of them); the pairs found are those of the full look.
   int filter(int n, const ParticleViews<Space>& p, double touch_m, const ContactSlots<Space>& slots,
              const ViewOf<Space, int>& device_count, std::int64_t step) {
-    if (!free_valid || some_slots_changed) list_free(n, touch_m, p.id, slots, /*changed_only=*/free_valid);
+    if (!free_valid || some_flagged) list_free(n, touch_m, p.id, slots, /*changed_only=*/free_valid);
     const auto x = p.x;
     const double touch2 = touch_m * touch_m, margin_m = 1e-9 * touch_m;
     // NaN: every particle is looked at. Where the movers' test has not told the slow move apart (most
@@ -323,8 +330,9 @@ struct NeighbourSearch {
 
   // Each particle's candidates that are not its contacts (a contact is known when i's slots hold j as a
   // second particle), in candidate order, their gap (free_gap, touch_m: 2r) and whether a mover is among
-  // them or the particle: of every particle after the candidates, the movers or the storage order
-  // changed, else (changed_only) of those whose slots changed.
+  // them or the particle: of every particle after a search everywhere or a reorder, else (changed_only)
+  // of those flagged in slots.changed (their slots changed in place, or a search around the movers
+  // changed their candidates).
   void list_free(int n, double touch_m, const ViewOf<Space, int*>& id, const ContactSlots<Space>& slots, bool changed_only) {
     const auto all = candidates;
     const auto all_count = candidate_count;
@@ -359,7 +367,7 @@ struct NeighbourSearch {
           near_mover(i) = mover_near;
         });
     free_valid = true;
-    some_slots_changed = false;
+    some_flagged = false;
   }
 
   // The candidates follow their particles when the storage is permuted (row k from row from(k), to the

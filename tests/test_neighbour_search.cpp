@@ -171,6 +171,8 @@ TEST(NeighbourSearch, ASearchAroundTheMoversFindsTheirPairsAtTheSearchPositions)
   kernels::NeighbourSearch<Space> search;
   search.search(n, p, 1.0, 0.25, 5.0, 0);
   ASSERT_EQ(search.movers.count, movers);
+  kernels::ContactSlots<Space> slots(n);  // no contacts: every candidate is free
+  search.list_free(n, 0.25, p.id, slots, /*changed_only=*/false);
   std::vector<Vec3> now(n), at_search(n);
   int joining = 0;
   for (int k = 0; k < n; ++k) {
@@ -184,7 +186,7 @@ TEST(NeighbourSearch, ASearchAroundTheMoversFindsTheirPairsAtTheSearchPositions)
   for (int k = 0; k < n; ++k)
     for (int d = 0; d < 3; ++d) hx(n - 1 - k, d) = now[k][d];  // stored in reverse order
   Kokkos::deep_copy(p.x, hx);
-  search.search_around_movers(n, p, 1.0, 0.25, 0.3 * 0.3, 0);
+  search.search_around_movers(n, p, 1.0, 0.25, 0.3 * 0.3, slots.changed, 0);
   const Pairs expected = brute_force(at_search, group, 1.0);
   EXPECT_EQ(candidate_pairs(search, p), expected);
   EXPECT_NE(brute_force(now, group, 1.0), expected);  // the present positions would give other pairs
@@ -198,6 +200,24 @@ TEST(NeighbourSearch, ASearchAroundTheMoversFindsTheirPairsAtTheSearchPositions)
   auto hat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.x_at_search);
   for (int k = 0; k < n; ++k)
     for (int d = 0; d < 3; ++d) ASSERT_EQ(hat(n - 1 - k, d), at_search[k][d]) << "particle " << k;
+  // Listing the free candidates of the flagged particles alone gives every particle's list, gap and
+  // mover flag as listing them all again does; and not every particle was flagged.
+  int flagged = 0;
+  for (int k = 0; k < n; ++k) flagged += slots.changed(k) != 0;
+  EXPECT_GT(flagged, movers + joining);
+  EXPECT_LT(flagged, n / 2);
+  search.list_free(n, 0.25, p.id, slots, /*changed_only=*/true);
+  const auto free_lists = [&] {
+    std::vector<std::vector<double>> out(n);
+    for (int k = 0; k < n; ++k) {
+      out[k] = {static_cast<double>(search.free_count(k)), search.free_gap(k), static_cast<double>(search.free_near_mover(k))};
+      for (int c = 0; c < search.free_count(k); ++c) out[k].push_back(search.free_candidates(k, c));
+    }
+    return out;
+  };
+  const auto flagged_only = free_lists();
+  search.list_free(n, 0.25, p.id, slots, /*changed_only=*/false);
+  EXPECT_EQ(flagged_only, free_lists());
 }
 
 // The look for new touching pairs after the particles moved since the search: every pair that touches
