@@ -16,15 +16,15 @@ KOKKOS_INLINE_FUNCTION void insert_in_order(const Slot& slot, int lo, int u, int
   slot(u) = value;
 }
 
-// Whether the elements 0 .. count - 1 stand in the order before(i, j) (a strict total order) already, so
-// that sorting them would move none.
+// How many neighbours k, k + 1 of the elements 0 .. count - 1 stand against the order before(i, j) (a
+// strict total order): none where sorting them would move nothing.
 template <class Space, class Before>
-bool in_order(int count, const Before& before) {
-  int out_of_order = 0;
+int out_of_order(int count, const Before& before) {
+  int found_out_of_order = 0;
   Kokkos::parallel_reduce(
       "dustagg::out_of_order", Kokkos::RangePolicy<Space>(0, count > 1 ? count - 1 : 0),
-      KOKKOS_LAMBDA(const int k, int& found) { found += before(k, k + 1) ? 0 : 1; }, out_of_order);
-  return out_of_order == 0;
+      KOKKOS_LAMBDA(const int k, int& found) { found += before(k, k + 1) ? 0 : 1; }, found_out_of_order);
+  return found_out_of_order;
 }
 
 template <class Space>

@@ -438,12 +438,15 @@ class KokkosEngine final : public Engine {
   }
 
   // ---- locality ------------------------------------------------------------------------------------
-  // Rows move only where the order changes: in a resting sample almost no sort moves anything, and
-  // then the sort costs two reductions instead of moving every row and rebuilding the slots.
+  // Rows move only where the order has changed in more than a few places (LocalitySort::tolerated_breaks):
+  // in a resting sample, or one hit by a few projectiles, almost no sort moves anything, and then the
+  // sort costs two reductions instead of moving every row and rebuilding the slots.
   void sort_for_locality() {
-    const bool particles_move = locality_.order_particles(n_, p_.x, p_.id, 2.0 * monomer_.radius_m);
+    using Sort = kernels::LocalitySort<Space>;
+    const bool particles_move = locality_.order_particles(n_, p_.x, p_.id, 2.0 * monomer_.radius_m, Sort::tolerated_breaks(n_));
     if (particles_move) reorder_particles();
-    const bool contacts_move = locality_.order_contacts(n_, n_contacts_, capacity_, cur_.ci, cur_.cj, p_.id);
+    const bool contacts_move =
+        locality_.order_contacts(n_, n_contacts_, capacity_, cur_.ci, cur_.cj, p_.id, Sort::tolerated_breaks(n_contacts_));
     if (contacts_move) cur_.permute(next_, locality_.contact_from, n_contacts_);  // through the spare buffer
     if (!particles_move && !contacts_move) return;
     geometry_valid_ = false;

@@ -34,6 +34,12 @@ void renumber_contacts(int n_contacts, const ViewOf<Space, int*>& ci, const View
 template <class Space>
 struct LocalitySort {
   static constexpr int interval = 50;
+  // The rows are left as they stand while at most one neighbouring pair in this many is out of order:
+  // a few rows out of place cost the passes next to nothing, and moving every row costs a few steps'
+  // worth of passes (in an erosion launch of a 1e4 cake the projectiles and a few shaken monomers put 1
+  // to 20 pairs out of order, and each such sort moved every particle and contact row).
+  static constexpr int rows_per_tolerated_break = 64;
+  static int tolerated_breaks(int rows) { return rows / rows_per_tolerated_break; }
 
   ViewOf<Space, int*> from, to;  // particle row k comes from row from(k); to is the inverse
   ViewOf<Space, int*> contact_from;  // contact row c comes from row contact_from(c)
@@ -44,10 +50,10 @@ struct LocalitySort {
   // The order along the Morton curve of the cells of width `width_m`, ties by original id: it depends on
   // the keys and ids alone, not on the order the particles came in (a resumed run, whose engine starts
   // in the original order, then stores everything as the uninterrupted one does, and so sums its
-  // energies in the same order). Returns false, with from and to left as they were, where the particles
-  // stand in that order already: a resting sample's particles keep their cells, and most of its sorts
-  // would move nothing.
-  bool order_particles(int n, const ViewOf<Space, double* [3]>& x, const ViewOf<Space, int*>& id, double width_m) {
+  // energies in the same order). Returns false, with from and to left as they were, where at most
+  // `tolerated` neighbouring pairs of particles stand out of that order (0: where they stand in it
+  // already; a resting sample's particles keep their cells, and most of its sorts would move nothing).
+  bool order_particles(int n, const ViewOf<Space, double* [3]>& x, const ViewOf<Space, int*>& id, double width_m, int tolerated) {
     const double width = width_m;
     std::int64_t lo[3];
     for (int a = 0; a < 3; ++a) {  // the lowest cell along each axis: the curve starts there
@@ -78,7 +84,7 @@ struct LocalitySort {
     const auto before = KOKKOS_LAMBDA(const int a, const int b) {
       return key_of(a) < key_of(b) || (key_of(a) == key_of(b) && id(a) < id(b));
     };
-    if (in_order<Space>(n, before)) return false;
+    if (out_of_order<Space>(n, before) <= tolerated) return false;
     // n bins over the keys' range (a monotone map, so bins follow the keys), then by key and id.
     const double bins_per_key = n / (static_cast<double>(largest_key) + 1.0);
     const int last_bin = n - 1;
@@ -100,20 +106,18 @@ struct LocalitySort {
 
   // The contacts (first particle ci, second cj, both stored indices) by their first particle, ties by the
   // partner's original id; capacity: the contact arrays' extent. Returns false, with contact_from left as
-  // it was, where the contacts stand in that order already (no contact was made since the last sort and
-  // no particle moved).
+  // it was, where at most `tolerated` neighbouring pairs of contacts stand out of that order (0: where they
+  // stand in it already: no contact was made or moved since the last sort, and no particle moved).
   bool order_contacts(int n, int n_contacts, int capacity, const ViewOf<Space, int*>& ci, const ViewOf<Space, int*>& cj,
-                      const ViewOf<Space, int*>& id) {
+                      const ViewOf<Space, int*>& id, int tolerated) {
     ensure_extent(contact_from, "contact_order", capacity);
     if (n_contacts == 0) return false;
     ensure_extent(partner_id, "contact_partner_id", capacity);
     const auto partner = partner_id;
     Kokkos::parallel_for(
         "dustagg::partner_ids", Kokkos::RangePolicy<Space>(0, n_contacts), KOKKOS_LAMBDA(const int c) { partner(c) = id(cj(c)); });
-    if (in_order<Space>(n_contacts, KOKKOS_LAMBDA(const int a, const int b) {
-          return ci(a) < ci(b) || (ci(a) == ci(b) && partner(a) < partner(b));
-        }))
-      return false;
+    const auto before = KOKKOS_LAMBDA(const int a, const int b) { return ci(a) < ci(b) || (ci(a) == ci(b) && partner(a) < partner(b)); };
+    if (out_of_order<Space>(n_contacts, before) <= tolerated) return false;
     // One bin per first particle, then by the partner's id.
     contact_sort.sort(n_contacts, capacity, n, KOKKOS_LAMBDA(const int c) { return ci(c); });
     contact_sort.order_within_bins(n, KOKKOS_LAMBDA(const int a, const int b) { return partner(a) < partner(b); });

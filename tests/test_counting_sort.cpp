@@ -115,7 +115,7 @@ TEST(CountingSort, TheLocalitySortOrdersParticlesByCellThenIdAndContactsByFirstP
   const std::vector<int>& ids = sample.ids;
   const auto id = device_copy(ids, "id");
   kernels::LocalitySort<Space> locality;
-  ASSERT_TRUE(locality.order_particles(n, positions_of(x), id, 1.0));  // cells of 1: about two particles each
+  ASSERT_TRUE(locality.order_particles(n, positions_of(x), id, 1.0, 0));  // cells of 1: about two particles each
   // The expected order from the definition: Morton key of the cell (all cells are at 0..5, so the
   // lowest cell is 0), then original id.
   const auto key = [&](int k) {
@@ -139,19 +139,20 @@ TEST(CountingSort, TheLocalitySortOrdersParticlesByCellThenIdAndContactsByFirstP
     while (ci[c] == cj[c] || !made.insert({ci[c], cj[c]}).second);
   }
   const int n_contacts = 800;  // of a capacity of 900
-  locality.order_contacts(n, n_contacts, 900, device_copy(ci, "ci"), device_copy(cj, "cj"), id);
+  locality.order_contacts(n, n_contacts, 900, device_copy(ci, "ci"), device_copy(cj, "cj"), id, 0);
   EXPECT_EQ(first(locality.contact_from, n_contacts), contacts_in_order(ci, cj, ids, n_contacts));
 }
 
 // A sort of rows that stand in order already reports that nothing moves and leaves its orders as they
-// were (the engine then moves no row); one pair out of order, by cell or only by id, and it sorts.
+// were (the engine then moves no row); one pair out of order, by cell or only by id, and it sorts, unless
+// that one is tolerated.
 TEST(CountingSort, TheLocalitySortSaysWhenNoRowWouldMove) {
   const int n = 400;
   const Scattered sample = scattered(n, 11);
   const std::vector<double>& x = sample.x;
   const std::vector<int>& ids = sample.ids;
   kernels::LocalitySort<Space> locality;
-  ASSERT_TRUE(locality.order_particles(n, positions_of(x), device_copy(ids, "id"), 1.0));
+  ASSERT_TRUE(locality.order_particles(n, positions_of(x), device_copy(ids, "id"), 1.0, 0));
   const std::vector<int> from = first(locality.from, n);
   // The rows as that sort stores them.
   std::vector<double> stored_x(3 * n);
@@ -160,7 +161,7 @@ TEST(CountingSort, TheLocalitySortSaysWhenNoRowWouldMove) {
     stored_ids[k] = ids[from[k]];
     for (int d = 0; d < 3; ++d) stored_x[3 * k + d] = x[3 * from[k] + d];
   }
-  EXPECT_FALSE(locality.order_particles(n, positions_of(stored_x), device_copy(stored_ids, "id"), 1.0));
+  EXPECT_FALSE(locality.order_particles(n, positions_of(stored_x), device_copy(stored_ids, "id"), 1.0, 0));
   EXPECT_EQ(first(locality.from, n), from) << "a sort that moves nothing rewrote the order";
 
   const auto cell = [&](int k, int d) { return static_cast<int>(stored_x[3 * k + d]); };
@@ -176,7 +177,11 @@ TEST(CountingSort, TheLocalitySortSaysWhenNoRowWouldMove) {
     std::vector<int> expected(n);
     std::iota(expected.begin(), expected.end(), 0);
     std::swap(expected[k], expected[k + 1]);
-    EXPECT_TRUE(locality.order_particles(n, positions_of(swapped_x), device_copy(swapped_ids, "id"), 1.0)) << "tie " << tie;
+    // One neighbouring pair out of order: left as it stands where one is tolerated, sorted where none is.
+    const std::vector<int> last_order = first(locality.from, n);
+    EXPECT_FALSE(locality.order_particles(n, positions_of(swapped_x), device_copy(swapped_ids, "id"), 1.0, 1)) << "tie " << tie;
+    EXPECT_EQ(first(locality.from, n), last_order) << "tie " << tie << ": a sort that moves nothing rewrote the order";
+    EXPECT_TRUE(locality.order_particles(n, positions_of(swapped_x), device_copy(swapped_ids, "id"), 1.0, 0)) << "tie " << tie;
     EXPECT_EQ(first(locality.from, n), expected) << "tie " << tie;
   }
 
@@ -190,8 +195,9 @@ TEST(CountingSort, TheLocalitySortSaysWhenNoRowWouldMove) {
   const int n_contacts = static_cast<int>(sorted_ci.size());
   sorted_ci.push_back(0), sorted_cj.push_back(n - 1);  // a contact made since: first particle 0, at the end
   const int capacity = n_contacts + 1;
-  EXPECT_FALSE(locality.order_contacts(n, n_contacts, capacity, device_copy(sorted_ci, "ci"), device_copy(sorted_cj, "cj"), stored_id));
-  ASSERT_TRUE(locality.order_contacts(n, n_contacts + 1, capacity, device_copy(sorted_ci, "ci"), device_copy(sorted_cj, "cj"), stored_id));
+  EXPECT_FALSE(locality.order_contacts(n, n_contacts, capacity, device_copy(sorted_ci, "ci"), device_copy(sorted_cj, "cj"), stored_id, 0));
+  EXPECT_FALSE(locality.order_contacts(n, n_contacts + 1, capacity, device_copy(sorted_ci, "ci"), device_copy(sorted_cj, "cj"), stored_id, 1));
+  ASSERT_TRUE(locality.order_contacts(n, n_contacts + 1, capacity, device_copy(sorted_ci, "ci"), device_copy(sorted_cj, "cj"), stored_id, 0));
   EXPECT_EQ(first(locality.contact_from, n_contacts + 1), contacts_in_order(sorted_ci, sorted_cj, stored_ids, n_contacts + 1));
 }
 
