@@ -264,20 +264,21 @@ void append_new_contacts(const PairPhysics& s, int n, int base, const ParticleVi
         sum += here;
       });
   const auto peak = g.peak_compression;
+  // One thread a new pair (a step makes a handful, of thousands of particles): pair k is particle i's,
+  // for the i whose offsets count(i) <= k < count(i + 1), found by a binary search in the offsets.
   Kokkos::parallel_for(
-      "dustagg::create_contacts", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
-        for (int k = count(i); k < count(i + 1); ++k) {
-          const int j = partners(i, k - count(i)), c = base + k;
-          const double compression = measure(x, i, j, c, g, law, r);
-          raise_peak(peak, compression);
-          const Vec3 normal = row(g.normal, c);
-          a.ci(c) = i, a.cj(c) = j;
-          set_row(a.normal_old, c, normal);
-          a.delta_old(c) = initial ? compression : 2.0 * r - (row(x_old, i) - row(x_old, j)).norm();
-          a.is_new(c) = initial ? 0 : 1;
-          a.store_history(c, new_contact_history(quat(q, i), quat(q, j), normal));
-          if (Fx::damping_history) a.damping_old(c) = 0.0;
-        }
+      "dustagg::create_contacts", Kokkos::RangePolicy<Space>(0, search.n_new_pairs), KOKKOS_LAMBDA(const int k) {
+        const int i = count_below(count, n + 1, k + 1) - 1;
+        const int j = partners(i, k - count(i)), c = base + k;
+        const double compression = measure(x, i, j, c, g, law, r);
+        raise_peak(peak, compression);
+        const Vec3 normal = row(g.normal, c);
+        a.ci(c) = i, a.cj(c) = j;
+        set_row(a.normal_old, c, normal);
+        a.delta_old(c) = initial ? compression : 2.0 * r - (row(x_old, i) - row(x_old, j)).norm();
+        a.is_new(c) = initial ? 0 : 1;
+        a.store_history(c, new_contact_history(quat(q, i), quat(q, j), normal));
+        if (Fx::damping_history) a.damping_old(c) = 0.0;
       });
 }
 
