@@ -28,8 +28,8 @@ struct ContactGeometry {
   // takes is measured here, and a measurement raises it by an atomic max only where it exceeds it (after
   // the first steps, almost never), so a step neither waits for it nor launches a kernel for it.
   ViewOf<Space, double> peak_compression;
-  // The contacts that broke at the last update, in order (their indices before it): the losses are
-  // booked and the slots renumbered from them, not from a pass over every contact.
+  // The contacts that broke at the last update, in order (their indices before it), listed in one pass
+  // over the distances: their losses are booked, their slots dropped and the list closed up from them.
   ViewOf<Space, int*> broken_in_order;
   // The rows uncleared, as ContactArrays's: a contact is measured before its geometry is read.
   explicit ContactGeometry(int capacity = 0)
@@ -234,7 +234,7 @@ int close_up_contacts(int n_contacts, int n_broken, const ContactArrays<Space, F
         if (final) {
           const int place = broken(moved);
           a.copy_to(c, a, place);
-          for (int d = 0; d < 3; ++d) g.normal(place, d) = g.normal(c, d);
+          set_row(g.normal, place, row(g.normal, c));
           g.distance(place) = g.distance(c), g.radius(place) = g.radius(c);
           renumber_slots(a, slots, place);
         }
