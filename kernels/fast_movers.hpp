@@ -14,7 +14,9 @@
 // When the test fails, the search need not be done everywhere: every particle that has moved a quarter
 // of a skin or more since its search position joins the movers, and the movers alone are searched again
 // (NeighbourSearch::renew and search_around_movers), their moves starting from zero; the others have
-// each moved less than a quarter skin, so no two of them can have met unseen.
+// each moved less than a quarter skin, so no two of them can have met unseen. Then those of them that
+// are slow count as slow again (keep_fast_movers): else the movers gather every particle that once
+// drifted a quarter skin, until they pass max_movers and the search is done everywhere.
 #pragma once
 
 #include <algorithm>
@@ -74,7 +76,10 @@ namespace dustagg::kernels {
 
 template <class Space>
 struct FastMovers {
-  static constexpr int max_movers = 256;  // more: no particle is a mover (the gap would cost too much)
+  // More: no particle is a mover (the gap, a pass over their pairs, would cost too much), and a failed
+  // test searches everywhere. A search everywhere costs a 1e4 cake about 5 ms, the gap of 512 movers
+  // (131 000 pairs) well under one (docs/kernels.md, "Movers that slow down count as slow again").
+  static constexpr int max_movers = 512;
 
   ViewOf<Space, int*> is_mover;  // by original id: 1 for a mover
   ViewOf<Space, int*> movers;    // their stored indices at the search
@@ -98,6 +103,22 @@ struct FastMovers {
     measure_gap(p.x, p.group, reach_m, contact_m);
   }
 
+  // After a search around the movers (joined by the particles that moved far): the movers slower than
+  // fast_m_s count as slow again, their moves starting from zero at their new search positions x_search,
+  // and the gap is measured anew. Movers are only demoted, never others promoted: every candidate list
+  // holding a mover was listed again by that search, so the free lists' mover flags (list_free) follow.
+  void keep_fast_movers(int n, const ParticleViews<Space>& p, const ViewOf<Space, double* [3]>& x_search, double reach_m,
+                        double contact_m, double fast_m_s) {
+    const auto flag = is_mover;
+    const auto v = p.v, id = p.id;
+    const double fast2 = fast_m_s * fast_m_s;
+    // Each row reads its own flag before list() rewrites it (the ids are a permutation of the rows).
+    count = list(n, id, KOKKOS_LAMBDA(const int k) {
+      return flag(id(k)) != 0 && v(k, 0) * v(k, 0) + v(k, 1) * v(k, 1) + v(k, 2) * v(k, 2) > fast2;
+    });
+    measure_gap(x_search, p.group, reach_m, contact_m);
+  }
+
   // The movers joined by the particles that moved far2 (squared) or more since x_search, listed at their
   // present stored indices (a locality sort moves them); returns how many there are now.
   int add_far_movers(int n, const ViewOf<Space, double* [3]>& x, const ViewOf<Space, double* [3]>& x_search,
@@ -117,13 +138,18 @@ struct FastMovers {
     const int m = count;
     const double reach2 = reach_m * reach_m;
     double closest2 = std::numeric_limits<double>::infinity();
+    // Mover u against the movers after it: each pair once, without dividing a pair index into two.
     Kokkos::parallel_reduce(
-        "dustagg::mover_gap", Kokkos::RangePolicy<Space>(0, m * m),
-        KOKKOS_LAMBDA(const int t, double& least) {
-          const int a = listed(t / m), b = listed(t % m);
-          if (t / m >= t % m || group(a) != group(b)) return;
-          const double d2 = (row(x, a) - row(x, b)).squaredNorm();
-          if (d2 >= reach2 && d2 < least) least = d2;  // (a NaN position stops the run at the corrector)
+        "dustagg::mover_gap", Kokkos::RangePolicy<Space>(0, m - 1),
+        KOKKOS_LAMBDA(const int u, double& least) {
+          const int a = listed(u);
+          const Vec3 xa = row(x, a);
+          for (int v = u + 1; v < m; ++v) {
+            const int b = listed(v);
+            if (group(a) != group(b)) continue;
+            const double d2 = (xa - row(x, b)).squaredNorm();
+            if (d2 >= reach2 && d2 < least) least = d2;  // (a NaN position stops the run at the corrector)
+          }
         },
         Kokkos::Min<double>(closest2));
     gap_m = std::sqrt(closest2) - contact_m;

@@ -141,8 +141,8 @@ struct NeighbourSearch {
       const TopMoves top = movers.top_moves(n, p.x, x_at_search, p.id, far2);
       slow_move2 = top.slow1;  // still a bound after a search around the movers: the slow keep their positions
       if (top.candidates_hold(skin_m, movers.gap_m)) return;
-      if (movers.count > 0 && movers.count + top.far_slow <= FastMovers<Space>::max_movers) {
-        search_around_movers(n, p, reach_m, contact_m, far2, slots.changed, step);
+      if (movers.count + top.far_slow <= FastMovers<Space>::max_movers) {
+        search_around_movers(n, p, reach_m, contact_m, fast_m_s, far2, slots.changed, step);
         return;
       }
     }
@@ -197,7 +197,7 @@ struct NeighbourSearch {
   // positions, and the pairs of two others stay as the last search found them. Only the particles whose
   // candidates change, the movers and those with a mover among them, are flagged in `changed` for their
   // free candidates (a few hundred of a cake, which listing every particle's again cost a third of a step).
-  void search_around_movers(int n, const ParticleViews<Space>& p, double reach_m, double contact_m, double far2,
+  void search_around_movers(int n, const ParticleViews<Space>& p, double reach_m, double contact_m, double fast_m_s, double far2,
                             const ViewOf<Space, int*>& changed, std::int64_t step) {
     const auto x = p.x, at = x_at_search;
     const auto id = p.id, group = p.group;
@@ -209,7 +209,6 @@ struct NeighbourSearch {
         "dustagg::movers_to_search", Kokkos::RangePolicy<Space>(0, movers.count), KOKKOS_LAMBDA(const int m) {
           set_row(at, listed(m), row(x, listed(m)));
         });
-    movers.measure_gap(at, group, reach_m, contact_m);
     const CellGrid<Space> grid = bin(n, group, reach_m);
     const auto found_in = candidates;
     const auto found_count = candidate_count;
@@ -248,6 +247,7 @@ struct NeighbourSearch {
         },
         Kokkos::Max<int>(most));
     check_capacity(most, step);
+    movers.keep_fast_movers(n, p, at, reach_m, contact_m, fast_m_s);
     some_flagged = true;
     ++version;
     ++searches_around_movers;

@@ -186,7 +186,7 @@ TEST(NeighbourSearch, ASearchAroundTheMoversFindsTheirPairsAtTheSearchPositions)
   for (int k = 0; k < n; ++k)
     for (int d = 0; d < 3; ++d) hx(n - 1 - k, d) = now[k][d];  // stored in reverse order
   Kokkos::deep_copy(p.x, hx);
-  search.search_around_movers(n, p, 1.0, 0.25, 0.3 * 0.3, slots.changed, 0);
+  search.search_around_movers(n, p, 1.0, 0.25, 5.0, 0.3 * 0.3, slots.changed, 0);
   const Pairs expected = brute_force(at_search, group, 1.0);
   EXPECT_EQ(candidate_pairs(search, p), expected);
   EXPECT_NE(brute_force(now, group, 1.0), expected);  // the present positions would give other pairs
@@ -195,7 +195,10 @@ TEST(NeighbourSearch, ASearchAroundTheMoversFindsTheirPairsAtTheSearchPositions)
   EXPECT_GT(mover_pairs, 5);
   EXPECT_GT(slow_first, 5);
   EXPECT_EQ(search.searches_around_movers, 1);
-  EXPECT_EQ(search.movers.count, movers + joining);
+  // Those that joined are slow and count as slow again; the fast ones stay movers.
+  EXPECT_EQ(search.movers.count, movers);
+  auto flags = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.movers.is_mover);
+  for (int k = 0; k < n; ++k) ASSERT_EQ(flags(k) != 0, is_mover(k)) << "particle " << k;
   // The movers' search positions are their present ones, the others' are kept.
   auto hat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.x_at_search);
   for (int k = 0; k < n; ++k)
