@@ -126,12 +126,21 @@ void kokkos_rebuild(benchmark::State& state, const std::string& kind) {
 }
 
 // Full steps on a cake; for the erosion launch also the driver's check (Engine::observe) every
-// StoppingRule::check_every_s of simulated time, its cost spread over the steps between checks.
+// StoppingRule::check_every_s of simulated time, its cost spread over the steps between checks. The
+// launch is timed from when its projectiles reach the cake: its flight (H_inj / v, 1700 steps) is stepped
+// untimed first, because a run spends 0.3 % of its time (H_inj / v + 120 us) in flight, and the steps
+// after the impacts cost more (at 1e4, 0.49 ms a step over the first 12 000 steps against 0.42 over the
+// first 2400, most of them in flight, at 60197b1).
 template <class Space>
 void kokkos_cake(benchmark::State& state, CakeScene scene) {
   const auto [config, particles] = cake_scene(state.range(0), scene);
   KokkosEngine<Space, FullViscoelastic> engine(config, particles, "bench");
   const std::int64_t check_steps = std::llround(StoppingRule().check_every_s / config.dt_s);
+  if (scene == CakeScene::erosion_launch) {
+    const ProjectileOptions options;
+    const std::int64_t flight_steps = std::llround(std::ceil(options.injection_m / options.speed_m_s / config.dt_s));
+    for (std::int64_t k = 0; k < flight_steps; ++k) engine.step();
+  }
   for (auto _ : state) {
     engine.step();
     if (scene == CakeScene::erosion_launch && engine.step_count() % check_steps == 0) benchmark::DoNotOptimize(engine.observe());
