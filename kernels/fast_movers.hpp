@@ -110,7 +110,8 @@ struct FastMovers {
   void keep_fast_movers(int n, const ParticleViews<Space>& p, const ViewOf<Space, double* [3]>& x_search, double reach_m,
                         double contact_m, double fast_m_s) {
     const auto flag = is_mover;
-    const auto v = p.v, id = p.id;
+    const auto v = p.v;
+    const auto id = p.id;
     const double fast2 = fast_m_s * fast_m_s;
     // Each row reads its own flag before list() rewrites it (the ids are a permutation of the rows).
     count = list(n, id, KOKKOS_LAMBDA(const int k) {
