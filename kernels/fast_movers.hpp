@@ -86,13 +86,18 @@ struct FastMovers {
   int count = 0;
   double gap_m = std::numeric_limits<double>::infinity();
 
+  // Whether row k's speed (velocities v) exceeds the one whose square is fast2: a mover's speed.
+  KOKKOS_INLINE_FUNCTION static bool faster(const ViewOf<Space, double* [3]>& v, int k, double fast2) {
+    return v(k, 0) * v(k, 0) + v(k, 1) * v(k, 1) + v(k, 2) * v(k, 2) > fast2;
+  }
+
   // Marks the particles faster than fast_m_s at the search (positions x) and measures their gap (reach_m:
   // the candidates' 2r + skin; contact_m: 2r).
   void classify(int n, const ParticleViews<Space>& p, double reach_m, double contact_m, double fast_m_s) {
     ensure_extent(is_mover, "is_mover", n), ensure_extent(movers, "movers", max_movers);
     const auto v = p.v;
     const double fast2 = fast_m_s * fast_m_s;
-    const int found = list(n, p.id, KOKKOS_LAMBDA(const int k) { return v(k, 0) * v(k, 0) + v(k, 1) * v(k, 1) + v(k, 2) * v(k, 2) > fast2; });
+    const int found = list(n, p.id, KOKKOS_LAMBDA(const int k) { return faster(v, k, fast2); });
     if (found > max_movers) {
       Kokkos::deep_copy(is_mover, 0);
       count = 0;
@@ -114,9 +119,7 @@ struct FastMovers {
     const auto id = p.id;
     const double fast2 = fast_m_s * fast_m_s;
     // Each row reads its own flag before list() rewrites it (the ids are a permutation of the rows).
-    count = list(n, id, KOKKOS_LAMBDA(const int k) {
-      return flag(id(k)) != 0 && v(k, 0) * v(k, 0) + v(k, 1) * v(k, 1) + v(k, 2) * v(k, 2) > fast2;
-    });
+    count = list(n, id, KOKKOS_LAMBDA(const int k) { return flag(id(k)) != 0 && faster(v, k, fast2); });
     measure_gap(x_search, p.group, reach_m, contact_m);
   }
 
