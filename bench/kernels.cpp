@@ -57,6 +57,9 @@ const Sample& cake(std::int64_t n) {
 
 enum class CakeScene { static_cake, static_in_walls, erosion_launch };
 
+// The paper's calibration barrage: 100 monomers at 15 m/s, normal incidence (the defaults).
+ProjectileOptions calibration_barrage() { return ProjectileOptions(); }
+
 // The cake alone, in its walls, or with the walls and the paper's 100 projectiles at 15 m/s.
 std::pair<EngineConfig, Particles> cake_scene(std::int64_t n, CakeScene scene) {
   const Sample& s = cake(n);
@@ -65,7 +68,7 @@ std::pair<EngineConfig, Particles> cake_scene(std::int64_t n, CakeScene scene) {
   Particles p;
   for (const Vec3& x : s.position_m) p.add(x, Vec3::Zero());
   if (scene == CakeScene::static_cake) return {config, p};
-  ProjectileOptions options;  // the paper's calibration: 100 monomers at 15 m/s, normal incidence
+  const ProjectileOptions options = calibration_barrage();
   config.walls = erosion_walls(body, silicate(), options).walls;
   if (scene == CakeScene::erosion_launch) {
     const Projectiles projectiles = place_projectiles(body, silicate(), options);
@@ -137,8 +140,8 @@ void kokkos_cake(benchmark::State& state, CakeScene scene) {
   KokkosEngine<Space, FullViscoelastic> engine(config, particles, "bench");
   const std::int64_t check_steps = std::llround(StoppingRule().check_every_s / config.dt_s);
   if (scene == CakeScene::erosion_launch) {
-    const ProjectileOptions options;
-    const std::int64_t flight_steps = std::llround(std::ceil(options.injection_m / options.speed_m_s / config.dt_s));
+    const ProjectileOptions options = calibration_barrage();
+    const auto flight_steps = static_cast<std::int64_t>(std::ceil(options.injection_m / options.speed_m_s / config.dt_s));
     for (std::int64_t k = 0; k < flight_steps; ++k) engine.step();
   }
   for (auto _ : state) {
