@@ -64,6 +64,22 @@ TEST(ErosionCount, AggregateFragmentsOfNineAndTenSitOnEachSideOfTheThreshold) {
   EXPECT_DOUBLE_EQ(at_twelve.epsilon, 19.0);          // nothing big enough is left
 }
 
+TEST(ErosionCount, FragmentSizesListEveryComponentLargestFirstAndBouncedProjectilesApart) {
+  // Target 0-14: a body of 10 (0-9) holding projectile 15, a piece of 3 (10-12) with projectile 16, and
+  // two loose monomers (13, 14). Projectile monomers 17-18 bounced as a pair, 19 bounced alone, and 20
+  // never arrived (unresolved: in neither list).
+  ErosionGraph g = chain_graph(15, 6, false);
+  for (int k = 0; k < 9; ++k) g.contacts.emplace_back(k, k + 1);
+  g.contacts.insert(g.contacts.end(), {{9, 15}, {10, 11}, {11, 12}, {12, 16}, {17, 18}});
+  g.unresolved.assign(g.n_monomers, 0);
+  g.unresolved[20] = 1;
+  const ErosionCount c = count_erosion(g, 10);
+  EXPECT_EQ(c.target_fragment_sizes, (std::vector<std::size_t>{11, 4, 1, 1}));
+  EXPECT_EQ(c.bounced_fragment_sizes, (std::vector<std::size_t>{2, 1}));
+  EXPECT_EQ(c.bounced_projectile, 3u);
+  EXPECT_EQ(c.unresolved_projectile, 1u);
+}
+
 const Material mat = silicate();
 
 TargetBody compact_aggregate() {

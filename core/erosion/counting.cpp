@@ -45,11 +45,16 @@ ErosionCount count_erosion(const ErosionGraph& g, int size_threshold, std::vecto
     in_body[k] = g.cake ? static_cast<int>(k) == c.wall_label : c.size[k] >= static_cast<std::size_t>(size_threshold);
   std::vector<char> has_target(c.size.size(), 0);
   for (std::size_t p = 0; p < g.n_target; ++p) has_target[c.label[p]] = 1;
+  std::vector<char> unresolved(c.size.size(), 0);
+  for (std::size_t p = g.n_target; p < g.n_monomers && !g.unresolved.empty(); ++p) unresolved[c.label[p]] |= g.unresolved[p];
   ErosionCount out;
   for (std::size_t k = 0; k < c.size.size(); ++k) {
     if (in_body[k]) out.n_body += c.size[k];
     else ++out.fragments;
+    if (has_target[k]) out.target_fragment_sizes.push_back(c.size[k]);
+    else if (!unresolved[k]) out.bounced_fragment_sizes.push_back(c.size[k]);
   }
+  for (auto* sizes : {&out.target_fragment_sizes, &out.bounced_fragment_sizes}) std::sort(sizes->rbegin(), sizes->rend());
   out.n_largest = g.cake ? (c.wall_label >= 0 ? c.size[c.wall_label] : 0) : *std::max_element(c.size.begin(), c.size.end());
   for (std::size_t p = 0; p < g.n_monomers; ++p) {
     const bool body = in_body[c.label[p]];

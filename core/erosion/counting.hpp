@@ -28,6 +28,10 @@ struct ErosionCount {
   std::size_t accreted_projectile = 0; // projectile monomers in the body
   std::size_t bounced_projectile = 0;  // projectile monomers that hit and left in fragments without target monomers
   std::size_t unresolved_projectile = 0;  // projectile monomers that never reached the target (still on their way)
+  // Monomers per connected component, largest first: those holding target monomers (the body's among
+  // them), and those of projectile monomers only that hit and left, whatever their size (a projectile that
+  // stays whole counts in the body at or above the threshold; unresolved ones are not listed).
+  std::vector<std::size_t> target_fragment_sizes, bounced_fragment_sizes;
 };
 
 // Component label per monomer (union-find over the contacts), and for cakes the label of the walls

@@ -28,6 +28,20 @@ const std::string& ResultRow::text(const std::string& column) const {
   throw std::out_of_range(fmt::format("result column '{}' is missing or not text", column));
 }
 
+namespace {
+// Sizes, largest first, as "size:count" pairs: {1097, 3, 1, 1} -> "1097:1 3:1 1:2" (empty: "").
+std::string size_distribution(const std::vector<std::size_t>& sizes_largest_first) {
+  std::string out;
+  for (std::size_t k = 0; k < sizes_largest_first.size();) {
+    std::size_t same = k;
+    while (same < sizes_largest_first.size() && sizes_largest_first[same] == sizes_largest_first[k]) ++same;
+    out += fmt::format("{}{}:{}", out.empty() ? "" : " ", sizes_largest_first[k], same - k);
+    k = same;
+  }
+  return out;
+}
+}  // namespace
+
 std::vector<ResultRow> result_rows(const Sweep& s, const SweepRun& run, const ExperimentResult& result, const std::string& backend) {
   const SweepVariant& variant = s.variants[run.variant];
   const std::string damping = name_of(variant.effects.damping);
@@ -61,6 +75,8 @@ std::vector<ResultRow> result_rows(const Sweep& s, const SweepRun& run, const Ex
                  {"accreted_projectile_monomers", count(b.count.accreted_projectile)},
                  {"bounced_projectile_monomers", count(b.count.bounced_projectile)},
                  {"unresolved_projectile_monomers", count(b.count.unresolved_projectile)},
+                 {"fragment_sizes", size_distribution(b.count.target_fragment_sizes)},
+                 {"bounced_fragment_sizes", size_distribution(b.count.bounced_fragment_sizes)},
                  {"ended_by", std::string(b.stopped_by_rule ? "stopping_rule" : "max_duration")},
                  {"steps", count(b.steps)},
                  {"simulated_time_s", n(b.simulated_time_s)},

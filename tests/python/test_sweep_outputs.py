@@ -23,6 +23,9 @@ def test_projectiles_that_never_arrive_are_unresolved_and_left_out_of_the_fits(d
     assert set(table["ended_by"]) == {"max_duration"}
     assert set(table["unresolved_projectile_monomers"]) == {2.0}  # both projectiles of every barrage
     assert set(table["bounced_projectile_monomers"]) == {0.0}
+    # Nothing arrived: each target is one piece, and the unresolved projectiles are listed nowhere.
+    assert all(dustagg.fragment_sizes(text) == [int(n)] for text, n in zip(table["fragment_sizes"], table["n_target"]))
+    assert all(dustagg.fragment_sizes(text) == [] for text in table["bounced_fragment_sizes"])
     assert "4 barrage(s) left out of the fits" in done.stderr and "run.fit_unresolved" in done.stderr
     (fit,) = dustagg.read_fits(tmp_path / "out").epsilon
     assert fit.rows_left_out == 4 and not fit.has_line and "never arrived" in fit.note

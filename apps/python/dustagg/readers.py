@@ -105,6 +105,16 @@ def _results_from_run_files(files: Iterable[Path]) -> Table:
     return Table({name: _column(cells[name]) for name in names})
 
 
+def fragment_sizes(distribution: str) -> List[int]:
+    """The sizes of a results cell such as ``fragment_sizes`` ("size:count" pairs, largest first), one per
+    fragment: "1097:1 3:1 1:2" -> [1097, 3, 1, 1]."""
+    sizes: List[int] = []
+    for pair in distribution.split():
+        size, count = pair.split(":")
+        sizes.extend([int(size)] * int(count))
+    return sizes
+
+
 def read_results(path: PathLike) -> Table:
     """The results table of a sweep: ``results.h5``, ``results.csv``, or a sweep's output directory
     (its ``results.h5``, else ``results.csv``, else the finished runs' ``runs/*.json``, so that a
