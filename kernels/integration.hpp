@@ -76,11 +76,21 @@ double predict(const VerletFactors& s, int n, const ParticleViews<Space>& p, con
 
 // What the corrector tells the host: the lowest stored index of a particle whose position or velocity
 // is not finite (n or more: none; a Min reducer starts from the largest int), and the largest squared
-// move since x_search of the next step's prediction, so that the next step need not wait for it.
+// move since x_search of the next step's prediction, so that the next step need not wait for it; and
+// whether it also measured the largest move of each block of rows (correct_in_lanes).
 struct Corrected {
   int first_non_finite;
   double next_move2;
+  bool moves_by_block = false;
 };
+
+// The corrector in lanes measures the moves per block of this many consecutive rows (a multiple of
+// lane_count, so that its batches are those of a pass over single batches): the look for new touching
+// pairs bounds a particle's partners' moves by their blocks' (neighbour_search.hpp). Storage follows a
+// Morton curve, so a block is a compact piece of the sample, and 64 rows keep 93 % of a cake's particles
+// with all their free candidates in their own block (the 1e5 erosion launch).
+inline constexpr int rows_per_move_block = 64;
+KOKKOS_INLINE_FUNCTION int move_blocks(int n) { return (n + rows_per_move_block - 1) / rows_per_move_block; }
 
 // One particle's correction, or a batch's in lanes, and the next step's prediction made in the same pass
 // (its x_old, v and F_old are this step's x, v and F): v and omega from the old and new forces and
@@ -133,26 +143,32 @@ struct Correction {
 };
 
 // The host form of correct where particles go in lanes (lane_batch.hpp): batches of lane_count particles
-// in SIMD lanes, the last, incomplete one particle by particle.
-template <class Space, class Loads>
-Corrected correct_in_lanes(int n, const Correction<Space, Loads>& particle) {
-  Corrected out{n, 0.0};
+// in SIMD lanes, the last, incomplete one particle by particle, a block of rows_per_move_block rows at a
+// time, whose largest move (m, the root of the largest squared one) goes into block_move_m.
 #if defined(DUSTAGG_HOST_LANES)
-  const int batches = (n + lane_count - 1) / lane_count;
+static_assert(rows_per_move_block % lane_count == 0, "a block of rows holds whole batches of lanes");
+#endif
+template <class Space, class Loads>
+Corrected correct_in_lanes(int n, const Correction<Space, Loads>& particle, const ViewOf<Space, double*>& block_move_m) {
+  Corrected out{n, 0.0, true};
+#if defined(DUSTAGG_HOST_LANES)
   Kokkos::parallel_reduce(
-      "dustagg::correct_in_lanes", Kokkos::RangePolicy<Space>(0, batches),
-      [=](const int b, int& lowest, double& most) {
-        const int k0 = b * lane_count;
-        if (k0 + lane_count <= n) {
-          const Lanes d2 = particle(LaneBatch{k0}, lowest);
-          for (int l = 0; l < lane_count; ++l) raise_move(d2[l], most);
-        } else {
-          for (int k = k0; k < n; ++k) raise_move(particle(k, lowest), most);
+      "dustagg::correct_in_lanes", Kokkos::RangePolicy<Space>(0, move_blocks(n)),
+      [=](const int block, int& lowest, double& most) {
+        const int end = block * rows_per_move_block + rows_per_move_block < n ? block * rows_per_move_block + rows_per_move_block : n;
+        double block_most = 0.0;
+        int k = block * rows_per_move_block;
+        for (; k + lane_count <= end; k += lane_count) {
+          const Lanes d2 = particle(LaneBatch{k}, lowest);
+          for (int l = 0; l < lane_count; ++l) raise_move(d2[l], block_most);
         }
+        for (; k < end; ++k) raise_move(particle(k, lowest), block_most);
+        block_move_m(block) = kokkos_math::sqrt(block_most);
+        raise_move(block_most, most);
       },
       Kokkos::Min<int>(out.first_non_finite), Kokkos::Max<double>(out.next_move2));
 #else
-  (void)particle;
+  (void)particle, (void)block_move_m;
 #endif
   return out;
 }
@@ -164,15 +180,16 @@ Correction<Space, Loads> correction_of(const VerletFactors& s, const ParticleVie
   return {s, p.x, p.v, p.w, p.f_old, p.t_old, loads, Prediction<Space>{s, p.x, p.v, p.w, p.q, p.x_old, p.q_next, x_search}};
 }
 
-// Every particle's correction and next prediction (Correction).
+// Every particle's correction and next prediction (Correction); in lanes also each block's largest move
+// into block_move_m (move_blocks(n) rows).
 template <class Space, class Loads>
 Corrected correct(const VerletFactors& s, int n, const ParticleViews<Space>& p, const ViewOf<Space, double* [3]>& x_search,
-                  const Loads& loads) {
+                  const Loads& loads, const ViewOf<Space, double*>& block_move_m) {
   const Correction<Space, Loads> particle = correction_of(s, p, x_search, loads);
   // The corrector in lanes takes the loads as stored (the gather's pass): gathering its four particles one
   // after the other before the lanes start is slower than the pass (bench/README.md).
   if constexpr (std::is_same<Loads, StoredLoads<Space>>::value)
-    if (particles_in_lanes<Space>()) return correct_in_lanes(n, particle);
+    if (particles_in_lanes<Space>()) return correct_in_lanes(n, particle, block_move_m);
   Corrected out{n, 0.0};
   Kokkos::parallel_reduce(
       "dustagg::correct", Kokkos::RangePolicy<Space>(0, n),

@@ -95,7 +95,7 @@ class KokkosEngine final : public Engine {
     std::swap(p_.t_old, p_.t);
     std::swap(p_.x_old, p_.x);
     geometry_valid_ = false;
-    if (!predicted_) search_.largest_move2 = kernels::predict<Space>(verlet(), n_, p_, search_.x_at_search);
+    if (!predicted_) search_.largest_move2 = kernels::predict<Space>(verlet(), n_, p_, search_.x_at_search), search_.block_moves_valid = false;
     else search_.largest_move2 = next_move2_;
     std::swap(p_.q, p_.q_next);
     update_contacts(find_touching_pairs());
@@ -104,10 +104,13 @@ class KokkosEngine final : public Engine {
     const bool corrector_gathers =
         !config_.numerics.atomic_accumulation && walls_.count == 0 && !kernels::particles_in_lanes<Space>();
     compute_forces(false, /*gather=*/!corrector_gathers);
-    const auto correct = [&](const auto& loads) { return kernels::correct<Space>(verlet(), n_, p_, search_.x_at_search, loads); };
+    const auto correct = [&](const auto& loads) {
+      return kernels::correct<Space>(verlet(), n_, p_, search_.x_at_search, loads, search_.block_move_m);
+    };
     const kernels::Corrected corrected = corrector_gathers ? correct(kernels::GatheredLoads<Space>(slots_, loads_, p_))
                                                            : correct(kernels::StoredLoads<Space>{p_.f, p_.t});
     next_move2_ = corrected.next_move2, predicted_ = true;
+    search_.block_moves_valid = corrected.moves_by_block;
     ++step_count_;
     host_valid_ = false;
     if (corrected.first_non_finite < n_) {
@@ -287,9 +290,12 @@ class KokkosEngine final : public Engine {
   // search), the orientation and the next step's, the free candidates' gap (walls add their contacts);
   // ints: contact slots with their partners, new touching partners, skin candidates and those not in
   // contact, 7 counters, indices, the group, the fast-mover flag, the slots' changed flag and whether a
-  // mover is among the free candidates, and the cell buckets (2 per particle, start and fill).
+  // mover is among the free candidates, and the cell buckets (2 per particle, start and fill); where the
+  // corrector measures moves per block (host), the free candidates' two other blocks (the blocks' moves,
+  // a double per 64 particles, are left out).
   static std::size_t particle_bytes() {
-    return sizeof(double) * (9 * 3 + 2 * 4 + 1) + sizeof(int) * (3 * slots_per_particle + 2 * Search::candidates_per_particle + 10 + 2 * 2) +
+    return sizeof(double) * (9 * 3 + 2 * 4 + 1) +
+           sizeof(int) * (3 * slots_per_particle + 2 * Search::candidates_per_particle + 10 + 2 * 2 + (kernels::particles_in_lanes<Space>() ? 2 : 0)) +
            locality_sort_bytes();
   }
   // Per contact: the history, double-buffered for the locality sort's permutation, plus the force results

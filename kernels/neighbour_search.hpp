@@ -98,6 +98,16 @@ struct NeighbourSearch {
   // Per particle: whether it or one of its free candidates is a mover (listed with them), so that its
   // gap may have closed by a mover's move, not only by two slow ones' (filter).
   ViewOf<Space, int*> free_near_mover;
+  // Where the corrector measures the moves per block of rows (integration.hpp, host backends): per
+  // particle the blocks other than its own that hold its free candidates (-1: none), or many_blocks in
+  // the first column where they are more than two (listed with them); and per block its largest move
+  // since the search positions as of the corrector's prediction, valid for the look of the next step
+  // while block_moves_valid. A search only lowers a move (to zero), so the blocks' moves stay bounds
+  // after one; a permutation or a prediction without the corrector makes them invalid.
+  static constexpr int many_blocks = -2;
+  ViewOf<Space, int* [2]> free_blocks;
+  ViewOf<Space, double*> block_move_m;
+  bool block_moves_valid = false;
   // free_candidates and free_gap agree with the candidates and the contact slots (free_valid), but for
   // the particles flagged in ContactSlots::changed where some_flagged.
   bool free_valid = false, some_flagged = false;
@@ -123,7 +133,7 @@ struct NeighbourSearch {
   CellHash hash{};
 
   bool searched() const { return candidate_count.extent(0) != 0; }
-  void forget() { candidate_count = ViewOf<Space, int*>(), ++version; }  // positions changed wholesale: search afresh
+  void forget() { candidate_count = ViewOf<Space, int*>(), ++version, block_moves_valid = false; }  // positions changed wholesale: search afresh
 
   // Searches again where the candidates need it (contact_m: 2r; reach: 2r + skin): nowhere while no pair
   // can have met unseen (fast_movers.hpp), else around the movers and the particles that moved a quarter
@@ -281,8 +291,12 @@ struct NeighbourSearch {
   // mover, else by the largest of the others (slow_move2): a projectile in flight then makes only its
   // neighbours look. The particle's own move is first bounded the same way (no read), and measured only
   // where that bound does not settle it: most of a cake barely moves while a few of its monomers set the
-  // largest move. The margin of 1e-9 of the contact distance covers the roundings of the distances
-  // (1e-16 of them); the pairs found are those of the full look.
+  // largest move. Where the blocks' moves are valid, the partner's move is bounded by the largest of the
+  // blocks holding the particle and its free candidates instead, and the particle's own by its block's:
+  // in a cake shaken by impacts most blocks barely move while a few monomers near the impacts set the
+  // largest move (1e5 erosion launch: 14 400 particles a step failed the first test with the global
+  // bounds, about 2 000 with the blocks'). The margin of 1e-9 of the contact distance covers the roundings
+  // of the distances (1e-16 of them); the pairs found are those of the full look.
   int filter(int n, const ParticleViews<Space>& p, double touch_m, const ContactSlots<Space>& slots,
              const ViewOf<Space, int>& device_count, std::int64_t step) {
     if (!free_valid || some_flagged) list_free(n, touch_m, p.id, slots, /*changed_only=*/free_valid);
@@ -292,6 +306,9 @@ struct NeighbourSearch {
     // steps of a static run), the two bounds are one and no particle's flag is read.
     const double largest_m = std::sqrt(largest_move2), slow_m = std::sqrt(slow_move2);
     const bool kinds_differ = slow_move2 < largest_move2;
+    const bool by_block = particles_in_lanes<Space>() && block_moves_valid;
+    const auto block_move = block_move_m;
+    const auto blocks_of = free_blocks;
     const auto at = x_at_search;
     const auto near_mover = free_near_mover;
     const auto free_in = free_candidates;
@@ -305,8 +322,13 @@ struct NeighbourSearch {
         KOKKOS_LAMBDA(const int i, int& found_total, int& overfull_particles, int& carried_count) {
           if (i == 0) carried_count += device_count();
           int found = 0;
-          const double partner_m = kinds_differ && !near_mover(i) ? slow_m : largest_m;
-          bool look = !(gap(i) >= 2.0 * partner_m + margin_m);
+          double own_m = kinds_differ && !near_mover(i) ? slow_m : largest_m, partner_m = own_m;
+          if (by_block && blocks_of(i, 0) != many_blocks) {
+            own_m = partner_m = block_move(i / rows_per_move_block);
+            for (int u = 0; u < 2; ++u)
+              if (blocks_of(i, u) >= 0) raise_move(block_move(blocks_of(i, u)), partner_m);  // (a NaN is kept: looked at)
+          }
+          bool look = !(gap(i) >= own_m + partner_m + margin_m);
           if (look) look = !(gap(i) >= kokkos_math::sqrt((row(x, i) - row(at, i)).squaredNorm()) + partner_m + margin_m);
           const int looked_at = look ? free_n(i) : 0;
           for (int c = 0; c < looked_at; ++c) {
@@ -340,6 +362,7 @@ struct NeighbourSearch {
     const auto free_n = free_count;
     const auto gap = free_gap;
     const auto near_mover = free_near_mover;
+    const auto blocks_of = free_blocks;
     const auto is_mover = movers.is_mover;
     const auto at = x_at_search;
     const auto slot_partner = slots.partner;
@@ -352,6 +375,7 @@ struct NeighbourSearch {
           int kept = 0;
           double nearest2 = none2;
           bool mover_near = is_mover(id(i)) != 0;
+          int other_blocks[2] = {-1, -1};
           for (int c = 0; c < all_count(i) && c < candidates_per_particle; ++c) {
             const int j = all(i, c);
             bool known = false;
@@ -359,15 +383,26 @@ struct NeighbourSearch {
             if (known) continue;
             free_in(i, kept++) = j;
             mover_near = mover_near || is_mover(id(j)) != 0;
+            if (particles_in_lanes<Space>()) add_block(other_blocks, i / rows_per_move_block, j / rows_per_move_block);
             const double d2 = (row(at, i) - row(at, j)).squaredNorm();
             if (!(d2 >= nearest2)) nearest2 = d2;  // a NaN distance gives a NaN gap: looked at every step
           }
           free_n(i) = kept;
           gap(i) = kokkos_math::sqrt(nearest2) - touch_m;
           near_mover(i) = mover_near;
+          if (particles_in_lanes<Space>()) blocks_of(i, 0) = other_blocks[0], blocks_of(i, 1) = other_blocks[1];
         });
     free_valid = true;
     some_flagged = false;
+  }
+
+  // Adds `block` to the two blocks other than `own` a particle's free candidates lie in (-1: none yet),
+  // or marks them many_blocks where it would be a third.
+  KOKKOS_INLINE_FUNCTION static void add_block(int (&others)[2], int own, int block) {
+    if (block == own || block == others[0] || block == others[1] || others[0] == many_blocks) return;
+    if (others[0] < 0) others[0] = block;
+    else if (others[1] < 0) others[1] = block;
+    else others[0] = many_blocks;
   }
 
   // The candidates follow their particles when the storage is permuted (row k from row from(k), to the
@@ -376,6 +411,7 @@ struct NeighbourSearch {
   void permute(int n, const ViewOf<Space, int*>& from, const ViewOf<Space, int*>& to, ViewOf<Space, int**>& spare_lists,
                ViewOf<Space, int*>& spare_counts) {
     ++version;
+    block_moves_valid = false;  // measured in the old order
     if (!searched()) return;
     if (spare_lists.extent(0) != candidates.extent(0))
       spare_lists = uncleared<ViewOf<Space, int**>>(candidates.label(), n, int(candidates_per_particle));
@@ -406,6 +442,9 @@ struct NeighbourSearch {
     free_count = ViewOf<Space, int*>("free_candidate_count", n);
     free_gap = ViewOf<Space, double*>("free_candidate_gap", n);
     free_near_mover = ViewOf<Space, int*>("free_candidate_near_mover", n);
+    free_blocks = ViewOf<Space, int* [2]>("free_candidate_blocks", particles_in_lanes<Space>() ? n : 0);
+    block_move_m = ViewOf<Space, double*>("block_move", particles_in_lanes<Space>() ? move_blocks(n) : 0);
+    block_moves_valid = false;
     x_at_search = ViewOf<Space, double* [3]>("x_at_search", n);
     hash = make_cell_hash(bucket_count);
   }

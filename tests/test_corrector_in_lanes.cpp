@@ -14,6 +14,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "gather.hpp"
 #include "integration.hpp"
@@ -108,17 +109,28 @@ TEST(CorrectorInLanes, ConsecutiveRowsComeIntoLanesAndGoBackElementForElement) {
 }
 
 TEST(CorrectorInLanes, GivesEveryParticleTheScalarCorrectorsBits) {
-  // Three full batches and an incomplete one; the NaN, where there is one, in the second batch.
-  const int n = 3 * lane_count + lane_count / 2 + 1;
+  // Two blocks of rows, three full batches and an incomplete one; the NaN, where there is one, in the
+  // second batch.
+  const int n = 2 * kernels::rows_per_move_block + 3 * lane_count + lane_count / 2 + 1;
   const VerletFactors verlet = verlet_factors(1e-10, 2.4e-15, 3.5e-28);  // a silicate monomer of 0.6 um
   for (const int nan_at : {-1, lane_count + 1}) {
     const Particles in_lanes = particles(n, nan_at), alone = particles(n, nan_at);
     const auto loads_of = [](const Particles& s) { return kernels::StoredLoads<Space>{s.p.f, s.p.t}; };
+    const kernels::ViewOf<Space, double*> block_move_m("block_move", kernels::move_blocks(n));
     const kernels::Corrected by_lanes =
-        kernels::correct_in_lanes(n, kernels::correction_of(verlet, in_lanes.p, in_lanes.x_search, loads_of(in_lanes)));
+        kernels::correct_in_lanes(n, kernels::correction_of(verlet, in_lanes.p, in_lanes.x_search, loads_of(in_lanes)), block_move_m);
     const auto particle = kernels::correction_of(verlet, alone.p, alone.x_search, loads_of(alone));
     kernels::Corrected by_particle{n, 0.0};
-    for (int k = 0; k < n; ++k) kernels::raise_move(particle(k, by_particle.first_non_finite), by_particle.next_move2);
+    std::vector<double> block_most2(kernels::move_blocks(n), 0.0);
+    for (int k = 0; k < n; ++k) {
+      const double move2 = particle(k, by_particle.first_non_finite);
+      kernels::raise_move(move2, by_particle.next_move2);
+      kernels::raise_move(move2, block_most2[k / kernels::rows_per_move_block]);
+    }
+    // Each block's largest move (the look for new pairs bounds its particles' moves by it).
+    ASSERT_TRUE(by_lanes.moves_by_block);
+    ASSERT_EQ(block_move_m.extent(0), 3u);
+    for (int b = 0; b < 3; ++b) EXPECT_EQ(block_move_m(b), std::sqrt(block_most2[b])) << "block " << b;
 
     const int first_non_finite = nan_at < 0 ? n : nan_at;  // n or more: none
     EXPECT_EQ(std::min(by_lanes.first_non_finite, n), first_non_finite);
@@ -169,10 +181,11 @@ TEST(CorrectorInLanes, GatheringItsLoadsGivesTheBitsOfTheContactsSums) {
     }
     kernels::set_row(handed.p.f, k, force_sum_N), kernels::set_row(handed.p.t, k, torque_sum_Nm);
   }
+  const kernels::ViewOf<Space, double*> block_move_m("block_move", kernels::move_blocks(n));
   const kernels::Corrected by_gathering = kernels::correct<Space>(verlet, n, gathering.p, gathering.x_search,
-                                                                 kernels::GatheredLoads<Space>(slots, loads, gathering.p));
-  const kernels::Corrected by_handed =
-      kernels::correct<Space>(verlet, n, handed.p, handed.x_search, kernels::StoredLoads<Space>{handed.p.f, handed.p.t});
+                                                                 kernels::GatheredLoads<Space>(slots, loads, gathering.p), block_move_m);
+  const kernels::Corrected by_handed = kernels::correct<Space>(verlet, n, handed.p, handed.x_search,
+                                                              kernels::StoredLoads<Space>{handed.p.f, handed.p.t}, block_move_m);
   EXPECT_EQ(by_gathering.next_move2, by_handed.next_move2);
   expect_same_bits(gathering.p.f, handed.p.f, "force kept for the next step");
   expect_same_bits(gathering.p.t, handed.p.t, "torque kept for the next step");

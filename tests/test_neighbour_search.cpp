@@ -33,8 +33,9 @@ Pairs brute_force(const std::vector<Vec3>& x, const std::vector<int>& group, dou
 }
 
 // Particles at x with velocities v (none: at rest) in groups, stored in reverse order so that stored and
-// original indices differ.
-kernels::ParticleViews<Space> particle_views(const std::vector<Vec3>& x, const std::vector<int>& group, const std::vector<Vec3>& v = {}) {
+// original indices differ (or row k holding particle original_at[k]).
+kernels::ParticleViews<Space> particle_views(const std::vector<Vec3>& x, const std::vector<int>& group, const std::vector<Vec3>& v = {},
+                                             const std::vector<int>& original_at = {}) {
   const int n = static_cast<int>(x.size());
   kernels::ParticleViews<Space> p;
   p.x = kernels::ViewOf<Space, double* [3]>("x", n);
@@ -46,7 +47,7 @@ kernels::ParticleViews<Space> particle_views(const std::vector<Vec3>& x, const s
   auto hid = Kokkos::create_mirror_view(p.id);
   auto hgroup = Kokkos::create_mirror_view(p.group);
   for (int k = 0; k < n; ++k) {
-    const int original = n - 1 - k;
+    const int original = original_at.empty() ? n - 1 - k : original_at[k];
     for (int d = 0; d < 3; ++d) hx(k, d) = x[original][d], hv(k, d) = v.empty() ? 0.0 : v[original][d];
     hid(k) = original, hgroup(k) = group[original];
   }
@@ -268,6 +269,89 @@ TEST(NeighbourSearch, TheNewTouchingPairsAreThoseThatTouchNowWhateverEachMoved) 
   int closed_by_both = 0;
   for (const auto& [a, b] : expected) closed_by_both += (x[a] - x[b]).norm() - touch > std::sqrt(most2);
   EXPECT_GT(closed_by_both, 0);
+}
+
+// The look bounded by the blocks' moves (host backends, where the corrector measures them): particles
+// stored along x, so that a block of rows is a slab (as a Morton order makes it a compact piece), and
+// those of every other block moved (0.6 to 1 of the largest move, as above), the others still, as in a
+// cake where a few places shake. Every pair that touches now is found, also the pairs listed by a still
+// particle whose partner moved in another block (bounding the partner by the particle's own block alone
+// misses them); and after the rows are permuted (reversed: the still particles' rows then hold the
+// movers' blocks), the blocks' moves, measured in the old order, are not used (using them misses pairs).
+TEST(NeighbourSearch, TheLookBoundedByTheBlocksMovesFindsEveryNewPairAndAPermutationRetiresThem) {
+  if (!kernels::particles_in_lanes<Space>()) GTEST_SKIP() << "this backend's corrector measures no moves per block";
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-4.0, 4.0), fraction(0.6, 1.0);
+  std::normal_distribution<double> direction(0.0, 1.0);
+  const int n = 10 * kernels::rows_per_move_block;
+  const double touch = 0.8, skin = 0.2, largest_move = 0.5 * skin;
+  std::vector<Vec3> x(n), now(n);
+  for (Vec3& p : x) p = Vec3(u(rng), u(rng), u(rng));
+  std::vector<int> along_x(n);
+  for (int k = 0; k < n; ++k) along_x[k] = k;
+  std::sort(along_x.begin(), along_x.end(), [&](int a, int b) { return x[a].x() < x[b].x(); });
+  const std::vector<int> group(n, 0);
+  const kernels::ParticleViews<Space> p = particle_views(x, group, {}, along_x);
+  kernels::NeighbourSearch<Space> search;
+  search.search(n, p, touch + skin, touch, std::numeric_limits<double>::infinity(), 0);
+  std::vector<int> row_of(n);
+  for (int k = 0; k < n; ++k) row_of[along_x[k]] = k;
+  double most2 = 0.0;
+  std::vector<double> block_most2(kernels::move_blocks(n), 0.0);
+  for (int k = 0; k < n; ++k) {
+    const Vec3 d(direction(rng), direction(rng), direction(rng));
+    const bool moves = row_of[k] / kernels::rows_per_move_block % 2 == 1;  // every other block
+    now[k] = moves ? Vec3(x[k] + fraction(rng) * largest_move * d.normalized()) : x[k];
+    most2 = std::max(most2, (now[k] - x[k]).squaredNorm());
+  }
+  const auto set_positions = [&](const kernels::ParticleViews<Space>& views, const std::vector<int>& original_at) {
+    auto hx = Kokkos::create_mirror_view(views.x);
+    for (int k = 0; k < n; ++k)
+      for (int d = 0; d < 3; ++d) hx(k, d) = now[original_at[k]][d];
+    Kokkos::deep_copy(views.x, hx);
+  };
+  set_positions(p, along_x);
+  auto block_move = Kokkos::create_mirror_view(search.block_move_m);
+  for (int k = 0; k < n; ++k)
+    block_most2[k / kernels::rows_per_move_block] =
+        std::max(block_most2[k / kernels::rows_per_move_block], (now[along_x[k]] - x[along_x[k]]).squaredNorm());
+  for (int b = 0; b < kernels::move_blocks(n); ++b) block_move(b) = std::sqrt(block_most2[b]);
+  Kokkos::deep_copy(search.block_move_m, block_move);
+  search.block_moves_valid = true;                     // as the corrector in lanes leaves them
+  search.largest_move2 = search.slow_move2 = most2;     // and the predictor the largest move
+  const kernels::ContactSlots<Space> no_contacts(n);
+  const kernels::ViewOf<Space, int> broken("broken");
+  const auto found_pairs = [&](const kernels::ParticleViews<Space>& views) {
+    search.filter(n, views, touch, no_contacts, broken, 1);
+    auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.new_pair_count);
+    auto partners = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.new_partners);
+    auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), views.id);
+    Pairs found;
+    for (int k = 0; k < n; ++k)
+      for (int f = 0; f < count(k); ++f) found.emplace(std::min(id(k), id(partners(k, f))), std::max(id(k), id(partners(k, f))));
+    return found;
+  };
+  const Pairs expected = brute_force(now, group, touch);
+  EXPECT_EQ(found_pairs(p), expected);
+  int across_blocks = 0;
+  for (const auto& [a, b] : expected) {
+    const int lower_row = row_of[a], other_row = row_of[b];  // a < b: a's row lists the pair
+    across_blocks += block_most2[lower_row / kernels::rows_per_move_block] == 0.0 &&
+                     lower_row / kernels::rows_per_move_block != other_row / kernels::rows_per_move_block && (x[a] - x[b]).norm() >= touch;
+  }
+  EXPECT_GT(across_blocks, 0);
+
+  // Rows reversed: row k takes row n - 1 - k's particle, candidates and all.
+  std::vector<int> reversed(along_x.rbegin(), along_x.rend());
+  const kernels::ParticleViews<Space> q = particle_views(x, group, {}, reversed);
+  set_positions(q, reversed);
+  kernels::ViewOf<Space, int*> from("from", n), to("to", n), spare_counts;
+  kernels::ViewOf<Space, int**> spare_lists;
+  Kokkos::parallel_for(Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) { from(k) = n - 1 - k, to(k) = n - 1 - k; });
+  search.permute(n, from, to, spare_lists, spare_counts);
+  kernels::ViewOf<Space, double* [3]> spare_rows;
+  kernels::permute_rows<Space>(search.x_at_search, spare_rows, from, n);  // as the engine's locality sort
+  EXPECT_EQ(found_pairs(q), expected);
 }
 
 }  // namespace
