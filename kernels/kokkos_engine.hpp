@@ -157,6 +157,7 @@ class KokkosEngine final : public Engine {
     const int n_walls = walls_.count;
     auto wc = kernels::host_copy(walls_.contacts);
     auto wall_bits = kernels::host_copy(walls_.in_contact);  // a row holds a contact only where its bit is set
+    auto wall_row = kernels::host_copy(walls_.row_of);
     s.wall_contacts.assign(static_cast<std::size_t>(n_) * n_walls, WallContact());
     auto f = kernels::host_copy(p_.f);
     auto t = kernels::host_copy(p_.t);
@@ -168,7 +169,7 @@ class KokkosEngine final : public Engine {
       s.force_N[id(k)] = Vec3(f(k, 0), f(k, 1), f(k, 2));
       s.torque_Nm[id(k)] = Vec3(t(k, 0), t(k, 1), t(k, 2));
       for (int w = 0; w < n_walls; ++w)
-        if ((wall_bits(k) >> w) & 1) s.wall_contacts[static_cast<std::size_t>(id(k)) * n_walls + w] = wc(k * n_walls + w);
+        if ((wall_bits(k) >> w) & 1) s.wall_contacts[static_cast<std::size_t>(id(k)) * n_walls + w] = wc(wall_row(k) * n_walls + w);
     }
     const auto in_use = [&](const auto& rows) { return kernels::host_copy_rows(rows, n_contacts_); };
     auto ci = in_use(cur_.ci), cj = in_use(cur_.cj);
@@ -215,7 +216,7 @@ class KokkosEngine final : public Engine {
     if (s.wall_contacts.size() != static_cast<std::size_t>(n_) * walls_.count)
       throw std::invalid_argument("state has a different number of monomer-wall pairs");
     check_ledgers(s, config_);
-    upload(s.particles);  // stored in the original order: wall contacts go in as they are
+    upload(s.particles);  // stored in the original order: wall contacts go in as they are, at each particle's index
     auto wc = kernels::host_buffer(walls_.contacts);
     for (std::size_t k = 0; k < s.wall_contacts.size(); ++k) wc(k) = s.wall_contacts[k];
     Kokkos::deep_copy(walls_.contacts, wc);
@@ -305,9 +306,10 @@ class KokkosEngine final : public Engine {
     return 2 * kernels::ContactArrays<Space, Fx>::bytes_per_contact() + sizeof(double) * (9 + 3 + 1 + 1) + sizeof(int) +
            3 * sizeof(int);  // and the locality sort's: the contact order, the partners' ids, its sort's order
   }
-  // And with n_walls walls: the contact bits, the list of particles near the walls, the wall contacts and their spare.
+  // And with n_walls walls: the contact bits, the place of the wall contacts, the list of particles near
+  // the walls, the wall contacts and their spare.
   static std::size_t particle_bytes_with(int n_walls) {
-    return particle_bytes() + (n_walls > 0 ? 2 * sizeof(int) + 2 * n_walls * sizeof(WallContact) : 0);
+    return particle_bytes() + (n_walls > 0 ? 3 * sizeof(int) + 2 * n_walls * sizeof(WallContact) : 0);
   }
   // What the locality sort keeps so that it allocates nothing: per particle the two orders, a spare row
   // of 3 and of 4 doubles, a spare int and a spare candidate list, the Morton key, and the counting
@@ -353,6 +355,7 @@ class KokkosEngine final : public Engine {
     walls_.contacts = kernels::uncleared<View<WallContact*>>("wall_contacts", static_cast<std::size_t>(n) * n_walls);
     walls_.spare = kernels::uncleared<View<WallContact*>>("wall_contacts", static_cast<std::size_t>(n) * n_walls);
     walls_.in_contact = View<int*>("wall_in_contact", n_walls > 0 ? n : 0);
+    walls_.row_of = View<int*>("wall_contact_row", n_walls > 0 ? n : 0);
   }
 
   // The particles that stay move, in their storage order, into storage of the new size; the contacts
