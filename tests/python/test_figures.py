@@ -142,3 +142,32 @@ def test_save_figure_writes_every_format_atomically(sweep, tmp_path):
     # The same figure gives the same bytes (no dates in the files).
     again = figures.save_figure(figures.epsilon_vs_velocity(sweep), tmp_path / "again", "eps", formats=("pdf", "svg"))
     assert [p.read_bytes() for p in again] == [p.read_bytes() for p in paths[:2]]
+
+
+def test_fragment_sizes_by_class_per_projectile_monomer(sweep):
+    fig = figures.fragment_sizes(sweep)
+    sizes = figures.projectile_sizes(sweep)
+    assert [a.get_title() for a in fig.axes] == [f"N = {n}" for n in sizes]
+    # One panel's lines against the classes counted here: a fragment of s monomers is in the class from
+    # 2^(bit_length(s) - 1); the largest target fragment of each run (the body) is left out.
+    panel = fig.axes[sizes.index(8)]
+    rows = sweep.results.select(barrage=1.0, projectile_size=8.0)
+    drawn = [line for line in panel.get_lines() if line.get_gid() == "data"]
+    expected = []
+    for v in sorted(set(rows["velocity_m_s"])):
+        series = rows.select(velocity_m_s=v)
+        by_class = {}
+        for text, n_p in zip(series["fragment_sizes"], series["projectile_monomers"]):
+            for s in sorted(dustagg.fragment_sizes(text), reverse=True)[1:]:
+                by_class[1 << (s.bit_length() - 1)] = by_class.get(1 << (s.bit_length() - 1), 0.0) + s / n_p / len(series["epsilon"])
+        if by_class:
+            expected.append((sorted(by_class), [by_class[k] for k in sorted(by_class)]))
+    assert len(drawn) == len(expected)
+    for line, (classes, mass) in zip(drawn, expected):
+        np.testing.assert_array_equal(line.get_xdata(), classes)
+        np.testing.assert_allclose(line.get_ydata(), mass)
+
+
+def test_fragment_sizes_reads_the_size_pairs():
+    assert dustagg.fragment_sizes("1097:1 3:1 1:2") == [1097, 3, 1, 1]
+    assert dustagg.fragment_sizes("") == []

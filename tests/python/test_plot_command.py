@@ -16,14 +16,14 @@ def test_plot_draws_every_figure_of_the_sweep_and_the_renders(dustagg_exe, aggre
     sweep = copy_of(aggregate_sweep)
     out = run_dustagg(dustagg_exe, "plot", sweep).stdout
     names = {p.name for p in (sweep / "figures").iterdir()}
-    for stem in ("epsilon_vs_velocity", "epsilon_vs_velocity_by_size", "crossover_vs_size", "passivation"):
+    for stem in ("epsilon_vs_velocity", "epsilon_vs_velocity_by_size", "crossover_vs_size", "passivation", "fragment_sizes"):
         assert {f"{stem}.{fmt}" for fmt in FORMATS} <= names, stem
     # Renders of each point's first seed: a before picture for each of the 12 points; an after picture
     # except where the barrages destroyed the target (nothing left to draw).
     befores = sorted(p for p in names if p.endswith(".before.png"))
     afters = sorted(p for p in names if p.endswith(".after.png"))
     assert len(befores) == 12 and 0 < len(afters) <= 12
-    assert "4 figures (pdf, svg, png)" in out and "renders" in out
+    assert "5 figures (pdf, svg, png)" in out and "renders" in out
     assert not [p for p in names if p.startswith(".")]  # no staging file left behind
 
 

@@ -18,7 +18,7 @@ import matplotlib
 import numpy as np
 from matplotlib.figure import Figure
 
-from .readers import EpsilonFit, Sweep, Table
+from .readers import EpsilonFit, Sweep, Table, fragment_sizes as sizes_of
 
 EPSILON = r"erosion efficiency $\varepsilon$"
 VELOCITY = r"impact velocity $v$ (m s$^{-1}$)"
@@ -167,6 +167,69 @@ def crossover_vs_size(sweep: Sweep) -> Figure:
     axes.set_xticks(sizes_drawn, [str(n) for n in sizes_drawn])
     axes.minorticks_off()
     _finish(axes, zero_line=False)
+    return figure
+
+
+def size_classes(largest: int) -> List[Tuple[int, int]]:
+    """Fragment-size classes [2^k, 2^(k+1) - 1] from 1 up to one holding `largest`."""
+    classes, low = [], 1
+    while low <= max(largest, 1):
+        classes.append((low, 2 * low - 1))
+        low *= 2
+    return classes
+
+
+def fragment_mass_by_size(rows: Table, column: str, skip_largest: bool) -> Tuple[List[Tuple[int, int]], np.ndarray]:
+    """Monomers in fragments of each size class (size_classes) per projectile monomer, the mean over the
+    rows, from a results column such as ``fragment_sizes`` (the largest of each row left out where
+    skip_largest: the body). Returns the classes and the means."""
+    per_row = []
+    for text in rows[column]:
+        sizes = sizes_of(str(text))
+        per_row.append(sizes[1:] if skip_largest else sizes)
+    classes = size_classes(max((max(s) for s in per_row if s), default=1))
+    mass = np.zeros((len(per_row), len(classes)))
+    for r, (sizes, n_p) in enumerate(zip(per_row, rows["projectile_monomers"])):
+        for size in sizes:
+            mass[r, int(np.log2(size))] += size / n_p
+    return classes, mass.mean(axis=0)
+
+
+def fragment_sizes(sweep: Sweep, target: Optional[str] = None, variant: Optional[str] = None) -> Figure:
+    """Where the mass that leaves goes, by fragment size: for each projectile size N (a panel) and speed (a
+    line), the monomers per projectile monomer in fragments of each size class, first barrages, the mean
+    over seeds: target fragments apart from the largest (solid; ``gid`` "data") and fragments of projectile
+    monomers alone (dotted; "bounced"). Needs the results columns fragment_sizes and bounced_fragment_sizes."""
+    first = _first_barrages(sweep)
+    target_variant = first.unique("target", "variant")
+    target = target or target_variant[0][0]
+    variant = variant or next(v for t, v in target_variant if t == target)
+    rows = first.select(target=target, variant=variant)
+    sizes = sorted({int(n) for n in rows["projectile_size"]})
+    figure = Figure(figsize=(3.2 * min(len(sizes), 3), 2.9 * ((len(sizes) + 2) // 3) + 0.6), layout="constrained")
+    figure.suptitle(f"{sweep.name}: {target}, {variant}: fragments by size")
+    speeds = sorted({float(v) for v in rows["velocity_m_s"]})
+    colours = matplotlib.colormaps["viridis"](np.linspace(0.0, 0.9, len(speeds)))
+    for panel, size in enumerate(sizes):
+        axes = figure.add_subplot((len(sizes) + 2) // 3, min(len(sizes), 3), panel + 1)
+        axes.set_title(f"N = {size}", fontsize="medium")
+        axes.set_xscale("log", base=2)
+        axes.set_yscale("log")
+        for v, colour in zip(speeds, colours):
+            series = rows.select(projectile_size=float(size), velocity_m_s=v)
+            for column, skip, style, gid in (("fragment_sizes", True, "o-", "data"), ("bounced_fragment_sizes", False, "s:", "bounced")):
+                classes, mass = fragment_mass_by_size(series, column, skip)
+                shown = mass > 0
+                if shown.any():
+                    line, = axes.plot(np.asarray([low for low, _ in classes])[shown], mass[shown], style, color=colour,
+                                      markersize=3, label=f"{v:g} m s$^{{-1}}$" if gid == "data" else None)
+                    line.set_gid(gid)
+        axes.set_xlabel("fragment size (monomers, class from)")
+        if panel % 3 == 0:
+            axes.set_ylabel("monomers per projectile monomer")
+    handles, labels = figure.axes[0].get_legend_handles_labels()
+    if handles:
+        figure.axes[-1].legend(handles, labels, fontsize="x-small")
     return figure
 
 

@@ -3,8 +3,8 @@ benchmark's, as PDF, SVG and PNG in DIR/figures (``dustagg plot DIR`` calls this
 
 Erosion sweeps: ``epsilon_vs_velocity`` (first barrages, each target and variant, with the fits and v_AE),
 and where the sweep has them ``epsilon_vs_velocity_by_size`` and ``crossover_vs_size`` (several projectile
-sizes) and ``passivation`` (several barrages). Accuracy benchmark: ``accuracy_dt``, ``accuracy_newton``,
-``accuracy_solver``.
+sizes), ``passivation`` (several barrages) and ``fragment_sizes`` (results with the fragments' sizes).
+Accuracy benchmark: ``accuracy_dt``, ``accuracy_newton``, ``accuracy_solver``.
 """
 from __future__ import annotations
 
@@ -27,6 +27,8 @@ def sweep_figures(directory: Path) -> FigureList:
     if len(figures.projectile_sizes(sweep)) > 1:
         out.append(("epsilon_vs_velocity_by_size", lambda: figures.epsilon_vs_velocity_by_size(sweep)))
         out.append(("crossover_vs_size", lambda: figures.crossover_vs_size(sweep)))
+    if "fragment_sizes" in sweep.results:
+        out.append(("fragment_sizes", lambda: figures.fragment_sizes(sweep)))
     if sweep.results["barrage"].max() > 1:
         out.append(("passivation", lambda: figures.passivation(sweep)))
     return out
