@@ -227,8 +227,8 @@ def fragment_sizes(sweep: Sweep, target: Optional[str] = None, variant: Optional
         axes.set_xlabel("fragment size (monomers, class from)")
         if panel % 3 == 0:
             axes.set_ylabel("monomers per projectile monomer")
-    handles, labels = figure.axes[0].get_legend_handles_labels()
-    if handles:
+    handles, labels = max((a.get_legend_handles_labels() for a in figure.axes), key=lambda hl: len(hl[0]))
+    if handles:  # the speeds once, from the panel that shows the most of them
         figure.axes[-1].legend(handles, labels, fontsize="x-small")
     return figure
 
