@@ -155,9 +155,9 @@ Corrected correct_in_lanes(int n, const Correction<Space, Loads>& particle, cons
   Kokkos::parallel_reduce(
       "dustagg::correct_in_lanes", Kokkos::RangePolicy<Space>(0, move_blocks(n)),
       [=](const int block, int& lowest, double& most) {
-        const int end = block * rows_per_move_block + rows_per_move_block < n ? block * rows_per_move_block + rows_per_move_block : n;
+        const int begin = block * rows_per_move_block, end = begin + rows_per_move_block < n ? begin + rows_per_move_block : n;
         double block_most = 0.0;
-        int k = block * rows_per_move_block;
+        int k = begin;
         for (; k + lane_count <= end; k += lane_count) {
           const Lanes d2 = particle(LaneBatch{k}, lowest);
           for (int l = 0; l < lane_count; ++l) raise_move(d2[l], block_most);

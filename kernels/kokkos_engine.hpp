@@ -95,8 +95,12 @@ class KokkosEngine final : public Engine {
     std::swap(p_.t_old, p_.t);
     std::swap(p_.x_old, p_.x);
     geometry_valid_ = false;
-    if (!predicted_) search_.largest_move2 = kernels::predict<Space>(verlet(), n_, p_, search_.x_at_search), search_.block_moves_valid = false;
-    else search_.largest_move2 = next_move2_;
+    if (!predicted_) {
+      search_.largest_move2 = kernels::predict<Space>(verlet(), n_, p_, search_.x_at_search);
+      search_.block_moves_valid = false;  // (the predictor measures no blocks)
+    } else {
+      search_.largest_move2 = next_move2_;
+    }
     std::swap(p_.q, p_.q_next);
     update_contacts(find_touching_pairs());
     // Where no pass adds to the gathered sums (no walls), the scalar corrector gathers them itself; the

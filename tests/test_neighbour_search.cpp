@@ -347,7 +347,9 @@ TEST(NeighbourSearch, TheLookBoundedByTheBlocksMovesFindsEveryNewPairAndAPermuta
   set_positions(q, reversed);
   kernels::ViewOf<Space, int*> from("from", n), to("to", n), spare_counts;
   kernels::ViewOf<Space, int**> spare_lists;
-  Kokkos::parallel_for(Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int k) { from(k) = n - 1 - k, to(k) = n - 1 - k; });
+  auto host_from = Kokkos::create_mirror_view(from);
+  for (int k = 0; k < n; ++k) host_from(k) = n - 1 - k;  // its own inverse
+  Kokkos::deep_copy(from, host_from), Kokkos::deep_copy(to, host_from);
   search.permute(n, from, to, spare_lists, spare_counts);
   kernels::ViewOf<Space, double* [3]> spare_rows;
   kernels::permute_rows<Space>(search.x_at_search, spare_rows, from, n);  // as the engine's locality sort
