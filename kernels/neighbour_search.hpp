@@ -322,13 +322,18 @@ struct NeighbourSearch {
         KOKKOS_LAMBDA(const int i, int& found_total, int& overfull_particles, int& carried_count) {
           if (i == 0) carried_count += device_count();
           int found = 0;
-          double own_m = kinds_differ && !near_mover(i) ? slow_m : largest_m, partner_m = own_m;
-          if (by_block && blocks_of(i, 0) != many_blocks) {
-            own_m = partner_m = block_move(i / rows_per_move_block);
+          double partner_m = kinds_differ && !near_mover(i) ? slow_m : largest_m;
+          bool look = !(gap(i) >= 2.0 * partner_m + margin_m);
+          // The blocks' bounds only where the global ones do not settle it (a resting cake reads nothing
+          // more), each where it is the tighter (a mover's block bounds its slow neighbours by its move).
+          if (look && by_block && blocks_of(i, 0) != many_blocks) {
+            double own_m = block_move(i / rows_per_move_block), blocks_m = own_m;
             for (int u = 0; u < 2; ++u)
-              if (blocks_of(i, u) >= 0) raise_move(block_move(blocks_of(i, u)), partner_m);  // (a NaN is kept: looked at)
+              if (blocks_of(i, u) >= 0) raise_move(block_move(blocks_of(i, u)), blocks_m);  // (a NaN is kept: looked at)
+            if (own_m > partner_m) own_m = partner_m;
+            if (blocks_m < partner_m) partner_m = blocks_m;
+            look = !(gap(i) >= own_m + partner_m + margin_m);
           }
-          bool look = !(gap(i) >= own_m + partner_m + margin_m);
           if (look) look = !(gap(i) >= kokkos_math::sqrt((row(x, i) - row(at, i)).squaredNorm()) + partner_m + margin_m);
           const int looked_at = look ? free_n(i) : 0;
           for (int c = 0; c < looked_at; ++c) {
