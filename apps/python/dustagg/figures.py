@@ -170,19 +170,15 @@ def crossover_vs_size(sweep: Sweep) -> Figure:
     return figure
 
 
-def size_classes(largest: int) -> List[Tuple[int, int]]:
-    """Fragment-size classes [2^k, 2^(k+1) - 1] from 1 up to one holding `largest`."""
-    classes, low = [], 1
-    while low <= max(largest, 1):
-        classes.append((low, 2 * low - 1))
-        low *= 2
-    return classes
+def size_classes(largest: int) -> List[int]:
+    """The fragment-size classes' lower bounds, 1, 2, 4, ... (class [2^k, 2^(k+1) - 1]) up to one holding `largest`."""
+    return [1 << k for k in range(max(largest, 1).bit_length())]
 
 
-def fragment_mass_by_size(rows: Table, column: str, skip_largest: bool) -> Tuple[List[Tuple[int, int]], np.ndarray]:
+def fragment_mass_by_size(rows: Table, column: str, skip_largest: bool) -> Tuple[List[int], np.ndarray]:
     """Monomers in fragments of each size class (size_classes) per projectile monomer, the mean over the
     rows, from a results column such as ``fragment_sizes`` (the largest of each row left out where
-    skip_largest: the body). Returns the classes and the means."""
+    skip_largest: the body). Returns the classes' lower bounds and the means."""
     per_row = []
     for text in rows[column]:
         sizes = sizes_of(str(text))
@@ -191,7 +187,7 @@ def fragment_mass_by_size(rows: Table, column: str, skip_largest: bool) -> Tuple
     mass = np.zeros((len(per_row), len(classes)))
     for r, (sizes, n_p) in enumerate(zip(per_row, rows["projectile_monomers"])):
         for size in sizes:
-            mass[r, int(np.log2(size))] += size / n_p
+            mass[r, size.bit_length() - 1] += size / n_p  # the class from 2^k holds 2^k ... 2^(k+1) - 1
     return classes, mass.mean(axis=0)
 
 
@@ -221,7 +217,7 @@ def fragment_sizes(sweep: Sweep, target: Optional[str] = None, variant: Optional
                 classes, mass = fragment_mass_by_size(series, column, skip)
                 shown = mass > 0
                 if shown.any():
-                    line, = axes.plot(np.asarray([low for low, _ in classes])[shown], mass[shown], style, color=colour,
+                    line, = axes.plot(np.asarray(classes)[shown], mass[shown], style, color=colour,
                                       markersize=3, label=f"{v:g} m s$^{{-1}}$" if gid == "data" else None)
                     line.set_gid(gid)
         axes.set_xlabel("fragment size (monomers, class from)")
