@@ -46,7 +46,8 @@ ErosionCount count_erosion(const ErosionGraph& g, int size_threshold, std::vecto
   std::vector<char> has_target(c.size.size(), 0);
   for (std::size_t p = 0; p < g.n_target; ++p) has_target[c.label[p]] = 1;
   std::vector<char> unresolved(c.size.size(), 0);
-  for (std::size_t p = g.n_target; p < g.n_monomers && !g.unresolved.empty(); ++p) unresolved[c.label[p]] |= g.unresolved[p];
+  if (!g.unresolved.empty())
+    for (std::size_t p = g.n_target; p < g.n_monomers; ++p) unresolved[c.label[p]] |= g.unresolved[p];
   ErosionCount out;
   for (std::size_t k = 0; k < c.size.size(); ++k) {
     if (in_body[k]) out.n_body += c.size[k];
