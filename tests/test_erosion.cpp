@@ -30,7 +30,7 @@ ErosionGraph chain_graph(std::size_t n_target, std::size_t n_projectile, bool ca
 
 TEST(ErosionCount, ProjectileThatSticksToACakeGivesMinusOne) {
   ErosionGraph g = chain_graph(3, 1, true);
-  g.wall_held = {0};
+  g.floor_held = {0};
   g.contacts = {{0, 1}, {1, 2}, {2, 3}};  // monomer 3 (the projectile) stuck on top of the column
   const ErosionCount c = count_erosion(g, 10);
   EXPECT_DOUBLE_EQ(c.epsilon, -1.0);
@@ -40,7 +40,7 @@ TEST(ErosionCount, ProjectileThatSticksToACakeGivesMinusOne) {
 
 TEST(ErosionCount, ProjectileThatKnocksOutAFreeMonomerGivesPlusOne) {
   ErosionGraph g = chain_graph(4, 1, true);
-  g.wall_held = {0};
+  g.floor_held = {0};
   g.contacts = {{0, 1}, {1, 2}};  // monomer 3 knocked loose, the projectile (4) bounced off
   const ErosionCount c = count_erosion(g, 10);
   EXPECT_DOUBLE_EQ(c.epsilon, 1.0);
@@ -189,6 +189,23 @@ TEST(ErosionRun, SlowMonomerSticksToACakeAndTheStoppingRuleEndsTheRun) {
   EXPECT_EQ(r.count.accreted_projectile, 1u);
   EXPECT_TRUE(r.stopped_by_rule) << "ran " << r.simulated_time_s << " s";
   EXPECT_LT(r.simulated_time_s, rule.max_duration_s);
+}
+
+// A piece that only a side wall holds is part of a cake's body, and counted apart: four target monomers,
+// three on the floor (two in corners that span the box, the projectile sticks to the one in its middle)
+// and one against the side wall of lowest x at twice their height, apart from them.
+TEST(ErosionRun, AMonomerHeldByASideWallAloneIsInTheBodyAndCountedApart) {
+  const double r = mat.radius_m;
+  const TargetBody cake{{Vec3(0.0, r, 0.0), Vec3(6.0 * r, r, 6.0 * r), Vec3(6.0 * r, r, -6.0 * r), Vec3(-6.0 * r, 3.0 * r, 0.0)}, 0.0};
+  ErosionRunInput in = monomer_dropped_on(mat, cake, cake.position_m[0], 0.1);  // below the sticking speed
+  // The box's planes pass at zero compression; at the equilibrium overlap, the monomers rest in contact.
+  const double delta0_m = sphere_wall_law(mat).delta0_m;
+  for (std::size_t k = 0; k < 3; ++k) in.particles.position_m[k].y() -= delta0_m;
+  in.particles.position_m[3].x() -= delta0_m;
+  const ErosionRunResult run = run_erosion(in, reference_engines, short_rule(2e-6));
+  EXPECT_DOUBLE_EQ(run.count.epsilon, -1.0);
+  EXPECT_EQ(run.count.n_body, 5u);
+  EXPECT_EQ(run.count.side_wall_held_target, 1u);
 }
 
 // Members of one launch end at different times (one by the stopping rule, one at a short maximum

@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "erosion/erosion_run.hpp"
+#include "erosion/placement.hpp"
 #include "generators/sample.hpp"
 #include "scene/scene.hpp"
 
@@ -15,6 +16,10 @@ Ensemble bombarded_cake(const Material& mat);
 
 // An RBD cake of n monomers on a square base of side base_m (the generator's default seed).
 Sample rbd_cake(const Material& mat, std::int64_t n, double base_m);
+
+// A cake in its box of walls (erosion_walls, normal incidence) with one monomer falling on the target
+// monomer at aim_m, from just above it.
+ErosionRunInput monomer_dropped_on(const Material& mat, const TargetBody& cake, const Vec3& aim_m, double speed_m_s);
 
 // A 200-monomer RBD cake with one monomer falling straight down onto its highest monomer.
 ErosionRunInput falling_monomer(const Material& mat, double speed_m_s);

@@ -13,7 +13,7 @@ int find_root(std::vector<int>& parent, int k) {
 }
 }  // namespace
 
-Components connected_components(const ErosionGraph& g) {
+Components connected_components(const ErosionGraph& g, bool floor_alone_holds) {
   const int n = static_cast<int>(g.n_monomers), wall = n;  // node n: the walls
   std::vector<int> parent(n + 1);
   std::iota(parent.begin(), parent.end(), 0);
@@ -22,7 +22,9 @@ Components connected_components(const ErosionGraph& g) {
     if (i < 0 || j < 0 || i >= n || j >= n) throw std::out_of_range("a contact names a monomer that does not exist");
     join(i, j);
   }
-  for (int p : g.wall_held) join(p, wall);
+  for (int p : g.floor_held) join(p, wall);
+  if (!floor_alone_holds)
+    for (int p : g.side_wall_held) join(p, wall);
   Components out;
   std::vector<int> label_of_root(n + 1, -1);
   out.label.resize(n);
@@ -32,7 +34,7 @@ Components connected_components(const ErosionGraph& g) {
     out.label[p] = label_of_root[root];
     ++out.size[out.label[p]];
   }
-  if (!g.wall_held.empty()) out.wall_label = label_of_root[find_root(parent, wall)];
+  out.wall_label = label_of_root[find_root(parent, wall)];  // -1 unless a monomer joined the walls
   return out;
 }
 
@@ -63,6 +65,11 @@ ErosionCount count_erosion(const ErosionGraph& g, int size_threshold, std::vecto
     else if (body) ++out.accreted_projectile;
     else if (!g.unresolved.empty() && g.unresolved[p]) ++out.unresolved_projectile;
     else out.bounced_projectile += !has_target[c.label[p]];
+  }
+  if (g.cake) {
+    const Components floor_alone = connected_components(g, /*floor_alone_holds=*/true);
+    for (std::size_t p = 0; p < g.n_target; ++p)
+      out.side_wall_held_target += in_body[c.label[p]] && floor_alone.label[p] != floor_alone.wall_label;
   }
   if (in_body_out) {
     in_body_out->assign(g.n_monomers, 0);

@@ -155,7 +155,8 @@ class MemberRun {
     std::size_t resolved = 0, free_fragments = 0;
   };
 
-  // The contact graph of the observed particles, with the holding walls as one node.
+  // The contact graph of the observed particles, with the holding walls (wall 0 the floor, then the sides)
+  // as one node.
   ErosionGraph graph_of(const Observation& o) const {
     ErosionGraph g;
     g.n_monomers = o.particles.size();
@@ -163,7 +164,8 @@ class MemberRun {
     g.contacts = o.contacts;
     const int holding = (1 << in_.holding_walls) - 1;
     for (std::size_t p = 0; p < o.particles.size(); ++p)
-      if (o.wall_bits[p] & holding) g.wall_held.push_back(static_cast<int>(p));
+      if (o.wall_bits[p] & 1) g.floor_held.push_back(static_cast<int>(p));
+      else if (o.wall_bits[p] & holding) g.side_wall_held.push_back(static_cast<int>(p));
     return g;
   }
 

@@ -75,6 +75,7 @@ std::vector<ResultRow> result_rows(const Sweep& s, const SweepRun& run, const Ex
                  {"accreted_projectile_monomers", count(b.count.accreted_projectile)},
                  {"bounced_projectile_monomers", count(b.count.bounced_projectile)},
                  {"unresolved_projectile_monomers", count(b.count.unresolved_projectile)},
+                 {"side_wall_held_target_monomers", count(b.count.side_wall_held_target)},
                  {"fragment_sizes", size_distribution(b.count.target_fragment_sizes)},
                  {"bounced_fragment_sizes", size_distribution(b.count.bounced_fragment_sizes)},
                  {"ended_by", std::string(b.stopped_by_rule ? "stopping_rule" : "max_duration")},
