@@ -167,6 +167,8 @@ void erode(const ErodeOptions& o) {
   const int jobs = job_count(o.jobs);
   if (o.slurm && jobs > 1) throw std::invalid_argument("--jobs is for this machine, --slurm for a cluster: give one of them");
   if (o.slurm && !on_path("sbatch")) throw std::runtime_error("--slurm needs Slurm's sbatch, which is not on PATH");
+  if (o.stop_after_runs > 0 && (jobs > 1 || o.slurm))
+    throw std::invalid_argument("--stop-after-runs stops the runs of this one process: give it without --jobs or --slurm");
   if (o.dry_run) {
     if (o.sweep.empty()) throw std::invalid_argument("--dry-run checks a sweep file: give one");
     const Sweep sweep = load_sweep(o.sweep);
@@ -203,7 +205,7 @@ void add_erode_command(CLI::App& app) {
                  "Runs advanced together by one engine (default: the sweep's run.members_per_launch); results do not "
                  "change. With --resume: plan the unfinished sweep's launches anew (a launch too large for the device)")
       ->check(positive_whole_number);
-  cmd->add_option("--stop-after-runs", o->stop_after_runs, "Stop after this many runs as if interrupted (for testing resume)")
+  cmd->add_option("--stop-after-runs", o->stop_after_runs, "Stop after this many runs as if interrupted (for testing resume; one process, not with --jobs or --slurm)")
       ->check(positive_whole_number);
   cmd->add_option("--jobs", o->jobs, "Worker processes on this machine (auto: one per core this process may use)");
   cmd->add_option("--progress-every", o->progress_every_s, "With --jobs: seconds between progress reports (0: 10 on a terminal, 60 otherwise)")

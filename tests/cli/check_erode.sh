@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # An erosion sweep stopped after its first run and resumed gives the same results table as an
 # uninterrupted sweep (every column but the wall time), redoes no finished run, and leaves no
-# complete-looking output while interrupted; dustagg plot then draws the figures.
+# complete-looking output while interrupted; dustagg plot then draws the figures. With --jobs the stop
+# is refused (only the one-process loop counts its runs).
 set -eu
 dustagg=$1; work=$2; sweep=$3
 rm -rf "$work"; mkdir -p "$work"; cd "$work"
@@ -11,6 +12,13 @@ without_wall_time() {  # the CSV without its wall_time_s column (no field of the
            { out = ""; for (i = 1; i <= NF; i++) if (i != k) out = out (out == "" ? "" : ",") $i; print out }' "$1"
 }
 "$dustagg" erode "$sweep" --backend reference --output whole > /dev/null 2>&1 || fail "the uninterrupted sweep failed"
+set +e
+"$dustagg" erode "$sweep" --backend reference --output workers --stop-after-runs 1 --jobs 2 > /dev/null 2> err
+status=$?
+set -e
+[ "$status" -ne 0 ] || fail "--stop-after-runs with --jobs was accepted (the workers do not stop)"
+grep -q -- "--stop-after-runs .*--jobs" err || fail "the refusal of --stop-after-runs with --jobs names neither: $(cat err)"
+ls -a | grep -q workers && fail "the refused sweep left an output"
 set +e
 "$dustagg" erode "$sweep" --backend reference --output cut --stop-after-runs 1 > /dev/null 2> err
 status=$?
