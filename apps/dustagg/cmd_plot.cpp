@@ -1,11 +1,14 @@
 // `dustagg plot DIR`: the figures of an erosion sweep (or of the accuracy benchmark) in DIR/figures, drawn
 // by the Python package apps/python/dustagg (matplotlib: PDF, SVG and PNG), and renders of each point's
 // first target before and after its barrages (the paper's Fig. 4) by the sphere renderer.
+// `dustagg plot DIR DIR ... --output OUT`: the figures that set several sweeps side by side, in OUT/figures.
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "io/atomic_output.hpp"
@@ -19,7 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct PlotCommandOptions {
-  std::string directory;
+  std::vector<std::string> directories;
+  std::string output;
   int width_px = 800;
 };
 
@@ -53,9 +57,13 @@ void run_plot(const PlotCommandOptions& o) {
   const PythonSearch python = find_python();
   if (!python.found) throw std::runtime_error(python.problem());
   // The Python side reports its own errors (one line) and exits non-zero; nothing more to add here.
-  if (const int status = run_python_module(*python.found, "dustagg.plot", {o.directory}); status != 0) std::exit(status);
-  const std::vector<std::string> renders = render_targets(o.directory, o.width_px);
-  if (!renders.empty()) fmt::print("{} renders in {}: {}\n", renders.size(), (fs::path(o.directory) / "figures").string(), fmt::join(renders, ", "));
+  std::vector<std::string> arguments = o.directories;
+  if (!o.output.empty()) arguments.insert(arguments.end(), {"--output", o.output});
+  if (const int status = run_python_module(*python.found, "dustagg.plot", arguments); status != 0) std::exit(status);
+  if (o.directories.size() > 1) return;  // side by side: the sweeps' own renders are drawn by plotting each
+  const std::string& directory = o.directories.front();
+  const std::vector<std::string> renders = render_targets(directory, o.width_px);
+  if (!renders.empty()) fmt::print("{} renders in {}: {}\n", renders.size(), (fs::path(directory) / "figures").string(), fmt::join(renders, ", "));
 }
 
 }  // namespace
@@ -63,7 +71,9 @@ void run_plot(const PlotCommandOptions& o) {
 void add_plot_command(CLI::App& app) {
   auto o = std::make_shared<PlotCommandOptions>();
   CLI::App* cmd = app.add_subcommand("plot", "Figures (PDF, SVG, PNG) of an erosion sweep's or the accuracy benchmark's output directory");
-  cmd->add_option("directory", o->directory, "Output directory of dustagg erode or dustagg_bench_accuracy")->required();
+  cmd->add_option("directory", o->directories, "Output directory of dustagg erode or dustagg_bench_accuracy; several sweeps: set side by side")
+      ->required();
+  cmd->add_option("--output", o->output, "With several directories: where their figures go (OUT/figures)");
   cmd->add_option("--width", o->width_px, "Width of the before/after renders in pixels")->check(CLI::Range(200, 4000))->capture_default_str();
   cmd->callback([o] { run_plot(*o); });
 }

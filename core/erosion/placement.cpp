@@ -166,7 +166,7 @@ Projectiles place_projectiles(const TargetBody& target, const Material& mat, con
 ErosionWalls erosion_walls(const TargetBody& target, const Material& mat, const ProjectileOptions& o) {
   ErosionWalls out;
   if (!is_cake(o.protocol)) return out;
-  const double floor = *target.floor_y_m, height = cake_bounds(target, mat.radius_m).top_y_m - floor;
+  const double floor = *target.floor_y_m, height = cake_height_m(target, mat.radius_m);
   // Normal incidence: side walls as high as the cake, a top wall 10 H_inj above the surface (§7.1).
   // Random directions: side walls 10 cake heights high, the top wall there too (§7.2).
   const bool normal = o.protocol == ErosionProtocol::cake_normal;
@@ -179,6 +179,10 @@ ErosionWalls erosion_walls(const TargetBody& target, const Material& mat, const 
   out.walls = box.walls;
   out.holding_walls = box.holding_walls;
   return out;
+}
+
+double cake_height_m(const TargetBody& cake, double radius_m) {
+  return cake_bounds(cake, radius_m).top_y_m - *cake.floor_y_m;
 }
 
 double protocol_duration_s(const TargetBody& target, const ProjectileOptions& o) {

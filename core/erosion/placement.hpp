@@ -58,6 +58,9 @@ struct ErosionWalls {
 };
 ErosionWalls erosion_walls(const TargetBody& target, const Material& mat, const ProjectileOptions& options);
 
+// A cake's height: the top of its highest monomer above its floor.
+double cake_height_m(const TargetBody& cake, double radius_m);
+
 // The original program's fixed run time (physics.md §7.1-§7.3).
 double protocol_duration_s(const TargetBody& target, const ProjectileOptions& options);
 

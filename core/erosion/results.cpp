@@ -6,8 +6,10 @@
 #include <hdf5.h>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 
+#include "erosion/placement.hpp"
 #include "io/atomic_output.hpp"
 #include "io/hdf5_util.hpp"
 
@@ -45,6 +47,8 @@ std::string size_distribution(const std::vector<std::size_t>& sizes_largest_firs
 std::vector<ResultRow> result_rows(const Sweep& s, const SweepRun& run, const ExperimentResult& result, const std::string& backend) {
   const SweepVariant& variant = s.variants[run.variant];
   const std::string damping = name_of(variant.effects.damping);
+  std::optional<TargetBody> cake;
+  if (result.before.floor_y_m) cake = TargetBody{result.before.position_m, result.before.floor_y_m};
   std::vector<ResultRow> rows;
   for (const BarrageResult& b : result.barrages) {
     const auto n = [](auto v) { return Cell(static_cast<double>(v)); };          // a measured value
@@ -63,8 +67,11 @@ std::vector<ResultRow> result_rows(const Sweep& s, const SweepRun& run, const Ex
                  {"projectiles", count(s.projectiles)},
                  {"seed", count(run.seed)},
                  {"barrage", count(b.barrage)},
-                 {"n_target", count(b.n_target)},
-                 {"projectile_monomers", count(b.projectile_monomers)},
+                 {"n_target", count(b.n_target)}};
+    if (cake)  // before the first barrage
+      row.cells.emplace_back("cake_height_um", n(1e6 * cake_height_m(*cake, variant.material.radius_m)));
+    row.cells.insert(row.cells.end(),
+                {{"projectile_monomers", count(b.projectile_monomers)},
                  {"cumulative_projectile_monomers", count(b.cumulative_projectile_monomers)},
                  {"epsilon", n(b.count.epsilon)},
                  {"epsilon_max", n(b.count.epsilon_max)},
@@ -85,7 +92,7 @@ std::vector<ResultRow> result_rows(const Sweep& s, const SweepRun& run, const Ex
                  {"frozen_monomers", count(b.frozen_monomers)},
                  {"launch_size", count(b.launch_size)},
                  {"dt_s", n(s.dt_s)},
-                 {"backend", backend}};
+                 {"backend", backend}});
     rows.push_back(row);
   }
   return rows;

@@ -105,6 +105,33 @@ def test_cake_figure(cake_sweep):
     assert len(artists(fig, "fit")) == int(sweep.fits.epsilon[0].has_line)
 
 
+def test_epsilon_vs_cake_height_a_line_per_sweep_and_velocity_in_order_of_height(cake_sweep):
+    sweep = dustagg.read_sweep(cake_sweep)
+    # A second sweep: the same runs as a thinner cake listed first, to see the points put in order of height.
+    rows = sweep.results
+    thin = {name: np.concatenate([rows[name], rows[name]]) for name in rows}
+    thin["target"] = np.concatenate([np.full(rows.rows, "thin"), rows["target"]])
+    thin["cake_height_um"] = np.concatenate([0.5 * rows["cake_height_um"], rows["cake_height_um"]])
+    thin["epsilon"] = np.concatenate([rows["epsilon"] + 1.0, rows["epsilon"]])
+    other = dustagg.Sweep(cake_sweep, dustagg.Table(thin), sweep.fits)
+    lines = artists(figures.epsilon_vs_cake_height([sweep, other]), "data")
+    assert len(lines) == 4  # two sweeps, two velocities each
+    for line, (of_sweep, v) in zip(lines, [(0, 10.0), (0, 30.0), (1, 10.0), (1, 30.0)]):
+        # A target's point: the mean over its seeds (each seed its own cake) of height and epsilon.
+        height, eps = rows.select(velocity_m_s=v)["cake_height_um"].mean(), rows.select(velocity_m_s=v)["epsilon"].mean()
+        if of_sweep == 0:
+            np.testing.assert_allclose(line.get_xdata(), [height])
+            np.testing.assert_allclose(line.get_ydata(), [eps])
+        else:
+            np.testing.assert_allclose(line.get_xdata(), [0.5 * height, height])
+            np.testing.assert_allclose(line.get_ydata(), [eps + 1.0, eps])
+
+
+def test_epsilon_vs_cake_height_refuses_a_sweep_of_aggregates(cake_sweep, aggregate_sweep):
+    with pytest.raises(ValueError, match="cake_height_um"):
+        figures.epsilon_vs_cake_height([dustagg.read_sweep(cake_sweep), dustagg.read_sweep(aggregate_sweep)])
+
+
 def test_a_sweep_without_fits_draws_points_only(aggregate_sweep, copy_of):
     partial = copy_of(aggregate_sweep)
     (partial / "fits.json").unlink()

@@ -35,6 +35,17 @@ def test_plot_of_a_cake_sweep(dustagg_exe, cake_sweep, copy_of):
     assert "passivation.pdf" not in names and "crossover_vs_size.pdf" not in names  # one barrage, one size
 
 
+def test_plot_sets_several_cake_sweeps_side_by_side_into_output(dustagg_exe, cake_sweep, copy_of, tmp_path):
+    sweep = copy_of(cake_sweep)
+    out = run_dustagg(dustagg_exe, "plot", cake_sweep, sweep, "--output", tmp_path / "both").stdout
+    assert {f"epsilon_vs_cake_height.{fmt}" for fmt in FORMATS} == {p.name for p in (tmp_path / "both" / "figures").iterdir()}
+    assert "1 figures" in out and not (sweep / "figures").exists()  # nothing drawn into the sweeps themselves
+    for args, complaint in (([cake_sweep, sweep], "--output OUT"), ([sweep, "--output", tmp_path / "one"], "--output is for several")):
+        done = subprocess.run([dustagg_exe, "plot", *map(str, args)], capture_output=True, text=True)
+        assert done.returncode != 0 and complaint in done.stderr, done.stderr
+    assert not (tmp_path / "one").exists()
+
+
 def test_plot_refuses_a_directory_that_is_no_output(dustagg_exe, tmp_path):
     done = subprocess.run([dustagg_exe, "plot", tmp_path], capture_output=True, text=True)
     assert done.returncode != 0

@@ -48,3 +48,16 @@ def test_fit_unresolved_fits_them_and_an_empty_cell_replaces_an_undefined_crossi
     with open(tmp_path / "out" / "fits.csv", newline="") as f:
         (row,) = csv.DictReader(f)
     assert row["v_AE_m_s"] == "" and row["v_AE_error_m_s"] == "" and "no crossing" in row["note"]
+
+
+def test_a_cake_sweep_gives_each_cake_its_height_and_an_aggregate_sweep_none(cake_sweep, aggregate_sweep):
+    table = dustagg.read_results(cake_sweep)
+    run = "cake-viscoelastic-v10-N1-s1"
+    before = dustagg.read_sample(cake_sweep / "runs" / f"{run}.before.h5")
+    # The top of the highest monomer above the floor, as the side walls' height is set (placement.cpp).
+    expected_um = 1e6 * (before.position_m[:, 1].max() + before.radius_m - before.floor_y_m)
+    assert table["cake_height_um"][table["run"] == run][0] == expected_um  # results.h5 keeps the double
+    for seed in (1.0, 2.0):  # each seed its own cake, the same at both speeds
+        assert len(set(table.select(seed=seed)["cake_height_um"])) == 1
+    assert len(set(table["cake_height_um"])) == 2
+    assert "cake_height_um" not in dustagg.read_results(aggregate_sweep)

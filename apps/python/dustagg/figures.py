@@ -170,6 +170,36 @@ def crossover_vs_size(sweep: Sweep) -> Figure:
     return figure
 
 
+def has_cake_heights(sweep: Sweep) -> bool:
+    return "cake_height_um" in sweep.results
+
+
+def epsilon_vs_cake_height(sweeps: Sequence[Sweep]) -> Figure:
+    """epsilon against the cake's height (first barrages, mean over each target's seeds with its standard
+    error), a line per sweep, variant and velocity: how thickness, base and run length move epsilon
+    (docs/reproduction.md, part 4). Needs cake sweeps (their ``cake_height_um`` column)."""
+    lacking = [sweep.name for sweep in sweeps if not has_cake_heights(sweep)]
+    if lacking:
+        raise ValueError(f"epsilon against cake height needs cake sweeps; {', '.join(lacking)} has no cake_height_um column")
+    figure, axes = _new_axes("erosion efficiency against cake height", r"cake height ($\mu$m)", EPSILON)
+    colours = _colours()
+    for sweep in sweeps:
+        first = _first_barrages(sweep)
+        for (variant, v), colour in zip(first.unique("variant", "velocity_m_s"), colours):
+            rows = first.select(variant=variant, velocity_m_s=v)
+            heights, eps, errors = [], [], []
+            for (target,) in rows.unique("target"):
+                of_target = rows.select(target=target)
+                _, mean, error = mean_and_error(np.zeros(of_target.rows), of_target["epsilon"])
+                heights.append(of_target["cake_height_um"].mean()), eps.append(mean[0]), errors.append(error[0])
+            order = np.argsort(heights)
+            points = axes.errorbar(np.asarray(heights)[order], np.asarray(eps)[order], yerr=np.asarray(errors)[order],
+                                   fmt="o-", color=colour, capsize=3, label=f"{sweep.name}, {variant}, {v:g} m s$^{{-1}}$")
+            points.lines[0].set_gid("data")
+    _finish(axes)
+    return figure
+
+
 def size_classes(largest: int) -> List[int]:
     """The fragment-size classes' lower bounds, 1, 2, 4, ... (class [2^k, 2^(k+1) - 1]) up to one holding `largest`."""
     return [1 << k for k in range(max(largest, 1).bit_length())]
