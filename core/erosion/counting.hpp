@@ -31,7 +31,7 @@ struct ErosionCount {
   std::size_t bounced_projectile = 0;  // projectile monomers that hit and left in fragments without target monomers
   std::size_t unresolved_projectile = 0;  // projectile monomers that never reached the target (still on their way)
   // Cakes: target monomers in the body only through a side wall, outside it were the floor alone to hold
-  // (pieces the box's sides recaptured or keep; docs/reproduction.md §4).
+  // (pieces of the cake's margin that lean on a side wall; docs/reproduction.md §4).
   std::size_t side_wall_held_target = 0;
   // Monomers per connected component, largest first: those holding target monomers (the body's among
   // them), and those of projectile monomers only that hit and left, whatever their size (a projectile that
