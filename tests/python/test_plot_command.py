@@ -44,6 +44,10 @@ def test_plot_sets_several_cake_sweeps_side_by_side_into_output(dustagg_exe, cak
         done = subprocess.run([dustagg_exe, "plot", *map(str, args)], capture_output=True, text=True)
         assert done.returncode != 0 and complaint in done.stderr, done.stderr
     assert not (tmp_path / "one").exists()
+    done = subprocess.run([dustagg_exe, "plot", cake_sweep, tmp_path / "missing", "--output", tmp_path / "two"],
+                          capture_output=True, text=True)
+    assert done.returncode != 0 and f"'{tmp_path / 'missing'}' does not exist" in done.stderr, done.stderr
+    assert not (tmp_path / "two").exists()
 
 
 def test_plot_refuses_a_directory_that_is_no_output(dustagg_exe, tmp_path):

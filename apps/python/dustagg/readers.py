@@ -120,6 +120,8 @@ def read_results(path: PathLike) -> Table:
     (its ``results.h5``, else ``results.csv``, else the finished runs' ``runs/*.json``, so that a
     sweep still in progress can be read from its ``.NAME.partial`` directory)."""
     path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"'{path}' does not exist")
     if path.is_dir():
         for name in ("results.h5", "results.csv"):
             if (path / name).is_file():
