@@ -47,8 +47,9 @@ std::string size_distribution(const std::vector<std::size_t>& sizes_largest_firs
 std::vector<ResultRow> result_rows(const Sweep& s, const SweepRun& run, const ExperimentResult& result, const std::string& backend) {
   const SweepVariant& variant = s.variants[run.variant];
   const std::string damping = name_of(variant.effects.damping);
-  std::optional<TargetBody> cake;
-  if (result.before.floor_y_m) cake = TargetBody{result.before.position_m, result.before.floor_y_m};
+  std::optional<double> cake_height_m_before;  // cakes: their height before the first barrage, every row's
+  if (result.before.floor_y_m)
+    cake_height_m_before = cake_height_m(TargetBody{result.before.position_m, result.before.floor_y_m}, variant.material.radius_m);
   std::vector<ResultRow> rows;
   for (const BarrageResult& b : result.barrages) {
     const auto n = [](auto v) { return Cell(static_cast<double>(v)); };          // a measured value
@@ -68,8 +69,7 @@ std::vector<ResultRow> result_rows(const Sweep& s, const SweepRun& run, const Ex
                  {"seed", count(run.seed)},
                  {"barrage", count(b.barrage)},
                  {"n_target", count(b.n_target)}};
-    if (cake)  // before the first barrage
-      row.cells.emplace_back("cake_height_um", n(1e6 * cake_height_m(*cake, variant.material.radius_m)));
+    if (cake_height_m_before) row.cells.emplace_back("cake_height_um", n(1e6 * *cake_height_m_before));
     row.cells.insert(row.cells.end(),
                 {{"projectile_monomers", count(b.projectile_monomers)},
                  {"cumulative_projectile_monomers", count(b.cumulative_projectile_monomers)},

@@ -187,13 +187,10 @@ def epsilon_vs_cake_height(sweeps: Sequence[Sweep]) -> Figure:
         first = _first_barrages(sweep)
         for (variant, v), colour in zip(first.unique("variant", "velocity_m_s"), colours):
             rows = first.select(variant=variant, velocity_m_s=v)
-            heights, eps, errors = [], [], []
-            for (target,) in rows.unique("target"):
-                of_target = rows.select(target=target)
-                _, mean, error = mean_and_error(np.zeros(of_target.rows), of_target["epsilon"])
-                heights.append(of_target["cake_height_um"].mean()), eps.append(mean[0]), errors.append(error[0])
+            targets, eps, errors = mean_and_error(rows["target"], rows["epsilon"])
+            heights = np.asarray([rows.select(target=t)["cake_height_um"].mean() for t in targets])
             order = np.argsort(heights)
-            points = axes.errorbar(np.asarray(heights)[order], np.asarray(eps)[order], yerr=np.asarray(errors)[order],
+            points = axes.errorbar(heights[order], eps[order], yerr=errors[order],
                                    fmt="o-", color=colour, capsize=3, label=f"{sweep.name}, {variant}, {v:g} m s$^{{-1}}$")
             points.lines[0].set_gid("data")
     _finish(axes)
